@@ -1,0 +1,6 @@
+add_executable(ecodrive
+  main.cc
+  cmd_config.cc
+)
+target_include_directories(ecodrive PRIVATE ${ECODRIVE_ROOT})
+target_link_libraries(ecodrive PRIVATE ecodrive_config CLI11::CLI11 ${CMAKE_DL_LIBS} ecodrive_warnings)

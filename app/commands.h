@@ -1,0 +1,10 @@
+#pragma once
+/// @file One registration function per `ecodrive` subcommand (each in app/cmd_*.cc).
+
+#include <CLI/CLI.hpp>
+
+namespace ecodrive::app {
+
+void RegisterConfigCommand(CLI::App& app);
+
+}  // namespace ecodrive::app

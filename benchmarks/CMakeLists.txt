@@ -1,0 +1,7 @@
+# Google Benchmark programs: ecodrive_add_benchmark(NAME SOURCES ... LIBS ...)
+function(ecodrive_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark ecodrive_warnings)
+  target_compile_definitions(${name} PRIVATE ECODRIVE_SHARED_DATA="${ECODRIVE_ROOT}/../shared/data")
+endfunction()

@@ -1,0 +1,6 @@
+add_library(ecodrive_config
+  yaml_reader.cc
+  config_loader.cc
+)
+target_include_directories(ecodrive_config PUBLIC ${ECODRIVE_ROOT})
+target_link_libraries(ecodrive_config PUBLIC yaml-cpp::yaml-cpp PRIVATE ecodrive_warnings)

@@ -1,0 +1,24 @@
+#pragma once
+/// @file Loading, overriding and writing experiment configs.
+
+#include <string>
+#include <vector>
+
+#include "lib/config/config_error.h"
+#include "lib/config/experiment_config.h"
+
+namespace ecodrive {
+
+/// Loads `path` (empty: the embedded defaults), applies `overrides` of the form
+/// "a.b.c=value" (value parsed as YAML: numbers, strings, lists "[1, 2]"), then reads
+/// everything strictly. Throws ConfigError naming the file/override, key and expectation.
+ExperimentConfig LoadExperimentConfig(const std::string& path,
+                                      const std::vector<std::string>& overrides = {});
+
+/// The config as YAML text, every key resolved (what a run directory records).
+std::string ToYaml(const ExperimentConfig& config);
+
+/// The data directory after ECODRIVE_DATA_DIR is applied.
+std::string ResolveDataDir(const ExperimentConfig& config);
+
+}  // namespace ecodrive

@@ -1,0 +1,38 @@
+#pragma once
+/// @file The root of every YAML experiment config.
+
+#include <cstdint>
+#include <string>
+
+#include "lib/config/bounds.h"
+#include "lib/config/mpc_config.h"
+#include "lib/config/td3_config.h"
+#include "lib/config/train_config.h"
+#include "lib/config/world_config.h"
+
+namespace ecodrive {
+
+struct ExperimentConfig {
+  std::string name = "default";
+  std::int64_t seed = 1;
+  /// Directory of the real data (NGSIM, drive cycles); relative paths are taken from
+  /// the current directory. The environment variable ECODRIVE_DATA_DIR overrides it.
+  std::string data_dir = "../shared/data";
+  WorldConfig world;
+  MpcConfig mpc;
+  Td3Config td3;
+  TrainConfig train;
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("name", name);
+    v.Field("seed", seed, NonNegative());
+    v.Field("data_dir", data_dir);
+    v.Field("world", world);
+    v.Field("mpc", mpc);
+    v.Field("td3", td3);
+    v.Field("train", train);
+  }
+};
+
+}  // namespace ecodrive

@@ -1,0 +1,252 @@
+#pragma once
+/// @file Config structs of the simulated PV → CAV → HDV world (SPEC §1–§7).
+/// Defaults are the paper's, except the standstill distance d0 (see SPEC §2).
+
+#include <string>
+#include <vector>
+
+#include "lib/config/bounds.h"
+
+namespace ecodrive {
+
+/// Double-integrator vehicles and the constant-time-headway spacing policy (SPEC §2).
+struct DynamicsConfig {
+  double tau = 0.5;                  ///< controller/simulation step, s
+  double headway = 0.5;              ///< h of x1 = s_pc − h·v_c − d0, s
+  double standstill_distance = 3.0;  ///< d0, m; 0 reproduces the paper, > 2 keeps gaps > 0
+  double collision_gap = 0.0;        ///< a gap ≤ this is a collision, m
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("tau", tau, Positive());
+    v.Field("headway", headway, NonNegative());
+    v.Field("standstill_distance", standstill_distance, NonNegative());
+    v.Field("collision_gap", collision_gap, Any());
+  }
+};
+
+/// Initial conditions of an episode (SPEC §7).
+struct InitialStateConfig {
+  double gap_pc = 20.0;        ///< s_pc(0), m (evaluation uses 15)
+  double gap_ch = 20.0;        ///< s_ch(0), m
+  double speed_diff_pc = 1.6416;  ///< v_p(0) − v_c(0), m/s
+  double speed_c = 8.5;        ///< v_c(0), m/s (ignored when derive_from_leader)
+  double speed_h = 8.0;        ///< v_h(0), m/s (ignored when derive_from_leader)
+  /// true: v_c(0) = v_p(0) − speed_diff_pc from the leader profile and
+  /// v_h(0) = v_c(0) + (speed_h − speed_c); false: speed_c, speed_h as given.
+  bool derive_from_leader = true;
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("gap_pc", gap_pc, Positive());
+    v.Field("gap_ch", gap_ch, Positive());
+    v.Field("speed_diff_pc", speed_diff_pc, Any());
+    v.Field("speed_c", speed_c, NonNegative());
+    v.Field("speed_h", speed_h, NonNegative());
+    v.Field("derive_from_leader", derive_from_leader);
+  }
+};
+
+/// Disturbances of SPEC §3.
+struct DisturbanceConfig {
+  bool enabled = true;  ///< false: every disturbance is zero (nominal world)
+  /// PV acceleration predictor over the horizon: "noisy_truth" (paper: a_p(k+i) + Δa_p),
+  /// "truth", "constant_speed" (ā_p = 0), "constant_accel" (ā_p = a_p(k)).
+  std::string predictor = "noisy_truth";
+  double prediction_sigma = 0.1;   ///< σ of Δa_p, m/s²
+  double prediction_bound = 0.2;   ///< truncation n_p of Δa_p, m/s²
+  double measurement_bound_s = 0.1;  ///< b_s of Δs ~ U[−b_s, b_s], m
+  double measurement_bound_v = 0.2;  ///< b_v of Δv ~ U[−b_v, b_v], m/s
+  double hdv_sigma = 0.1;          ///< σ of the HDV multiplicative noise Δa_h
+  double hdv_bound = 0.05;         ///< truncation of Δa_h
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("enabled", enabled);
+    v.Choice("predictor", predictor, {"noisy_truth", "truth", "constant_speed", "constant_accel"});
+    v.Field("prediction_sigma", prediction_sigma, NonNegative());
+    v.Field("prediction_bound", prediction_bound, NonNegative());
+    v.Field("measurement_bound_s", measurement_bound_s, NonNegative());
+    v.Field("measurement_bound_v", measurement_bound_v, NonNegative());
+    v.Field("hdv_sigma", hdv_sigma, NonNegative());
+    v.Field("hdv_bound", hdv_bound, NonNegative());
+  }
+};
+
+/// Polynomial motor power P = Σ p_ij vⁱ aʲ, W (SPEC §4, paper Table I). Key pIJ is the
+/// coefficient of v^I a^J.
+struct EnergyConfig {
+  double p00 = 110.3, p10 = 422.9, p20 = -0.0279, p30 = 0.3557;
+  double p01 = 1213.0, p11 = 2484.0, p21 = 1.374, p31 = 0.0;
+  double p02 = 2911.0, p12 = 25.19, p22 = 0.0, p32 = 0.0;
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("p00", p00); v.Field("p10", p10); v.Field("p20", p20); v.Field("p30", p30);
+    v.Field("p01", p01); v.Field("p11", p11); v.Field("p21", p21); v.Field("p31", p31);
+    v.Field("p02", p02); v.Field("p12", p12); v.Field("p22", p22); v.Field("p32", p32);
+  }
+};
+
+/// Intelligent driver model (SPEC §5, paper Table II); T is per driver.
+struct IdmConfig {
+  double max_accel = 4.0;        ///< a0, m/s²
+  double exponent = 4.0;         ///< δ0
+  double desired_speed = 25.0;   ///< v_d, m/s
+  double min_gap = 2.0;          ///< s0, m
+  double comfortable_decel = 5.0;  ///< b0 (magnitude), m/s²
+  double time_headway = 1.2;     ///< T of a driver when none is sampled, s
+  double gap_guard = 0.1;        ///< the IDM is evaluated at max(s, gap_guard), m
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("max_accel", max_accel, Positive());
+    v.Field("exponent", exponent, Positive());
+    v.Field("desired_speed", desired_speed, Positive());
+    v.Field("min_gap", min_gap, NonNegative());
+    v.Field("comfortable_decel", comfortable_decel, Positive());
+    v.Field("time_headway", time_headway, Positive());
+    v.Field("gap_guard", gap_guard, Positive());
+  }
+};
+
+/// The population of HDV drivers sampled in training: `count` T values evenly
+/// spaced in [min, max] (SPEC §5).
+struct DriverPopulationConfig {
+  double time_headway_min = 0.5;
+  double time_headway_max = 3.0;
+  int count = 100;
+  /// false: every episode uses idm.time_headway instead of sampling.
+  bool sample = true;
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("time_headway_min", time_headway_min, Positive());
+    v.Field("time_headway_max", time_headway_max, Positive());
+    v.Field("count", count, AtLeast(1));
+    v.Field("sample", sample);
+    v.Check(time_headway_min <= time_headway_max, "time_headway_max",
+            "time_headway_max >= time_headway_min");
+  }
+};
+
+/// Online least-squares estimate T̂ of the HDV's time headway (SPEC §6).
+struct EstimatorConfig {
+  double initial = 1.0;   ///< T̂0 before data exists, s
+  double min = 0.5;       ///< lower bound of T̂, s
+  double max = 3.0;       ///< upper bound of T̂, s
+  int window = 0;         ///< samples kept (0: the whole episode)
+  int min_samples = 3;    ///< samples needed before the first fit
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("initial", initial, Positive());
+    v.Field("min", min, Positive());
+    v.Field("max", max, Positive());
+    v.Field("window", window, NonNegative());
+    v.Field("min_samples", min_samples, AtLeast(1));
+    v.Check(min <= initial && initial <= max, "initial", "min <= initial <= max");
+  }
+};
+
+/// Reward terms r = r_c + r_h + r_t + r_s (SPEC §7).
+struct RewardConfig {
+  double alpha_c = 1.0 / 30000.0;  ///< weight of CAV energy, 1/J
+  double alpha_h = 1.0 / 30000.0;  ///< weight of (estimated) HDV energy, 1/J
+  double alpha_t = 1.0 / 25.0;     ///< weight of the gap when the time gap is large, 1/m
+  double time_gap_threshold = 2.5;   ///< TG above which r_t applies, s
+  double ttc_threshold = 4.0;        ///< TTC below which r_s applies, s
+  double ttc_floor = 0.01;           ///< TTC is clamped to at least this, s
+  double collision_penalty = -500.0;  ///< unfiltered RL: reward of a collision step
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("alpha_c", alpha_c, NonNegative());
+    v.Field("alpha_h", alpha_h, NonNegative());
+    v.Field("alpha_t", alpha_t, NonNegative());
+    v.Field("time_gap_threshold", time_gap_threshold, Positive());
+    v.Field("ttc_threshold", ttc_threshold, Positive());
+    v.Field("ttc_floor", ttc_floor, Positive());
+    v.Field("collision_penalty", collision_penalty, AtMost(0.0));
+  }
+};
+
+/// Seeded synthetic leader: cruise, accelerations, braking and stop-and-go phases.
+struct SyntheticLeaderConfig {
+  double duration = 200.0;     ///< s
+  double initial_speed = 10.0;  ///< m/s
+  double max_speed = 20.0;     ///< m/s
+  double max_accel = 2.0;      ///< m/s²
+  double max_decel = 3.0;      ///< magnitude, m/s²
+  double max_jerk = 2.0;       ///< m/s³
+  double stop_probability = 0.15;  ///< chance a phase is a stop-and-go
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("duration", duration, Positive());
+    v.Field("initial_speed", initial_speed, NonNegative());
+    v.Field("max_speed", max_speed, Positive());
+    v.Field("max_accel", max_accel, Positive());
+    v.Field("max_decel", max_decel, Positive());
+    v.Field("max_jerk", max_jerk, Positive());
+    v.Field("stop_probability", stop_probability, Between(0.0, 1.0));
+  }
+};
+
+/// Where the PV's speed profiles come from.
+struct LeaderConfig {
+  /// "synthetic" (embedded, seeded), "ngsim_events", "ngsim_platoons", "drive_cycle".
+  std::string source = "synthetic";
+  /// File, relative to the data directory (empty: the source's standard file).
+  /// For drive_cycle, e.g. "drive_cycles/udds.csv".
+  std::string file;
+  std::vector<int> ids;      ///< events / platoon lanes to use (empty: all)
+  double window_start = 0.0;   ///< s into each profile
+  double window_length = 0.0;  ///< s (0: to the end)
+  int pool_size = 8;         ///< synthetic: number of profiles generated
+  SyntheticLeaderConfig synthetic;
+
+  template <class V>
+  void Visit(V& v) {
+    v.Choice("source", source, {"synthetic", "ngsim_events", "ngsim_platoons", "drive_cycle"});
+    v.Field("file", file);
+    v.Field("ids", ids, AtLeast(0));
+    v.Field("window_start", window_start, NonNegative());
+    v.Field("window_length", window_length, NonNegative());
+    v.Field("pool_size", pool_size, AtLeast(1));
+    v.Field("synthetic", synthetic);
+  }
+};
+
+/// The whole world.
+struct WorldConfig {
+  /// A: PV → HDV (no CAV); B: CAV optimises its own energy; C: CAV + HDV (full MDP).
+  std::string scenario = "C";
+  int episode_steps = 300;
+  DynamicsConfig dynamics;
+  InitialStateConfig initial;
+  DisturbanceConfig disturbance;
+  EnergyConfig energy;
+  IdmConfig idm;
+  DriverPopulationConfig drivers;
+  EstimatorConfig estimator;
+  RewardConfig reward;
+  LeaderConfig leader;
+
+  template <class V>
+  void Visit(V& v) {
+    v.Choice("scenario", scenario, {"A", "B", "C"});
+    v.Field("episode_steps", episode_steps, AtLeast(1));
+    v.Field("dynamics", dynamics);
+    v.Field("initial", initial);
+    v.Field("disturbance", disturbance);
+    v.Field("energy", energy);
+    v.Field("idm", idm);
+    v.Field("drivers", drivers);
+    v.Field("estimator", estimator);
+    v.Field("reward", reward);
+    v.Field("leader", leader);
+  }
+};
+
+}  // namespace ecodrive

@@ -1,0 +1,1 @@
+# ecodrive_safety: sources are listed explicitly below (added as the room grows).

@@ -1,0 +1,27 @@
+# Each room's tests are one GoogleTest executable under tests/<room>/.
+# ecodrive_add_test(NAME SOURCES ... LIBS ... [LABELS ...])
+function(ecodrive_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main ecodrive_warnings)
+  target_compile_definitions(${name} PRIVATE
+    ECODRIVE_SHARED_DATA="${ECODRIVE_SHARED_DATA}"
+    ECODRIVE_SOURCE_DIR="${ECODRIVE_ROOT}"
+    ECODRIVE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  set(labels unit)
+  if(ARG_LABELS)
+    set(labels ${ARG_LABELS})
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60
+    ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+endfunction()
+
+# The real data beside the project (../shared/data), configurable.
+set(ECODRIVE_SHARED_DATA "${ECODRIVE_ROOT}/../shared/data" CACHE PATH "Directory of the real driving data")
+
+add_subdirectory(config)
+add_subdirectory(world)
+add_subdirectory(geometry)
+add_subdirectory(safety)
+add_subdirectory(rl)
+add_subdirectory(experiment)

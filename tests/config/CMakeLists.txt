@@ -1,0 +1,1 @@
+ecodrive_add_test(config_tests SOURCES config_loader_test.cc LIBS ecodrive_config)

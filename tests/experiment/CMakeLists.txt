@@ -1,0 +1,1 @@
+# Tests of lib/experiment (ecodrive_add_test).

@@ -1,0 +1,1 @@
+# Tests of lib/geometry (ecodrive_add_test).

@@ -1,0 +1,1 @@
+# Tests of lib/rl (ecodrive_add_test).

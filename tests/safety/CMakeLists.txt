@@ -1,0 +1,1 @@
+# Tests of lib/safety (ecodrive_add_test).

@@ -1,0 +1,1 @@
+# Tests of lib/world (ecodrive_add_test).
