@@ -1,0 +1,44 @@
+#pragma once
+/// @file The directory of one training run and the names of the files in it.
+///
+///   RUN_DIR/config.yaml       fully resolved config (ToYaml), written once at creation
+///   RUN_DIR/metrics.csv       one row per finished episode
+///   RUN_DIR/checkpoints/      ckpt-<episode>.bin (CheckpointStore)
+///   RUN_DIR/policy.pt         final TorchScript policy
+
+#include <cstdint>
+#include <filesystem>
+
+#include "lib/config/experiment_config.h"
+
+namespace ecodrive {
+
+class RunDirectory {
+ public:
+  /// Creates a new run: refuses (std::runtime_error) an existing non-empty directory,
+  /// so finished or interrupted runs are never overwritten (resume those with Open).
+  /// Writes config.yaml atomically.
+  static RunDirectory Create(const std::filesystem::path& root, const ExperimentConfig& config);
+
+  /// Opens an existing run for resuming; throws if it has no config.yaml.
+  static RunDirectory Open(const std::filesystem::path& root);
+
+  /// The run's config, read back from config.yaml (the same values Create wrote).
+  ExperimentConfig LoadConfig() const;
+
+  const std::filesystem::path& root() const { return root_; }
+  std::filesystem::path config_path() const { return root_ / "config.yaml"; }
+  std::filesystem::path metrics_path() const { return root_ / "metrics.csv"; }
+  std::filesystem::path checkpoints_dir() const { return root_ / "checkpoints"; }
+  std::filesystem::path policy_path() const { return root_ / "policy.pt"; }
+
+ private:
+  explicit RunDirectory(std::filesystem::path root) : root_(std::move(root)) {}
+  std::filesystem::path root_;
+};
+
+/// Hash identifying the experiment a checkpoint belongs to: Fnv1a64 of ToYaml(config)
+/// with data_dir blanked (where the data lives is not part of the experiment).
+std::uint64_t RunConfigHash(const ExperimentConfig& config);
+
+}  // namespace ecodrive
