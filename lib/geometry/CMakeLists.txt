@@ -1,1 +1,7 @@
-# ecodrive_geometry: sources are listed explicitly below (added as the room grows).
+# Polytopes (2-D H-representation, support functions, vertices) and invariant sets.
+add_library(ecodrive_geometry
+  polyhedron2d.cc
+  invariant_sets.cc
+)
+target_include_directories(ecodrive_geometry PUBLIC ${ECODRIVE_ROOT})
+target_link_libraries(ecodrive_geometry PUBLIC Eigen3::Eigen PRIVATE ecodrive_warnings)
