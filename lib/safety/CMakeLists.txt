@@ -1,1 +1,12 @@
-# ecodrive_safety: sources are listed explicitly below (added as the room grows).
+# ecodrive_safety: LQR, tube sets, the tube MPC QP (fast active-set path + Ipopt adapter),
+# batch certification and the tube monitor.
+add_library(ecodrive_safety
+  error_dynamics.cc
+  lqr.cc
+  tube_sets.cc
+  tube_qp.cc
+  dual_active_set.cc
+)
+target_include_directories(ecodrive_safety PUBLIC ${ECODRIVE_ROOT})
+target_link_libraries(ecodrive_safety PUBLIC ecodrive_geometry ecodrive_config Eigen3::Eigen
+  PRIVATE PkgConfig::IPOPT ecodrive_warnings)

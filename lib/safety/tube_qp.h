@@ -1,0 +1,72 @@
+#pragma once
+/// @file The condensed tube-MPC quadratic program (SPEC §9) as dense matrices.
+///
+/// Decision z = [x̄(0|k); ū(0|k) … ū(N−1|k)] ∈ ℝ^{N+2}. The nominal states are affine in
+/// z and in the predictions ā = [ā_p(0|k) … ā_p(N−1|k)]:
+///   x̄_i = S_i z + C_i ā,   S_i = [Aⁱ, A^{i−1}B_c, …, B_c, 0…],  C_i = [A^{i−1}B, …, B, 0…].
+/// The cost Σ_{i<N} x̄_iᵀQx̄_i + ū_iᵀRū_i + x̄_NᵀPx̄_N + R_l(ū_0 − u_L)² becomes
+///   ½ zᵀ H z + fᵀ z + c0,   f = F_a ā − 2 R_l u_L e_{u0},
+/// and all constraints become G z ≤ h, h = h0 + H_a ā + H_x x(k), with rows
+///   [X̄ rows of x̄_i, i = 0..N−1] [ū_i ≤ ū_max, −ū_i ≤ −ū_min] [X_f rows of x̄_N] [tube rows]
+/// where the tube constraint x(k) ∈ x̄_0 ⊕ Z reads −F_Z x̄_0 ≤ g_Z − F_Z x(k).
+/// H is positive definite (Q, R, P > 0), so the QP is strictly convex with a unique optimum.
+
+#include <Eigen/Dense>
+
+#include <vector>
+
+#include "lib/safety/tube_sets.h"
+
+namespace ecodrive {
+
+/// What a constraint row constrains (for active-set shifting and reporting).
+enum class QpRowKind { kState, kInput, kTerminal, kTube };
+
+/// Immutable condensed QP data for one R_l (R_l = 0: the pure RMPC).
+struct CondensedQp {
+  int N = 0;            ///< horizon
+  int n = 0;            ///< number of variables N + 2
+  int m = 0;            ///< number of inequality rows
+  double r_l = 0.0;
+  Eigen::MatrixXd H;    ///< n×n Hessian (of ½zᵀHz)
+  Eigen::MatrixXd Fa;   ///< n×N: gradient part F_a ā
+  Eigen::MatrixXd Ca2;  ///< N+1 blocks: rows 2i..2i+1 = C_i (2(N+1)×N)
+  Eigen::MatrixXd S;    ///< 2(N+1)×n: rows 2i..2i+1 = S_i
+  Eigen::MatrixXd Qbar; ///< 2(N+1)×2(N+1) block-diagonal state weights (Q…Q, P)
+  Eigen::MatrixXd G;    ///< m×n
+  Eigen::VectorXd h0;   ///< m
+  Eigen::MatrixXd Ha;   ///< m×N
+  Eigen::MatrixX2d Hx;  ///< m×2
+  std::vector<QpRowKind> row_kind;  ///< per row
+  std::vector<int> row_stage;       ///< per row: stage i (tube/terminal rows: 0 / N)
+  int rows_per_stage = 0;           ///< rows of X̄ per stage
+  int input_offset = 0;             ///< first ū row
+  int terminal_offset = 0;          ///< first X_f row
+  int tube_offset = 0;              ///< first tube row
+  // Factorisations shared by every solve (the fast path).
+  Eigen::LLT<Eigen::MatrixXd> H_llt;
+  Eigen::MatrixXd Hinv;      ///< H⁻¹
+  Eigen::MatrixXd HinvGt;    ///< H⁻¹ Gᵀ (n×m)
+  Eigen::MatrixXd M;         ///< G H⁻¹ Gᵀ (m×m), the dual Hessian
+
+  /// Row index of the same constraint one step later in the horizon (what the row becomes
+  /// when the plan is shifted), or −1 if it has no successor.
+  int ShiftedRow(int row) const;
+};
+
+/// Builds the condensed QP for `sets`, horizon N and pull weight r_l.
+CondensedQp BuildCondensedQp(const TubeSets& sets, int N, double r_l);
+
+/// Per-request data of the QP: f and h for measured x, predictions ā and RL action u_L
+/// (ignored when qp.r_l = 0); c0 is the constant of the cost.
+struct QpInstance {
+  Eigen::VectorXd f;
+  Eigen::VectorXd h;
+  double c0 = 0.0;
+};
+
+/// Fills `out` (reusing its storage) for one request.
+void MakeQpInstance(const CondensedQp& qp, const Eigen::Vector2d& x,
+                    const Eigen::VectorXd& ap, double u_l, QpInstance* out);
+
+}  // namespace ecodrive
