@@ -1,0 +1,98 @@
+#include "lib/world/csv_table.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace ecodrive {
+namespace {
+
+std::vector<std::string> SplitFields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string::size_type start = 0;
+  for (;;) {
+    const auto comma = line.find(',', start);
+    fields.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  for (auto& f : fields) {
+    const auto b = f.find_first_not_of(" \t");
+    const auto e = f.find_last_not_of(" \t");
+    f = b == std::string::npos ? std::string() : f.substr(b, e - b + 1);
+  }
+  return fields;
+}
+
+}  // namespace
+
+std::string CsvTable::Where(std::size_t r, std::size_t c) const {
+  std::ostringstream s;
+  s << file << ":" << lines[r] << ":" << column_numbers[c] << " (" << columns[c] << "): ";
+  return s.str();
+}
+
+CsvTable ReadNumericCsv(const std::string& path, const std::vector<std::string>& columns) {
+  std::ifstream in(path);
+  if (!in) throw DataError(path + ": cannot open file");
+  CsvTable table;
+  table.file = path;
+  table.columns = columns;
+  std::string line;
+  int line_no = 0;
+  std::vector<std::string> header;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    header = SplitFields(line);
+    break;
+  }
+  if (header.empty()) throw DataError(path + ": empty file, expected a header row");
+  for (const auto& name : columns) {
+    int found = 0;
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) found = static_cast<int>(i) + 1;
+    if (found == 0) {
+      std::ostringstream m;
+      m << path << ":" << line_no << ": expected a column named '" << name << "' in the header '"
+        << line << "'";
+      throw DataError(m.str());
+    }
+    table.column_numbers.push_back(found);
+  }
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    const auto fields = SplitFields(line);
+    if (fields.size() != header.size()) {
+      std::ostringstream m;
+      m << path << ":" << line_no << ":" << (fields.size() < header.size() ? fields.size() + 1 : header.size() + 1)
+        << ": expected " << header.size() << " comma-separated fields, got " << fields.size();
+      throw DataError(m.str());
+    }
+    std::vector<double> row(columns.size());
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      const std::string& f = fields[static_cast<std::size_t>(table.column_numbers[c] - 1)];
+      char* end = nullptr;
+      errno = 0;
+      const double value = f.empty() ? 0.0 : std::strtod(f.c_str(), &end);
+      if (f.empty() || end != f.c_str() + f.size() || errno == ERANGE || !std::isfinite(value)) {
+        std::ostringstream m;
+        m << path << ":" << line_no << ":" << table.column_numbers[c] << " (" << columns[c]
+          << "): expected a finite number, got '" << f << "'";
+        throw DataError(m.str());
+      }
+      row[c] = value;
+    }
+    table.rows.push_back(std::move(row));
+    table.lines.push_back(line_no);
+  }
+  if (table.rows.empty()) throw DataError(path + ": no data rows after the header");
+  return table;
+}
+
+}  // namespace ecodrive

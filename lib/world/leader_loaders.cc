@@ -1,0 +1,244 @@
+#include "lib/world/leader_loaders.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "lib/world/random.h"
+
+namespace ecodrive {
+namespace {
+
+int IntegerField(const CsvTable& t, std::size_t r, std::size_t c) {
+  const double x = t.rows[r][c];
+  if (x != std::floor(x) || std::abs(x) > 1e9)
+    throw DataError(t.Where(r, c) + "expected an integer, got " + std::to_string(x));
+  return static_cast<int>(x);
+}
+
+/// Groups rows by the integer key in column `key_col`; a key's rows must be contiguous
+/// and its times (column `time_col`) strictly increasing.
+std::vector<std::pair<int, std::vector<std::size_t>>> GroupRows(const CsvTable& t, std::size_t key_col,
+                                                                std::size_t time_col) {
+  std::vector<std::pair<int, std::vector<std::size_t>>> groups;
+  std::map<int, bool> seen;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const int key = IntegerField(t, r, key_col);
+    if (groups.empty() || groups.back().first != key) {
+      if (seen[key])
+        throw DataError(t.Where(r, key_col) + "expected the rows of " + t.columns[key_col] + " " +
+                        std::to_string(key) + " to be contiguous");
+      seen[key] = true;
+      groups.push_back({key, {}});
+    } else {
+      const std::size_t prev = groups.back().second.back();
+      if (!(t.rows[r][time_col] > t.rows[prev][time_col]))
+        throw DataError(t.Where(r, time_col) + "expected times increasing within " + t.columns[key_col] +
+                        " " + std::to_string(key));
+    }
+    groups.back().second.push_back(r);
+  }
+  return groups;
+}
+
+void CheckSpeed(const CsvTable& t, std::size_t r, std::size_t c) {
+  if (t.rows[r][c] < -0.5 || t.rows[r][c] > 80.0)
+    throw DataError(t.Where(r, c) + "expected a speed in [-0.5, 80] m/s, got " + std::to_string(t.rows[r][c]));
+}
+
+std::vector<double> Column(const CsvTable& t, const std::vector<std::size_t>& rows, std::size_t c) {
+  std::vector<double> out;
+  out.reserve(rows.size());
+  for (std::size_t r : rows) out.push_back(t.rows[r][c]);
+  return out;
+}
+
+std::string BaseName(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+}  // namespace
+
+std::vector<LeaderProfile> LoadNgsimEventLeaders(const std::string& path, double tau) {
+  const CsvTable t = ReadNumericCsv(path, {"event_id", "t_s", "v_leader_mps"});
+  std::vector<LeaderProfile> out;
+  for (const auto& [id, rows] : GroupRows(t, 0, 1)) {
+    for (std::size_t r : rows) CheckSpeed(t, r, 2);
+    out.push_back(LeaderProfile::FromSpeeds(id, "ngsim_events:" + BaseName(path), tau,
+                                            ResampleLinear(Column(t, rows, 1), Column(t, rows, 2), tau)));
+  }
+  return out;
+}
+
+std::vector<CarFollowingPair> LoadNgsimEventPairs(const std::string& path) {
+  const CsvTable t = ReadNumericCsv(path, {"event_id", "t_s", "spacing_m", "v_follower_mps", "v_leader_mps"});
+  std::vector<CarFollowingPair> out;
+  for (const auto& [id, rows] : GroupRows(t, 0, 1)) {
+    for (std::size_t r : rows) {
+      CheckSpeed(t, r, 3);
+      CheckSpeed(t, r, 4);
+    }
+    CarFollowingPair p;
+    p.event_id = id;
+    p.t_s = Column(t, rows, 1);
+    p.gap_m = Column(t, rows, 2);
+    p.v_follower = Column(t, rows, 3);
+    p.v_leader = Column(t, rows, 4);
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+std::vector<PlatoonLane> LoadNgsimPlatoons(const std::string& path, double tau) {
+  const CsvTable t = ReadNumericCsv(path, {"platoon_lane", "pos_from_rear", "t_s", "v_mps", "space_headway_m"});
+  // Key = lane * 1000 + pos so that GroupRows checks contiguity of each vehicle.
+  CsvTable keyed = t;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const int lane = IntegerField(t, r, 0);
+    const int pos = IntegerField(t, r, 1);
+    if (pos < 0 || pos >= 1000) throw DataError(t.Where(r, 1) + "expected a position in [0, 999]");
+    keyed.rows[r][0] = lane * 1000.0 + pos;
+  }
+  std::map<int, PlatoonLane> lanes;
+  for (const auto& [key, rows] : GroupRows(keyed, 0, 2)) {
+    for (std::size_t r : rows) CheckSpeed(t, r, 3);
+    const int lane = static_cast<int>(std::floor(key / 1000.0));
+    PlatoonVehicle v;
+    v.pos_from_rear = key - 1000 * lane;
+    const auto times = Column(t, rows, 2);
+    v.speed = ResampleLinear(times, Column(t, rows, 3), tau);
+    v.space_headway = ResampleLinear(times, Column(t, rows, 4), tau);
+    lanes[lane].lane = lane;
+    lanes[lane].vehicles.push_back(std::move(v));
+  }
+  std::vector<PlatoonLane> out;
+  for (auto& [lane, l] : lanes) {
+    std::sort(l.vehicles.begin(), l.vehicles.end(),
+              [](const PlatoonVehicle& a, const PlatoonVehicle& b) { return a.pos_from_rear < b.pos_from_rear; });
+    std::size_t n = l.vehicles.front().speed.size();
+    for (const auto& v : l.vehicles) n = std::min(n, v.speed.size());
+    for (auto& v : l.vehicles) {
+      v.speed.resize(n);
+      v.space_headway.resize(n);
+    }
+    out.push_back(std::move(l));
+  }
+  return out;
+}
+
+std::vector<LeaderProfile> LoadNgsimPlatoonLeaders(const std::string& path, double tau) {
+  std::vector<LeaderProfile> out;
+  for (const auto& lane : LoadNgsimPlatoons(path, tau))
+    out.push_back(LeaderProfile::FromSpeeds(lane.lane, "ngsim_platoons:" + BaseName(path), tau,
+                                            lane.vehicles.back().speed));
+  return out;
+}
+
+LeaderProfile LoadDriveCycle(const std::string& path, double tau, int id) {
+  const CsvTable t = ReadNumericCsv(path, {"time_s", "speed_mps"});
+  std::vector<std::size_t> rows(t.rows.size());
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    rows[r] = r;
+    CheckSpeed(t, r, 1);
+    if (r > 0 && !(t.rows[r][0] > t.rows[r - 1][0]))
+      throw DataError(t.Where(r, 0) + "expected strictly increasing times");
+  }
+  return LeaderProfile::FromSpeeds(id, "drive_cycle:" + BaseName(path), tau,
+                                   ResampleLinear(Column(t, rows, 0), Column(t, rows, 1), tau));
+}
+
+LeaderProfile GenerateSyntheticLeader(const SyntheticLeaderConfig& c, double tau, std::uint64_t seed,
+                                      int id) {
+  SplitMix64 rng(StreamSeed(seed, 0x5157ULL + static_cast<std::uint64_t>(id)));
+  const auto n = static_cast<std::size_t>(std::floor(c.duration / tau + 1e-9)) + 1;
+  std::vector<double> v(n);
+  double speed = std::min(c.initial_speed, c.max_speed), accel = 0.0;
+  const double gain = 0.4;            // 1/s: first-order approach to the target speed
+  const double dj = c.max_jerk * tau;  // largest change of acceleration per step
+  enum class Mode { kTrack, kStopping, kHold } mode = Mode::kTrack;
+  double target = speed, phase_left = 0.0, hold_left = 0.0;
+  auto choose_phase = [&](bool allow_stop) {
+    if (allow_stop && Uniform01(rng) < c.stop_probability) {
+      mode = Mode::kStopping;
+      target = -0.5;  // aims just below 0 so that the vehicle really stops
+      return;
+    }
+    mode = Mode::kTrack;
+    const double r = Uniform01(rng);
+    if (!allow_stop) target = UniformReal(rng, 0.4 * c.max_speed, c.max_speed);  // drive off
+    else if (r < 0.3) target = speed;                                            // cruise
+    else if (r < 0.65) target = UniformReal(rng, speed, c.max_speed);              // accelerate
+    else target = UniformReal(rng, 0.3 * speed, speed);                            // brake
+    target = std::min(std::max(target, 0.0), c.max_speed);
+    phase_left = UniformReal(rng, 8.0, 25.0);
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    v[k] = speed;
+    if (mode == Mode::kHold) {
+      hold_left -= tau;
+      if (hold_left > 0.0) continue;
+      choose_phase(false);
+    } else if (mode == Mode::kTrack && phase_left <= 0.0) {
+      choose_phase(true);
+    }
+    phase_left -= tau;
+    const double desired = std::max(-c.max_decel, std::min(c.max_accel, gain * (target - speed)));
+    accel += std::max(-dj, std::min(dj, desired - accel));
+    double next = speed + tau * accel;
+    if (next <= 0.0) {  // standstill within this step: brake exactly to 0
+      next = 0.0;
+      accel = 0.0;
+      if (mode == Mode::kStopping) {
+        mode = Mode::kHold;
+        hold_left = UniformReal(rng, 2.0, 8.0);
+      }
+    } else if (next > c.max_speed) {
+      next = c.max_speed;
+      accel = 0.0;
+    }
+    speed = next;
+  }
+  return LeaderProfile::FromSpeeds(id, "synthetic", tau, std::move(v));
+}
+
+std::string LeaderFilePath(const LeaderConfig& c, const std::string& data_dir) {
+  if (c.source == "synthetic") return {};
+  std::string rel = c.file;
+  if (rel.empty()) {
+    if (c.source == "ngsim_events") rel = "ngsim_i80_events/events.csv";
+    else if (c.source == "ngsim_platoons") rel = "ngsim_i80_platoons/platoons.csv";
+    else rel = "drive_cycles/udds.csv";
+  }
+  if (!rel.empty() && rel.front() == '/') return rel;
+  return data_dir + "/" + rel;
+}
+
+LeaderPool LoadLeaderPool(const LeaderConfig& c, const std::string& data_dir, double tau,
+                          std::uint64_t seed) {
+  std::vector<LeaderProfile> all;
+  const std::string path = LeaderFilePath(c, data_dir);
+  if (c.source == "synthetic") {
+    for (int i = 0; i < c.pool_size; ++i) all.push_back(GenerateSyntheticLeader(c.synthetic, tau, seed, i));
+  } else if (c.source == "ngsim_events") {
+    all = LoadNgsimEventLeaders(path, tau);
+  } else if (c.source == "ngsim_platoons") {
+    all = LoadNgsimPlatoonLeaders(path, tau);
+  } else if (c.source == "drive_cycle") {
+    all.push_back(LoadDriveCycle(path, tau, 0));
+  } else {
+    throw std::invalid_argument("world.leader.source: unknown source '" + c.source + "'");
+  }
+  LeaderPool pool;
+  if (c.ids.empty()) {
+    pool.profiles = std::move(all);
+  } else {
+    LeaderPool everything{std::move(all)};
+    for (int id : c.ids) pool.profiles.push_back(everything.profiles[static_cast<std::size_t>(everything.IndexOfId(id))]);
+  }
+  for (auto& p : pool.profiles) p = WindowProfile(p, c.window_start, c.window_length);
+  return pool;
+}
+
+}  // namespace ecodrive

@@ -1,0 +1,71 @@
+#pragma once
+/// @file Loaders of real leader (PV) profiles and leader/follower pairs. Every loader
+/// resamples to τ by linear interpolation and throws DataError with file:line:column.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lib/config/world_config.h"
+#include "lib/world/csv_table.h"
+#include "lib/world/leader_profile.h"
+
+namespace ecodrive {
+
+/// NGSIM car-following events (`event_id,k,t_s,spacing_m,v_follower_mps,dv_mps,v_leader_mps`):
+/// one profile per event from v_leader_mps, id = event_id. Rows of an event must be
+/// contiguous with strictly increasing t_s.
+std::vector<LeaderProfile> LoadNgsimEventLeaders(const std::string& path, double tau);
+
+/// One recorded leader/follower pair at the file's own sampling interval (0.1 s for NGSIM).
+struct CarFollowingPair {
+  int event_id = 0;
+  std::vector<double> t_s;          ///< s, strictly increasing
+  std::vector<double> gap_m;        ///< follower front to leader rear, m
+  std::vector<double> v_follower;   ///< m/s
+  std::vector<double> v_leader;     ///< m/s
+};
+
+/// The same events file as leader/follower pairs, for calibrating the follower's IDM T.
+std::vector<CarFollowingPair> LoadNgsimEventPairs(const std::string& path);
+
+/// One vehicle of a raw NGSIM platoon, resampled to τ.
+struct PlatoonVehicle {
+  int pos_from_rear = 0;             ///< 0 = last car; j+1 leads j
+  std::vector<double> speed;         ///< m/s
+  std::vector<double> space_headway; ///< front-to-front to its leader, m
+};
+
+/// All vehicles of one platoon lane (sorted by pos_from_rear, common time span).
+struct PlatoonLane {
+  int lane = 0;
+  std::vector<PlatoonVehicle> vehicles;
+};
+
+/// NGSIM platoons (`platoon_lane,pos_from_rear,k,t_s,v_mps,a_mps2,space_headway_m`), every
+/// vehicle; consecutive triplets give real PV → middle → follower cases.
+std::vector<PlatoonLane> LoadNgsimPlatoons(const std::string& path, double tau);
+
+/// The leader (max pos_from_rear) of each platoon lane as a profile, id = platoon_lane.
+std::vector<LeaderProfile> LoadNgsimPlatoonLeaders(const std::string& path, double tau);
+
+/// A drive cycle (`time_s,speed_mps`, any sampling), id = `id`.
+LeaderProfile LoadDriveCycle(const std::string& path, double tau, int id = 0);
+
+/// A seeded synthetic leader: phases of cruise, acceleration, braking and stop-and-go,
+/// driven by a jerk-limited speed tracker so that |a| ≤ max_accel / max_decel and
+/// |jerk| ≤ max_jerk (up to the single step where the vehicle reaches standstill).
+LeaderProfile GenerateSyntheticLeader(const SyntheticLeaderConfig& config, double tau,
+                                      std::uint64_t seed, int id);
+
+/// The pool a world draws its leaders from, as LeaderConfig describes it: the source
+/// (synthetic: `pool_size` profiles seeded from `seed`, ids 0…), relative `file` under
+/// `data_dir` (empty: the source's standard file), id selection (`ids`, in that order;
+/// unknown ids throw) and the window [window_start, window_start + window_length].
+LeaderPool LoadLeaderPool(const LeaderConfig& config, const std::string& data_dir, double tau,
+                          std::uint64_t seed);
+
+/// The file LoadLeaderPool reads for this config (empty for synthetic).
+std::string LeaderFilePath(const LeaderConfig& config, const std::string& data_dir);
+
+}  // namespace ecodrive

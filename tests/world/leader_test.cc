@@ -1,0 +1,159 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "lib/world/leader_loaders.h"
+
+namespace ecodrive {
+namespace {
+
+const std::string kData = ECODRIVE_SHARED_DATA;
+
+std::string TempFile(const std::string& name, const std::string& text) {
+  const std::string path = std::string(ECODRIVE_BINARY_DIR) + "/world_test_" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+// Expects a DataError whose message contains every fragment.
+template <class F>
+void ExpectDataError(F f, std::initializer_list<std::string> fragments) {
+  try {
+    f();
+    ADD_FAILURE() << "no DataError";
+  } catch (const DataError& e) {
+    for (const auto& frag : fragments) EXPECT_NE(std::string(e.what()).find(frag), std::string::npos) << e.what();
+  }
+}
+
+TEST(ResampleLinear, InterpolatesAnyInterval) {
+  const auto y = ResampleLinear({0.0, 1.0, 3.0}, {0.0, 2.0, 6.0}, 0.5);
+  ASSERT_EQ(y.size(), 7u);
+  EXPECT_DOUBLE_EQ(y[1], 1.0);
+  EXPECT_DOUBLE_EQ(y[3], 3.0);
+  EXPECT_DOUBLE_EQ(y[6], 6.0);
+  const auto z = ResampleLinear({0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6}, {0, 1, 2, 3, 4, 5, 6}, 0.5);
+  ASSERT_EQ(z.size(), 2u);
+  EXPECT_NEAR(z[1], 5.0, 1e-12);
+}
+
+TEST(LeaderProfile, AccelerationsAndBeyondTheEnd) {
+  const auto p = LeaderProfile::FromSpeeds(3, "t", 0.5, {10.0, 11.0, 10.0});
+  EXPECT_DOUBLE_EQ(p.Accel(0), 2.0);
+  EXPECT_DOUBLE_EQ(p.Accel(1), -2.0);
+  EXPECT_DOUBLE_EQ(p.Accel(2), 0.0);
+  EXPECT_DOUBLE_EQ(p.Speed(10), 10.0);
+  EXPECT_DOUBLE_EQ(p.Accel(10), 0.0);
+  const auto w = WindowProfile(p, 0.5, 0.5);
+  ASSERT_EQ(w.size(), 2);
+  EXPECT_DOUBLE_EQ(w.speed[0], 11.0);
+  EXPECT_THROW(WindowProfile(p, 5.0, 0.0), std::invalid_argument);
+}
+
+TEST(Loaders, RealNgsimEvents) {
+  const auto leaders = LoadNgsimEventLeaders(kData + "/ngsim_i80_events/events.csv", 0.5);
+  ASSERT_EQ(leaders.size(), 403u);
+  EXPECT_EQ(leaders[0].id, 0);
+  // Event 0 starts with v_leader = 6.1191 m/s; 15–50 s events give 31–101 samples at 0.5 s.
+  EXPECT_NEAR(leaders[0].speed[0], 6.1191, 1e-12);
+  for (const auto& p : leaders) {
+    EXPECT_GE(p.size(), 31);
+    EXPECT_LE(p.size(), 101);
+  }
+  const auto pairs = LoadNgsimEventPairs(kData + "/ngsim_i80_events/events.csv");
+  ASSERT_EQ(pairs.size(), 403u);
+  EXPECT_NEAR(pairs[0].gap_m[0], 19.5502, 1e-12);
+  EXPECT_NEAR(pairs[0].v_follower[1], 8.4694, 1e-12);
+}
+
+TEST(Loaders, RealPlatoonsAndDriveCycles) {
+  const auto lanes = LoadNgsimPlatoons(kData + "/ngsim_i80_platoons/platoons.csv", 0.5);
+  ASSERT_EQ(lanes.size(), 4u);
+  for (const auto& l : lanes) {
+    ASSERT_EQ(l.vehicles.size(), 5u);
+    EXPECT_EQ(l.vehicles.back().pos_from_rear, 4);
+    EXPECT_GE(l.vehicles.back().speed.size(), 48u);  // ≥ 24 s
+  }
+  const auto leaders = LoadNgsimPlatoonLeaders(kData + "/ngsim_i80_platoons/platoons.csv", 0.5);
+  ASSERT_EQ(leaders.size(), 4u);
+  EXPECT_EQ(leaders[0].speed, lanes[0].vehicles[4].speed);
+  const auto udds = LoadDriveCycle(kData + "/drive_cycles/udds.csv", 0.5);
+  EXPECT_EQ(udds.size(), 2 * 1369 + 1);  // 0…1369 s at 1 s → 0.5 s
+  EXPECT_DOUBLE_EQ(udds.speed[0], 0.0);
+}
+
+TEST(Loaders, LeaderPoolSelectionAndWindow) {
+  LeaderConfig c;
+  c.source = "ngsim_events";
+  c.ids = {5, 2};
+  c.window_start = 1.0;
+  c.window_length = 10.0;
+  const LeaderPool pool = LoadLeaderPool(c, kData, 0.5, 1);
+  ASSERT_EQ(pool.size(), 2);
+  EXPECT_EQ(pool.profiles[0].id, 5);
+  EXPECT_EQ(pool.profiles[1].id, 2);
+  EXPECT_EQ(pool.profiles[0].size(), 21);
+  EXPECT_EQ(pool.IndexOfId(2), 1);
+  EXPECT_THROW(pool.IndexOfId(99), std::invalid_argument);
+  c.ids = {100000};
+  EXPECT_THROW(LoadLeaderPool(c, kData, 0.5, 1), std::invalid_argument);
+  LeaderConfig cycle;
+  cycle.source = "drive_cycle";
+  cycle.file = "drive_cycles/us06.csv";
+  EXPECT_EQ(LoadLeaderPool(cycle, kData, 0.5, 1).size(), 1);
+}
+
+TEST(Loaders, BrokenFilesNameFileLineColumn) {
+  const std::string header = "event_id,k,t_s,spacing_m,v_follower_mps,dv_mps,v_leader_mps\n";
+  const auto bad_number = TempFile("bad_number.csv", header + "0,0,0.0,19.5,8.5,-2.4,6.1\n0,1,0.1,19.3,8.4,-2.3,abc\n");
+  ExpectDataError([&] { LoadNgsimEventLeaders(bad_number, 0.5); },
+                  {bad_number + ":3:7", "v_leader_mps", "expected a finite number", "'abc'"});
+  const auto short_row = TempFile("short_row.csv", header + "0,0,0.0,19.5,8.5\n");
+  ExpectDataError([&] { LoadNgsimEventLeaders(short_row, 0.5); }, {short_row + ":2:", "expected 7 comma-separated fields, got 5"});
+  const auto no_column = TempFile("no_column.csv", "event_id,k,t_s\n0,0,0\n");
+  ExpectDataError([&] { LoadNgsimEventLeaders(no_column, 0.5); }, {no_column + ":1", "'v_leader_mps'"});
+  const auto time_back = TempFile("time_back.csv", header + "0,0,0.0,19.5,8.5,-2.4,6.1\n0,1,0.2,19.3,8.4,-2.3,6.1\n0,2,0.1,19.3,8.4,-2.3,6.1\n");
+  ExpectDataError([&] { LoadNgsimEventLeaders(time_back, 0.5); }, {time_back + ":4:3", "increasing"});
+  const auto split = TempFile("split.csv", header + "0,0,0.0,1,1,0,6\n1,0,0.0,1,1,0,6\n0,1,0.1,1,1,0,6\n");
+  ExpectDataError([&] { LoadNgsimEventLeaders(split, 0.5); }, {split + ":4:1", "contiguous"});
+  const auto frac_id = TempFile("frac_id.csv", header + "0.5,0,0.0,1,1,0,6\n");
+  ExpectDataError([&] { LoadNgsimEventLeaders(frac_id, 0.5); }, {frac_id + ":2:1", "integer"});
+  const auto cycle = TempFile("cycle.csv", "time_s,speed_mps\n0,1\n1,900\n");
+  ExpectDataError([&] { LoadDriveCycle(cycle, 0.5); }, {cycle + ":3:2", "speed"});
+  const auto empty = TempFile("empty.csv", "");
+  ExpectDataError([&] { LoadDriveCycle(empty, 0.5); }, {empty, "header"});
+  ExpectDataError([&] { LoadDriveCycle(kData + "/does_not_exist.csv", 0.5); }, {"does_not_exist.csv", "cannot open"});
+  const auto platoon = TempFile("platoon.csv", "platoon_lane,pos_from_rear,k,t_s,v_mps,a_mps2,space_headway_m\n1,0,0,0.0,9,0,x\n");
+  ExpectDataError([&] { LoadNgsimPlatoons(platoon, 0.5); }, {platoon + ":2:7", "space_headway_m"});
+}
+
+TEST(SyntheticLeader, SeededWithinAccelerationAndJerkBounds) {
+  SyntheticLeaderConfig c;
+  c.duration = 2000.0;
+  c.stop_probability = 0.3;
+  const auto a = GenerateSyntheticLeader(c, 0.5, 9, 0);
+  const auto b = GenerateSyntheticLeader(c, 0.5, 9, 0);
+  const auto other = GenerateSyntheticLeader(c, 0.5, 9, 1);
+  EXPECT_EQ(a.speed, b.speed);
+  EXPECT_NE(a.speed, other.speed);
+  ASSERT_EQ(a.size(), 4001);
+  int stopped = 0, jerk_violations = 0;
+  double max_v = 0.0;
+  for (int k = 0; k + 1 < a.size(); ++k) {
+    const double acc = a.Accel(k);
+    EXPECT_LE(acc, c.max_accel + 1e-9);
+    EXPECT_GE(acc, -c.max_decel - 1e-9);
+    if (k > 0 && std::abs(acc - a.Accel(k - 1)) / 0.5 > c.max_jerk + 1e-9) ++jerk_violations;
+    stopped += a.speed[static_cast<std::size_t>(k)] == 0.0;
+    max_v = std::max(max_v, a.speed[static_cast<std::size_t>(k)]);
+  }
+  EXPECT_GT(stopped, 10);          // stop-and-go phases happen
+  EXPECT_LE(max_v, c.max_speed + 1e-12);
+  EXPECT_LE(jerk_violations, 20);  // only at the steps reaching standstill / the speed cap
+}
+
+}  // namespace
+}  // namespace ecodrive
