@@ -1,1 +1,15 @@
-# ecodrive_rl: sources are listed explicitly below (added as the room grows).
+# ecodrive_rl: the TD3 agent (LibTorch + config only; knows nothing of MPC or the world).
+add_library(ecodrive_rl
+  binary_io.cc
+  observation_normalizer.cc
+  actor.cc
+  twin_critic.cc
+  flat_parameters.cc
+  flat_adam.cc
+  replay_buffer.cc
+  td3_agent.cc
+)
+target_include_directories(ecodrive_rl PUBLIC ${ECODRIVE_ROOT})
+target_link_libraries(ecodrive_rl PUBLIC ecodrive_config ecodrive_torch PRIVATE ecodrive_warnings)
+# Lets the fused Adam loop vectorise std::sqrt (no errno side effect needed).
+set_source_files_properties(flat_adam.cc PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

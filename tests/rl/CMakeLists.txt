@@ -1,1 +1,4 @@
 # Tests of lib/rl (ecodrive_add_test).
+ecodrive_add_test(rl_tests
+  SOURCES modules_test.cc td3_agent_test.cc
+  LIBS ecodrive_rl ecodrive_torch)

@@ -1,0 +1,57 @@
+#include "lib/rl/flat_adam.h"
+
+#include <cmath>
+
+#include "lib/rl/binary_io.h"
+
+namespace ecodrive {
+
+FlatAdam::FlatAdam(int64_t numel, AdamOptions options)
+    : options_(options), exp_avg_(torch::zeros({numel})), exp_avg_sq_(torch::zeros({numel})) {}
+
+void FlatAdam::Step(const torch::Tensor& param_flat, const torch::Tensor& grad_flat) {
+  TORCH_CHECK(param_flat.is_contiguous() && grad_flat.is_contiguous() && param_flat.numel() == exp_avg_.numel() &&
+                  grad_flat.numel() == exp_avg_.numel(),
+              "FlatAdam::Step: contiguous buffers of the optimiser's size expected");
+  ++step_;
+  const double bias1 = 1.0 - std::pow(options_.beta1, static_cast<double>(step_));
+  const double bias2 = 1.0 - std::pow(options_.beta2, static_cast<double>(step_));
+  const float b1 = static_cast<float>(options_.beta1);
+  const float b2 = static_cast<float>(options_.beta2);
+  const float one_minus_b1 = static_cast<float>(1.0 - options_.beta1);
+  const float one_minus_b2 = static_cast<float>(1.0 - options_.beta2);
+  const float step_size = static_cast<float>(options_.lr / bias1);
+  const float inv_sqrt_bias2 = static_cast<float>(1.0 / std::sqrt(bias2));
+  const float eps = static_cast<float>(options_.eps);
+  float* __restrict p = param_flat.data_ptr<float>();
+  const float* __restrict g = grad_flat.data_ptr<float>();
+  float* __restrict m = exp_avg_.data_ptr<float>();
+  float* __restrict v = exp_avg_sq_.data_ptr<float>();
+  const int64_t n = exp_avg_.numel();
+  // One fused pass (vectorised by the compiler) instead of five tensor ops.
+  for (int64_t i = 0; i < n; ++i) {
+    const float gi = g[i];
+    const float mi = b1 * m[i] + one_minus_b1 * gi;
+    const float vi = b2 * v[i] + one_minus_b2 * gi * gi;
+    m[i] = mi;
+    v[i] = vi;
+    p[i] -= step_size * mi / (std::sqrt(vi) * inv_sqrt_bias2 + eps);
+  }
+}
+
+void FlatAdam::Save(std::ostream& os) const {
+  binary_io::WriteTag(os, "adam");
+  binary_io::WriteU64(os, static_cast<std::uint64_t>(step_));
+  binary_io::WriteTensor(os, exp_avg_);
+  binary_io::WriteTensor(os, exp_avg_sq_);
+}
+
+void FlatAdam::Load(std::istream& is) {
+  binary_io::ExpectTag(is, "adam");
+  const auto step = static_cast<int64_t>(binary_io::ReadU64(is, "adam step"));
+  binary_io::ReadTensorInto(is, exp_avg_, "adam exp_avg");
+  binary_io::ReadTensorInto(is, exp_avg_sq_, "adam exp_avg_sq");
+  step_ = step;
+}
+
+}  // namespace ecodrive

@@ -1,0 +1,75 @@
+#pragma once
+/// @file TD3's twin critics Q1, Q2 fused into one module with stacked weights, so each
+/// layer of both critics is a single batched matrix product (baddbmm / bmm).
+
+#include <random>
+#include <vector>
+
+#include <torch/torch.h>
+
+namespace ecodrive {
+
+/// Result of the twin critics' forward pass.
+struct TwinCriticOutput {
+  torch::Tensor q1;  ///< [B, 1]
+  torch::Tensor q2;  ///< [B, 1]
+};
+
+/// Activations of one stacked forward pass, kept for the hand-written backward pass.
+struct TwinCriticTape {
+  torch::Tensor input;                ///< [2, B, obs_dim + 1] (expanded view, not owned)
+  std::vector<torch::Tensor> hidden;  ///< post-ReLU, [2, B, hidden[l]]
+  torch::Tensor q;                    ///< [2, B, 1]
+  torch::Tensor delta, delta_tmp;     ///< backward scratch
+};
+
+/// Activations of a pass through critic 1 alone (for the actor's gradient dQ1/da).
+struct CriticInputGradTape {
+  std::vector<torch::Tensor> hidden;  ///< [B, hidden[l]]
+  torch::Tensor q1;                   ///< [B, 1]
+  torch::Tensor grad_action;          ///< [B, 1] dL/da of the last backward
+  torch::Tensor delta, delta_tmp;
+};
+
+/// Two independent critics Q_k(s, a) = W_L relu(… relu(W_0 [obs_n, a] + b_0) …) + b_L, k = 1, 2,
+/// each (obs_dim + 1) → hidden… → 1 with ReLU. Parameters are stacked per layer:
+/// "w<l>" [2, in, out] and "b<l>" [2, 1, out] (index 0 = Q1, 1 = Q2);
+/// parameters() order is w0, b0, w1, b1, …. The action enters as u_L in m/s² (unscaled).
+class TwinCriticImpl : public torch::nn::Module {
+ public:
+  /// The weights are zero until ResetParameters.
+  TwinCriticImpl(int obs_dim, std::vector<int> hidden);
+
+  /// obs_n [B, obs_dim], action [B, 1] → {Q1, Q2}.
+  TwinCriticOutput forward(const torch::Tensor& obs_normalized, const torch::Tensor& action);
+  /// input = [obs_n, a] as [B, obs_dim + 1] → [2, B, 1] (autograd-capable).
+  torch::Tensor ForwardStacked(const torch::Tensor& input);
+
+  /// Each critic's layer as PyTorch's Linear default: U(−1/√fan_in, 1/√fan_in) from `rng`.
+  void ResetParameters(std::mt19937_64& rng);
+
+  /// Stacked forward without autograd; input [B, obs_dim + 1]; returns tape.q [2, B, 1].
+  const torch::Tensor& ForwardTape(const torch::Tensor& input, TwinCriticTape& tape) const;
+  /// Parameter gradients given dL/dq = `grad_q` [2, B, 1], overwriting `grads`
+  /// (shaped like parameters(), same order).
+  void BackwardTape(TwinCriticTape& tape, const torch::Tensor& grad_q, std::vector<torch::Tensor>& grads) const;
+
+  /// Q1 alone on input [B, obs_dim + 1]; returns tape.q1 [B, 1].
+  const torch::Tensor& ForwardQ1Tape(const torch::Tensor& input, CriticInputGradTape& tape) const;
+  /// dL/da [B, 1] for the Q1 pass in `tape` given dL/dQ1 = `grad_q1` [B, 1]; returns tape.grad_action.
+  const torch::Tensor& BackwardQ1ToAction(CriticInputGradTape& tape, const torch::Tensor& grad_q1) const;
+
+  int obs_dim() const { return obs_dim_; }
+  const std::vector<int>& hidden() const { return hidden_; }
+  const std::vector<torch::Tensor>& weights() const { return weights_; }
+  const std::vector<torch::Tensor>& biases() const { return biases_; }
+
+ private:
+  int obs_dim_;
+  std::vector<int> hidden_;
+  std::vector<torch::Tensor> weights_;  // [2, in, out]
+  std::vector<torch::Tensor> biases_;   // [2, 1, out]
+};
+TORCH_MODULE(TwinCritic);
+
+}  // namespace ecodrive
