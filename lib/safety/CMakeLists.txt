@@ -6,6 +6,8 @@ add_library(ecodrive_safety
   tube_sets.cc
   tube_qp.cc
   dual_active_set.cc
+  ipopt_qp_solver.cc
+  tube_mpc.cc
 )
 target_include_directories(ecodrive_safety PUBLIC ${ECODRIVE_ROOT})
 target_link_libraries(ecodrive_safety PUBLIC ecodrive_geometry ecodrive_config Eigen3::Eigen

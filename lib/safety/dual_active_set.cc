@@ -22,11 +22,12 @@ bool SolveWorkingSet(const CondensedQp& qp, const std::vector<int>& P, DualActiv
     dmax = std::max(dmax, ws->Mpp(a, a));
   }
   if (k == 0) return true;
+  ws->Mpp_full = ws->Mpp;
   Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(ws->Mpp);
   if (llt.info() != Eigen::Success) return false;
   for (int a = 0; a < k; ++a) {
     const double d = ws->Mpp(a, a);  // in-place: diagonal of L
-    if (!(d * d > 1e-11 * dmax)) return false;
+    if (!(d * d > 1e-13 * dmax)) return false;
   }
   llt.solveInPlace(ws->mu);
   return ws->mu.allFinite();
@@ -97,9 +98,50 @@ void SolveDualActiveSet(const CondensedQp& qp, const QpInstance& inst, const std
       break;
     }
     ++out->iterations;
-    P.push_back(static_cast<int>(j));
-    ws->lambda_p.conservativeResize(P.size());
-    ws->lambda_p(P.size() - 1) = 0.0;
+    // Is row j linearly dependent on the working set (in the H⁻¹ metric)? Then the Schur
+    // complement M_jj − M_jP M_PP⁻¹ M_Pj vanishes and λ can move along (−d, 1), d = M_PP⁻¹M_Pj,
+    // without changing z while q decreases (slope = slack_j < 0): move until a multiplier
+    // of the working set reaches 0 and swap it out (Goldfarb–Idnani's dependent step).
+    if (!P.empty()) {
+      if (!SolveWorkingSet(qp, P, ws)) break;  // refactor M_PP (mu unused here)
+      Eigen::VectorXd mPj(P.size());
+      for (std::size_t a = 0; a < P.size(); ++a) mPj(a) = qp.M(P[a], j);
+      Eigen::LLT<Eigen::MatrixXd> llt(ws->Mpp_full);
+      const Eigen::VectorXd d = llt.solve(mPj);
+      const double schur = qp.M(j, j) - mPj.dot(d);
+      if (!(schur > 1e-9 * qp.M(j, j))) {
+        double t = std::numeric_limits<double>::infinity();
+        int drop = -1;
+        for (std::size_t a = 0; a < P.size(); ++a) {
+          if (d(a) > 1e-12 && ws->lambda_p(a) / d(a) < t) {
+            t = ws->lambda_p(a) / d(a);
+            drop = static_cast<int>(a);
+          }
+        }
+        if (drop < 0) break;  // Gᵀλ = 0 direction with hᵀλ < 0: primal infeasible
+        ws->lambda_p -= t * d;
+        std::vector<int> keepP;
+        Eigen::VectorXd keepL(P.size() + 1);
+        int k = 0;
+        for (std::size_t a = 0; a < P.size(); ++a) {
+          if (static_cast<int>(a) == drop) continue;
+          keepP.push_back(P[a]);
+          keepL(k++) = std::max(ws->lambda_p(a), 0.0);
+        }
+        keepP.push_back(static_cast<int>(j));
+        keepL(k++) = t;
+        P.swap(keepP);
+        ws->lambda_p = keepL.head(k);
+        ++out->iterations;
+      } else {
+        P.push_back(static_cast<int>(j));
+        ws->lambda_p.conservativeResize(P.size());
+        ws->lambda_p(P.size() - 1) = 0.0;
+      }
+    } else {
+      P.push_back(static_cast<int>(j));
+      ws->lambda_p.setZero(1);
+    }
     // Inner loop: move λ towards the working-set minimiser, dropping rows that hit 0.
     bool inner_ok = false;
     for (int inner = 0; inner <= static_cast<int>(P.size()) + 1; ++inner) {

@@ -52,7 +52,7 @@ bool KktHolds(const KktResiduals& r, const Eigen::VectorXd& f, const KktToleranc
 /// Scratch storage of the fast path (one per thread).
 struct DualActiveSetWorkspace {
   Eigen::VectorXd zu, s0, slack, lambda_p, mu, Gz;
-  Eigen::MatrixXd Mpp;
+  Eigen::MatrixXd Mpp, Mpp_full;
   std::vector<int> active;
 };
 

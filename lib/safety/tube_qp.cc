@@ -1,5 +1,7 @@
 #include "lib/safety/tube_qp.h"
 
+#include <limits>
+
 namespace ecodrive {
 
 int CondensedQp::ShiftedRow(int row) const {
@@ -115,6 +117,60 @@ void MakeQpInstance(const CondensedQp& qp, const Eigen::Vector2d& x,
     c0 += qp.r_l * u_l * u_l;
   }
   out->c0 = c0;
+}
+
+}  // namespace ecodrive
+
+namespace ecodrive {
+
+SparseTubeQp BuildSparseTubeQp(const TubeSets& sets, int N, double r_l) {
+  SparseTubeQp q;
+  q.N = N;
+  q.n = 3 * N + 2;
+  const int u0 = 2 * (N + 1);  // index of ū_0
+  auto add_block_lower = [](std::vector<Eigen::Triplet<double>>& T, int off, const Eigen::Matrix2d& M) {
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b <= a; ++b)
+        if (M(a, b) != 0.0) T.emplace_back(off + a, off + b, M(a, b));
+  };
+  for (auto* H : {&q.H_pure, &q.H_rl}) {
+    for (int i = 0; i < N; ++i) add_block_lower(*H, 2 * i, 2.0 * sets.Q);
+    add_block_lower(*H, 2 * N, 2.0 * sets.lqr.P);
+    for (int i = 0; i < N; ++i) H->emplace_back(u0 + i, u0 + i, 2.0 * sets.R + (H == &q.H_rl && i == 0 ? 2.0 * r_l : 0.0));
+  }
+  const Eigen::Matrix2d& A = sets.dynamics.A;
+  const Eigen::Vector2d& Bc = sets.dynamics.Bc;
+  int r = 0;
+  for (int i = 0; i < N; ++i, r += 2) {
+    for (int a = 0; a < 2; ++a) {
+      q.G.emplace_back(r + a, 2 * (i + 1) + a, 1.0);
+      for (int b = 0; b < 2; ++b)
+        if (A(a, b) != 0.0) q.G.emplace_back(r + a, 2 * i + b, -A(a, b));
+      q.G.emplace_back(r + a, u0 + i, -Bc(a));
+    }
+  }
+  q.eq_rows = r;
+  std::vector<double> upper;
+  auto add_rows = [&](const Polyhedron2d& P, int var, double sign) {
+    for (int k = 0; k < P.NumConstraints(); ++k, ++r) {
+      for (int b = 0; b < 2; ++b)
+        if (P.A()(k, b) != 0.0) q.G.emplace_back(r, var + b, sign * P.A()(k, b));
+      upper.push_back(P.b()(k));
+    }
+  };
+  for (int i = 0; i < N; ++i) add_rows(sets.Xbar, 2 * i, 1.0);
+  add_rows(sets.Xf, 2 * N, 1.0);
+  q.tube_offset = r;
+  add_rows(sets.Z, 0, -1.0);
+  q.m = r;
+  q.g_upper0 = Eigen::VectorXd::Zero(q.m);
+  for (std::size_t k = 0; k < upper.size(); ++k) q.g_upper0(q.eq_rows + k) = upper[k];
+  q.lb = Eigen::VectorXd::Constant(q.n, -std::numeric_limits<double>::infinity());
+  q.ub = Eigen::VectorXd::Constant(q.n, std::numeric_limits<double>::infinity());
+  q.lb.tail(N).setConstant(sets.Ubar(0));
+  q.ub.tail(N).setConstant(sets.Ubar(1));
+  q.tube_A = sets.Z.A();
+  return q;
 }
 
 }  // namespace ecodrive

@@ -12,6 +12,7 @@
 /// H is positive definite (Q, R, P > 0), so the QP is strictly convex with a unique optimum.
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
 
 #include <vector>
 
@@ -68,5 +69,24 @@ struct QpInstance {
 /// Fills `out` (reusing its storage) for one request.
 void MakeQpInstance(const CondensedQp& qp, const Eigen::Vector2d& x,
                     const Eigen::VectorXd& ap, double u_l, QpInstance* out);
+
+}  // namespace ecodrive
+
+namespace ecodrive {
+
+/// The same QP in its sparse (uncondensed) form for Ipopt: y = [x̄_0 … x̄_N, ū_0 … ū_{N−1}],
+/// equality rows x̄_{i+1} − A x̄_i − B_c ū_i = B ā_i, then the X̄ rows of x̄_i (i < N), the
+/// X_f rows of x̄_N and the tube rows −F_Z x̄_0 ≤ g_Z − F_Z x; ū bounds are variable bounds.
+struct SparseTubeQp {
+  int N = 0, n = 0, m = 0;
+  int eq_rows = 0;       ///< first 2N rows are the dynamics
+  int tube_offset = 0;   ///< first tube row
+  std::vector<Eigen::Triplet<double>> H_pure, H_rl, G;
+  Eigen::VectorXd g_upper0;  ///< constant part of the upper bounds (inequalities)
+  Eigen::VectorXd lb, ub;
+  Eigen::MatrixX2d tube_A;   ///< F_Z (rows of Z)
+};
+
+SparseTubeQp BuildSparseTubeQp(const TubeSets& sets, int N, double r_l);
 
 }  // namespace ecodrive

@@ -1,0 +1,162 @@
+#pragma once
+/// @file The tube-based robust MPC certification layer (SPEC §9): an immutable model,
+/// per-environment state and per-thread workspace (the Crocoddyl model/data split).
+///
+/// Each step k, given the measured error state x(k), the RL action u_L(k) (or none: the
+/// pure RMPC) and predictions ā_p(·|k), TubeMpc::Certify solves
+///   min Σ_{i<N} x̄ᵢᵀQx̄ᵢ + ūᵢᵀRūᵢ + x̄_NᵀPx̄_N + R_l(ū₀ − u_L)²
+///   s.t. x̄ᵢ₊₁ = A x̄ᵢ + B_c ūᵢ + B ā_p(i|k), x̄ᵢ ∈ X̄, ūᵢ ∈ Ū, x̄_N ∈ X_f, x(k) ∈ x̄₀ ⊕ Z
+/// and applies u_s = ū₀* + K (x(k) − x̄₀*) ∈ U. Solution path: a KKT-verified dual
+/// active-set solve warm-started from the env's previous active set (fast path), else
+/// Ipopt. If neither certifies, the shifted previous plan ū*_{j|k−j} + K(x − x̄*_{j|k−j})
+/// (clipped to U), then K x clipped to U, is applied and reported; the RL action is never
+/// applied uncertified.
+
+#include <Eigen/Dense>
+
+#include <iosfwd>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "lib/config/mpc_config.h"
+#include "lib/config/world_config.h"
+#include "lib/safety/dual_active_set.h"
+#include "lib/safety/tube_qp.h"
+#include "lib/safety/tube_sets.h"
+
+namespace ecodrive {
+
+class IpoptQpSolver;
+
+/// What was applied.
+enum class CertificationStatus {
+  kCertified,               ///< u_s from this step's optimal QP solution
+  kFallbackShiftedPlan,     ///< QP not solved; u from the last certified plan, shifted
+  kFallbackLinearFeedback,  ///< QP not solved, no plan left; u = clip(K x, U)
+  kInfeasible,              ///< QP infeasible and no certified plan at all; u = clip(K x, U)
+  kInvalidInput,            ///< non-finite x, u_L or ā; u = clip(K x, U) (0 if x non-finite)
+};
+std::string ToString(CertificationStatus status);
+
+/// What happened to this step's QP.
+enum class QpOutcome { kOptimal, kInfeasible, kSolverFailure, kNotSolved };
+std::string ToString(QpOutcome outcome);
+
+/// One certification request.
+struct CertifyRequest {
+  Eigen::Vector2d x = Eigen::Vector2d::Zero();  ///< measured [x1 (m), x2 (m/s)]
+  /// RL action u_L (m/s²); NaN: pure RMPC (no R_l term).
+  double u_rl = std::numeric_limits<double>::quiet_NaN();
+  /// ā_p(0..|k) (m/s²); missing entries (beyond its size, up to N) are 0.
+  Eigen::VectorXd predicted_ap;
+};
+
+/// The nominal plan x̄(0..N|k), ū(0..N−1|k).
+struct NominalPlan {
+  Eigen::MatrixX2d xbar;  ///< (N+1)×2
+  Eigen::VectorXd ubar;   ///< N
+};
+
+/// Result of one certification.
+struct CertifyResult {
+  CertificationStatus status = CertificationStatus::kInvalidInput;
+  QpOutcome qp = QpOutcome::kNotSolved;
+  double u_safe = 0.0;    ///< the acceleration to apply, m/s² (always in U)
+  double u_rl = std::numeric_limits<double>::quiet_NaN();
+  Eigen::Vector2d xbar0 = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double ubar0 = std::numeric_limits<double>::quiet_NaN();
+  NominalPlan plan;       ///< this step's optimal plan (certified) — empty otherwise
+  double cost = std::numeric_limits<double>::quiet_NaN();  ///< optimal QP objective
+  int iterations = 0;     ///< active-set changes (fast path) + Ipopt iterations
+  double solve_time_us = 0.0;
+  bool fast_path = false; ///< the KKT-verified fast path gave the solution
+  bool ipopt_used = false;
+  int plan_age = 0;       ///< fallback on the shifted plan: steps since it was certified
+  KktResiduals kkt;       ///< of the accepted QP solution
+  std::string message;    ///< solver detail for non-certified steps
+};
+
+class TubeMpc;
+
+/// Per-environment state: the last certified plan (for the fallback) and the active set
+/// (warm start). Results depend only on the request and this state, so batch results are
+/// independent of threads and scheduling. Serialisable for exact resume.
+class TubeMpcState {
+ public:
+  /// Episode start: forget the plan and the warm start.
+  void Reset();
+  bool has_plan() const { return has_plan_; }
+  int plan_age() const { return plan_age_; }
+  const NominalPlan& plan() const { return plan_; }
+  const std::vector<int>& active_set() const { return active_; }
+  /// Binary, exact (doubles bit for bit). Load throws std::runtime_error on a bad stream.
+  void Save(std::ostream& os) const;
+  void Load(std::istream& is);
+  bool operator==(const TubeMpcState& o) const;
+
+ private:
+  friend class TubeMpc;
+  bool has_plan_ = false;
+  int plan_age_ = 0;  // steps since the plan was certified
+  NominalPlan plan_;
+  std::vector<int> active_;
+};
+
+/// Per-thread scratch storage (fast-path buffers, the Ipopt application).
+class TubeMpcWorkspace {
+ public:
+  TubeMpcWorkspace();
+  ~TubeMpcWorkspace();
+  TubeMpcWorkspace(TubeMpcWorkspace&&) noexcept;
+  TubeMpcWorkspace& operator=(TubeMpcWorkspace&&) noexcept;
+
+ private:
+  friend class TubeMpc;
+  QpInstance inst_;
+  DualActiveSetWorkspace das_;
+  DualActiveSetResult dres_;
+  std::unique_ptr<IpoptQpSolver> ipopt_;  // created on first use
+  Eigen::VectorXd f_sparse_, g_lower_, g_upper_, y0_;
+};
+
+/// The immutable certification model: sets, matrices and QP data for the pure RMPC and
+/// the RL-pull variant. Thread-safe (const).
+class TubeMpc {
+ public:
+  /// Builds and verifies the sets (throws TubeSetError) and the condensed QPs.
+  TubeMpc(const MpcConfig& mpc, const DynamicsConfig& dynamics);
+
+  const MpcConfig& config() const { return config_; }
+  const TubeSets& sets() const { return sets_; }
+  int horizon() const { return config_.horizon; }
+  /// The QP data (r_l = 0: pure RMPC).
+  const CondensedQp& qp(bool with_rl) const { return with_rl ? qp_rl_ : qp_pure_; }
+  const Eigen::RowVector2d& K() const { return sets_.lqr.K; }
+
+  /// Certifies one request with the env's `state` (updated) and a thread's `workspace`.
+  CertifyResult Certify(const CertifyRequest& request, TubeMpcState& state,
+                        TubeMpcWorkspace& workspace) const;
+
+  /// Solves the QP once with Ipopt only (no fast path, no fallback, fresh start): the
+  /// straightforward reference of benchmarks and tests. `state` is not needed.
+  CertifyResult SolveWithIpopt(const CertifyRequest& request, TubeMpcWorkspace& workspace) const;
+
+  /// Whether x can be in x̄₀ ⊕ Z for some x̄₀ ∈ X̄ (necessary for feasibility).
+  bool InTightenedTubeRegion(const Eigen::Vector2d& x) const;
+
+ private:
+  enum class Mode { kConfigured, kIpoptOnly };
+  CertifyResult Solve(const CertifyRequest& request, TubeMpcState* state, TubeMpcWorkspace& ws,
+                      Mode mode) const;
+  double ClipU(double u) const;
+
+  MpcConfig config_;
+  TubeSets sets_;
+  CondensedQp qp_pure_, qp_rl_;
+  Polyhedron2d xbar_plus_z_;
+  SparseTubeQp sparse_;  // the uncondensed form given to Ipopt
+};
+
+}  // namespace ecodrive
