@@ -5,6 +5,7 @@
 #include <string>
 
 #include "lib/config/bounds.h"
+#include "lib/config/eval_config.h"
 #include "lib/config/mpc_config.h"
 #include "lib/config/td3_config.h"
 #include "lib/config/train_config.h"
@@ -22,6 +23,7 @@ struct ExperimentConfig {
   MpcConfig mpc;
   Td3Config td3;
   TrainConfig train;
+  EvalConfig eval;  ///< `ecodrive evaluate`
 
   template <class V>
   void Visit(V& v) {
@@ -32,6 +34,7 @@ struct ExperimentConfig {
     v.Field("mpc", mpc);
     v.Field("td3", td3);
     v.Field("train", train);
+    v.Field("eval", eval);
   }
 };
 
