@@ -8,7 +8,12 @@ add_library(ecodrive_safety
   dual_active_set.cc
   ipopt_qp_solver.cc
   tube_mpc.cc
+  thread_pool.cc
+  certifier.cc
+  tube_monitor.cc
 )
 target_include_directories(ecodrive_safety PUBLIC ${ECODRIVE_ROOT})
 target_link_libraries(ecodrive_safety PUBLIC ecodrive_geometry ecodrive_config Eigen3::Eigen
   PRIVATE PkgConfig::IPOPT ecodrive_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(ecodrive_safety PUBLIC Threads::Threads)
