@@ -11,6 +11,8 @@ add_library(ecodrive_safety
   thread_pool.cc
   certifier.cc
   tube_monitor.cc
+  tube_sets_json.cc
+  certify_csv.cc
 )
 target_include_directories(ecodrive_safety PUBLIC ${ECODRIVE_ROOT})
 target_link_libraries(ecodrive_safety PUBLIC ecodrive_geometry ecodrive_config Eigen3::Eigen
