@@ -1,0 +1,215 @@
+// Speed of one tube-MPC certification at N = 50 on one core, over the states of a real
+// closed-loop run: the CAV is certified behind an EPA drive cycle (UDDS, US06) with the
+// SPEC §3 noise (noisy PV predictions, measurement noise), an RL-like action proxy pulls
+// towards the constraints. Compared: the straightforward Ipopt solve (sparse QP, fresh),
+// the KKT-verified active-set fast path cold and warm-started from the env's previous step.
+//
+//   build-safety/bin/certify_benchmark --benchmark_counters_tabular=true
+//
+// Counters: median_us / p99_us / mean_us per certification, fast = fast-path hit rate,
+// ipopt = share of calls that needed Ipopt, max_du = max |u_safe − u_safe(Ipopt)| and
+// max_dz = max |z − z(Ipopt)| over the compared states (Ipopt tol 1e-8).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "lib/safety/tube_mpc.h"
+
+namespace ecodrive {
+namespace {
+
+std::vector<double> ReadDriveCycle(const std::string& file, double tau) {
+  std::ifstream f(std::string(ECODRIVE_SHARED_DATA) + "/drive_cycles/" + file);
+  if (!f) throw std::runtime_error("cannot read drive cycle " + file);
+  std::string line;
+  std::getline(f, line);  // time_s,speed_mps
+  std::vector<double> t, v;
+  while (std::getline(f, line)) {
+    std::istringstream s(line);
+    double a, b;
+    char comma;
+    if (s >> a >> comma >> b) {
+      t.push_back(a);
+      v.push_back(b);
+    }
+  }
+  std::vector<double> out;  // linear interpolation at step τ
+  for (double x = t.front(); x <= t.back(); x += tau) {
+    const auto it = std::upper_bound(t.begin(), t.end(), x);
+    const std::size_t j = std::min<std::size_t>(std::max<std::ptrdiff_t>(it - t.begin(), 1), t.size() - 1);
+    const double w = (x - t[j - 1]) / (t[j] - t[j - 1]);
+    out.push_back(std::max(0.0, v[j - 1] + w * (v[j] - v[j - 1])));
+  }
+  return out;
+}
+
+const TubeMpc& Mpc(bool fast) {
+  static const TubeMpc fast_mpc(MpcConfig{}, DynamicsConfig{});
+  static const TubeMpc ipopt_mpc = [] {
+    MpcConfig c;
+    c.fast_path = false;
+    return TubeMpc(c, DynamicsConfig{});
+  }();
+  return fast ? fast_mpc : ipopt_mpc;
+}
+
+// Requests of one closed-loop run (certified by the fast-path certifier) behind `cycle`.
+const std::vector<CertifyRequest>& Recorded(const std::string& cycle) {
+  static std::map<std::string, std::vector<CertifyRequest>> cache;
+  auto it = cache.find(cycle);
+  if (it != cache.end()) return it->second;
+  const TubeMpc& mpc = Mpc(true);
+  const DynamicsConfig dyn;
+  const double tau = dyn.tau, h = dyn.headway;
+  const int N = mpc.horizon();
+  const std::vector<double> vp = ReadDriveCycle(cycle, tau);
+  std::vector<double> ap(vp.size(), 0.0);
+  for (std::size_t k = 0; k + 1 < vp.size(); ++k) ap[k] = (vp[k + 1] - vp[k]) / tau;
+  std::mt19937_64 rng(2024);
+  std::normal_distribution<double> pred(0.0, 0.1);
+  std::uniform_real_distribution<double> ds(-0.05, 0.05), dv(-0.1, 0.1);
+  // PV exactly on the cycle; the CAV executes u with small noise and never reverses.
+  double s_p = 15.0, v_c = vp[0], s_c = 0.0;
+  auto state_of = [&](std::size_t k) {
+    return Eigen::Vector2d(s_p - s_c - h * v_c - dyn.standstill_distance, vp[k] - v_c);
+  };
+  Eigen::Vector2d x = state_of(0);
+  TubeMpcState state;
+  TubeMpcWorkspace ws;
+  std::vector<CertifyRequest> reqs;
+  for (std::size_t k = 0; k + 1 < vp.size(); ++k) {
+    CertifyRequest r;
+    r.x = x;
+    r.u_rl = std::clamp(0.5 * x(0) + 0.8 * x(1) + 1.5 * std::sin(0.05 * k), -3.0, 3.0);
+    r.predicted_ap.resize(N);
+    for (int i = 0; i < N; ++i) {
+      const double a = k + i < ap.size() ? ap[k + i] : 0.0;
+      r.predicted_ap(i) = k + i < ap.size() ? a + std::clamp(pred(rng), -0.2, 0.2) : 0.0;
+    }
+    const CertifyResult res = mpc.Certify(r, state, ws);
+    const double u = std::max(res.u_safe, -v_c / tau);  // the CAV never reverses
+    s_p += tau * vp[k] + 0.5 * tau * tau * ap[k];
+    s_c += tau * v_c + 0.5 * tau * tau * u + ds(rng);
+    v_c = std::max(0.0, v_c + tau * u + dv(rng));
+    x = state_of(k + 1);
+    reqs.push_back(r);
+  }
+  return cache[cycle] = reqs;
+}
+
+struct Timing {
+  std::vector<double> us;
+  long fast = 0, ipopt = 0;
+};
+
+void Report(benchmark::State& st, Timing& t) {
+  std::sort(t.us.begin(), t.us.end());
+  const auto pct = [&](double p) { return t.us[std::min(t.us.size() - 1, static_cast<std::size_t>(p * t.us.size()))]; };
+  double sum = 0;
+  for (double v : t.us) sum += v;
+  st.counters["calls"] = static_cast<double>(t.us.size());
+  st.counters["median_us"] = pct(0.5);
+  st.counters["p99_us"] = pct(0.99);
+  st.counters["max_us"] = t.us.back();
+  st.counters["mean_us"] = sum / t.us.size();
+  st.counters["fast"] = static_cast<double>(t.fast) / t.us.size();
+  st.counters["ipopt"] = static_cast<double>(t.ipopt) / t.us.size();
+}
+
+double Now() { return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+const char* kCycles[] = {"udds.csv", "us06.csv"};
+
+// The real use: one env's states in order, warm-started from its previous step.
+void BM_FastPathWarm(benchmark::State& st) {
+  const auto& reqs = Recorded(kCycles[st.range(0)]);
+  const TubeMpc& mpc = Mpc(true);
+  Timing t;
+  for (auto _ : st) {
+    TubeMpcState state;
+    TubeMpcWorkspace ws;
+    for (const auto& r : reqs) {
+      const double t0 = Now();
+      const CertifyResult res = mpc.Certify(r, state, ws);
+      t.us.push_back(Now() - t0);
+      t.fast += res.fast_path;
+      t.ipopt += res.ipopt_used;
+      benchmark::DoNotOptimize(res.u_safe);
+    }
+  }
+  Report(st, t);
+}
+
+// Every state certified on its own (no warm start).
+void BM_FastPathCold(benchmark::State& st) {
+  const auto& reqs = Recorded(kCycles[st.range(0)]);
+  const TubeMpc& mpc = Mpc(true);
+  Timing t;
+  for (auto _ : st) {
+    TubeMpcWorkspace ws;
+    for (const auto& r : reqs) {
+      TubeMpcState state;
+      const double t0 = Now();
+      const CertifyResult res = mpc.Certify(r, state, ws);
+      t.us.push_back(Now() - t0);
+      t.fast += res.fast_path;
+      t.ipopt += res.ipopt_used;
+      benchmark::DoNotOptimize(res.u_safe);
+    }
+  }
+  Report(st, t);
+}
+
+// The straightforward solve: Ipopt on the sparse QP from a fresh start, on every 10th
+// state; also the largest difference to the fast path's solution of the same state.
+void BM_IpoptStraightforward(benchmark::State& st) {
+  const auto& reqs = Recorded(kCycles[st.range(0)]);
+  const TubeMpc& ip = Mpc(false);
+  const TubeMpc& fast = Mpc(true);
+  Timing t;
+  double max_du = 0, max_dz = 0;
+  long compared = 0, disagree_status = 0;
+  for (auto _ : st) {
+    TubeMpcWorkspace ws, ws2;
+    for (std::size_t k = 0; k < reqs.size(); k += 10) {
+      const double t0 = Now();
+      const CertifyResult ri = ip.SolveWithIpopt(reqs[k], ws);
+      t.us.push_back(Now() - t0);
+      t.ipopt += 1;
+      TubeMpcState fresh;
+      const CertifyResult rf = fast.Certify(reqs[k], fresh, ws2);
+      if ((ri.status == CertificationStatus::kCertified) != (rf.status == CertificationStatus::kCertified)) {
+        ++disagree_status;
+        continue;
+      }
+      if (ri.status != CertificationStatus::kCertified) continue;
+      ++compared;
+      max_du = std::max(max_du, std::abs(ri.u_safe - rf.u_safe));
+      max_dz = std::max({max_dz, (ri.xbar0 - rf.xbar0).cwiseAbs().maxCoeff(),
+                         (ri.plan.ubar - rf.plan.ubar).cwiseAbs().maxCoeff()});
+    }
+  }
+  Report(st, t);
+  st.counters["max_du"] = max_du;
+  st.counters["max_dz"] = max_dz;
+  st.counters["compared"] = static_cast<double>(compared);
+  st.counters["status_mismatch"] = static_cast<double>(disagree_status);
+}
+
+BENCHMARK(BM_IpoptStraightforward)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FastPathCold)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FastPathWarm)->Arg(0)->Arg(1)->Iterations(3)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace ecodrive
+
+BENCHMARK_MAIN();
