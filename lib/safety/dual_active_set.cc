@@ -56,6 +56,7 @@ void SolveDualActiveSet(const CondensedQp& qp, const QpInstance& inst, const std
                         int max_iterations, DualActiveSetWorkspace* ws, DualActiveSetResult* out) {
   const int m = qp.m;
   out->solved = false;
+  out->infeasible = false;
   out->iterations = 0;
   ws->zu = qp.H_llt.solve(-inst.f);
   ws->s0.noalias() = qp.G * ws->zu;
@@ -118,7 +119,20 @@ void SolveDualActiveSet(const CondensedQp& qp, const QpInstance& inst, const std
             drop = static_cast<int>(a);
           }
         }
-        if (drop < 0) break;  // Gᵀλ = 0 direction with hᵀλ < 0: primal infeasible
+        if (drop < 0) {
+          // δ = (−d on P, 1 on j) ≥ 0 with M δ = 0, i.e. Gᵀδ = 0, along which q decreases
+          // without bound: if hᵀδ < 0 it is a Farkas certificate (0 = δᵀG z ≤ δᵀh < 0 for
+          // any feasible z). Verified directly on G and h before it is trusted.
+          Eigen::VectorXd Gtd = qp.G.row(j).transpose();
+          double htd = inst.h(j), norm = 1.0;
+          for (std::size_t a = 0; a < P.size(); ++a) {
+            Gtd -= d(a) * qp.G.row(P[a]).transpose();
+            htd -= d(a) * inst.h(P[a]);
+            norm += std::abs(d(a));
+          }
+          out->infeasible = htd < -1e-7 * norm && Gtd.cwiseAbs().maxCoeff() <= 1e-9 * norm;
+          break;
+        }
         ws->lambda_p -= t * d;
         std::vector<int> keepP;
         Eigen::VectorXd keepL(P.size() + 1);

@@ -59,6 +59,8 @@ struct DualActiveSetWorkspace {
 /// Outcome of the fast path.
 struct DualActiveSetResult {
   bool solved = false;         ///< converged and KKT verified
+  /// A verified Farkas certificate δ ≥ 0, Gᵀδ = 0, hᵀδ < 0 was found: the QP is infeasible.
+  bool infeasible = false;
   int iterations = 0;          ///< active-set changes
   Eigen::VectorXd z;           ///< n
   Eigen::VectorXd lambda;      ///< m (zero off the active set)

@@ -185,9 +185,13 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
         z = ws.dres_.z;
         res.kkt = ws.dres_.kkt;
         res.qp = QpOutcome::kOptimal;
+      } else if (ws.dres_.infeasible) {
+        res.fast_path = true;
+        res.qp = QpOutcome::kInfeasible;
+        res.message = "infeasible (verified Farkas certificate)";
       }
     }
-    if (!solved) {
+    if (!solved && res.qp != QpOutcome::kInfeasible) {
       if (!ws.ipopt_) ws.ipopt_ = std::make_unique<IpoptQpSolver>(config_.ipopt);
       const SparseTubeQp& sq = sparse_;
       ws.f_sparse_ = Eigen::VectorXd::Zero(sq.n);

@@ -71,7 +71,9 @@ struct CertifyResult {
   double cost = std::numeric_limits<double>::quiet_NaN();  ///< optimal QP objective
   int iterations = 0;     ///< active-set changes (fast path) + Ipopt iterations
   double solve_time_us = 0.0;
-  bool fast_path = false; ///< the KKT-verified fast path gave the solution
+  /// The fast path decided this step: a KKT-verified optimum, or a verified Farkas
+  /// certificate of infeasibility (then qp = kInfeasible and no Ipopt call).
+  bool fast_path = false;
   bool ipopt_used = false;
   int plan_age = 0;       ///< fallback on the shifted plan: steps since it was certified
   KktResiduals kkt;       ///< of the accepted QP solution

@@ -1,4 +1,4 @@
 # Tests of lib/safety (ecodrive_add_test).
 ecodrive_add_test(safety_tests
-  SOURCES tube_sets_test.cc tube_mpc_test.cc closed_loop_test.cc
+  SOURCES tube_sets_test.cc tube_mpc_test.cc closed_loop_test.cc certify_csv_test.cc
   LIBS ecodrive_safety)

@@ -1,0 +1,104 @@
+// `ecodrive certify` input handling and the sets JSON: bad input gives a clear error naming
+// row and column, or an `infeasible` status; never a crash.
+#include "lib/safety/certify_csv.h"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "lib/safety/tube_monitor.h"
+#include "lib/safety/tube_sets_json.h"
+
+namespace ecodrive {
+namespace {
+
+const TubeMpc& Mpc() {
+  static const TubeMpc mpc(MpcConfig{}, DynamicsConfig{});
+  return mpc;
+}
+
+std::string ErrorOf(const std::string& csv) {
+  std::istringstream in(csv);
+  std::ostringstream out;
+  try {
+    CertifyCsv(Mpc(), in, "states.csv", out);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CertifyCsv, CertifiesRowsAndReportsInfeasibleStates) {
+  std::istringstream in("x1,x2,u_rl,ap_0\n5,1,2.5,0.1\n-3,0,,0\n0.2,-0.1,,0\n");
+  std::ostringstream out;
+  const CertifyCsvSummary s = CertifyCsv(Mpc(), in, "states.csv", out);
+  EXPECT_EQ(s.rows, 3);
+  EXPECT_EQ(s.certified, 2);
+  std::istringstream lines(out.str());
+  std::string header, r1, r2, r3;
+  std::getline(lines, header);
+  std::getline(lines, r1);
+  std::getline(lines, r2);
+  std::getline(lines, r3);
+  EXPECT_EQ(header.rfind("row,x1,x2,u_rl,u_safe,status,qp,xbar0_1,xbar0_2,ubar0,cost", 0), 0u);
+  EXPECT_NE(r1.find(",certified,"), std::string::npos) << r1;
+  EXPECT_NE(r2.find(",infeasible,"), std::string::npos) << r2;  // x1 = −3 < −2: outside X
+  // Pure RMPC at a state inside Z with ā = 0: u_safe = K x.
+  const double kx = Mpc().K() * Eigen::Vector2d(0.2, -0.1);
+  std::istringstream cells(r3);
+  std::string cell;
+  for (int i = 0; i < 5; ++i) std::getline(cells, cell, ',');
+  EXPECT_NEAR(std::stod(cell), kx, 1e-9);
+}
+
+TEST(CertifyCsv, MalformedInputNamesRowAndColumn) {
+  EXPECT_NE(ErrorOf("x1,x2,u_rl\n1,nan,0\n").find("row 2, column x2"), std::string::npos);
+  EXPECT_NE(ErrorOf("x1,x2,u_rl\n1,abc,0\n").find("'abc' is not a number"), std::string::npos);
+  EXPECT_NE(ErrorOf("x1,x3,u_rl\n1,2,0\n").find("column x3: unknown column"), std::string::npos);
+  EXPECT_NE(ErrorOf("x1,u_rl\n1,0\n").find("column x2: missing"), std::string::npos);
+  EXPECT_NE(ErrorOf("x1,x2,u_rl\n1,2\n").find("row 2: has 2 cells"), std::string::npos);
+  EXPECT_NE(ErrorOf("x1,x2,u_rl,ap_1\n1,2,0,0\n").find("expected ap_0"), std::string::npos);
+  EXPECT_NE(ErrorOf("x1,x2,x2,u_rl\n").find("duplicate"), std::string::npos);
+  EXPECT_NE(ErrorOf("").find("empty file"), std::string::npos);
+  EXPECT_NE(ErrorOf("x1,x2,u_rl\n1,2,inf\n").find("not a finite number"), std::string::npos);
+}
+
+TEST(SetsJson, ContainsTheVerifiedSets) {
+  std::ostringstream os;
+  WriteTubeSetsJson(Mpc().sets(), 1e-4, os);
+  const std::string j = os.str();
+  for (const char* key : {"\"K\"", "\"P\"", "\"spectral_radius_A_K\"", "\"Z\"", "\"vertices\"", "\"hrep\"",
+                          "\"X_bar\"", "\"U_bar\"", "\"X_f\"", "\"Z_is_rpi\": true", "\"X_f_is_invariant\": true"}) {
+    EXPECT_NE(j.find(key), std::string::npos) << key;
+  }
+}
+
+TEST(TubeMonitor, FlagsDisturbancesOutsideW) {
+  const TubeSets& s = Mpc().sets();
+  TubeMonitor m(s);
+  const Eigen::Vector2d x(1.0, 0.5);
+  const double u = 0.7, ap = -0.4;
+  const Eigen::Vector2d nominal = s.dynamics.A * x + s.dynamics.Bc * u + s.dynamics.B * ap;
+  EXPECT_TRUE(m.Record(x, u, ap, nominal + Eigen::Vector2d(0.29, -0.3)).inside);
+  // A constant-speed predictor (ā = 0) while the PV brakes at −3 m/s²: w2 = −1.5 ∉ W.
+  const Eigen::Vector2d braking = s.dynamics.A * x + s.dynamics.Bc * u + s.dynamics.B * -3.0;
+  const TubeMonitorStep st = m.Record(x, u, 0.0, braking);
+  EXPECT_FALSE(st.inside);
+  EXPECT_NEAR(st.w(1), -1.5, 1e-12);
+  EXPECT_NEAR(st.excess, 1.5 - 0.3, 1e-12);
+  EXPECT_EQ(m.steps(), 2);
+  EXPECT_EQ(m.violations(), 1);
+}
+
+TEST(TubeSets, SpecDisturbanceBoundsFitInW) {
+  // SPEC §3: |w1| ≤ b_s + τ b_v + ½τ² n_p, |w2| ≤ b_v + τ n_p, both ≤ c_w = 0.3.
+  const DisturbanceConfig d;
+  const double tau = DynamicsConfig{}.tau;
+  const double w1 = d.measurement_bound_s + tau * d.measurement_bound_v + 0.5 * tau * tau * d.prediction_bound;
+  const double w2 = d.measurement_bound_v + tau * d.prediction_bound;
+  EXPECT_LE(w1, MpcConfig{}.disturbance_bound + 1e-12);  // 0.2625
+  EXPECT_LE(w2, MpcConfig{}.disturbance_bound + 1e-12);  // exactly 0.3 (0.2 + 0.5·0.2)
+}
+
+}  // namespace
+}  // namespace ecodrive
