@@ -1,1 +1,22 @@
-# ecodrive_experiment: sources are listed explicitly below (added as the room grows).
+# ecodrive_experiment: controllers, training loop, evaluation, run directories, checkpoints,
+# metrics (uses every other room). Sources are listed explicitly below.
+add_library(ecodrive_experiment
+  # run directories, checkpoints, metrics, training (training engineer)
+  atomic_file.cc
+  checksum.cc
+  checkpoint.cc
+  checkpoint_store.cc
+  run_directory.cc
+  metrics_log.cc
+  progress_reporter.cc
+  stop_signal.cc
+  # controllers, episode runner, trajectories (world engineer)
+  controller_factory.cc
+  idm_controller.cc
+  rmpc_controller.cc
+  episode_runner.cc
+)
+target_include_directories(ecodrive_experiment PUBLIC ${ECODRIVE_ROOT})
+target_link_libraries(ecodrive_experiment
+  PUBLIC ecodrive_config ecodrive_world ecodrive_safety ecodrive_rl ecodrive_torch ${CMAKE_DL_LIBS}
+  PRIVATE ecodrive_warnings)

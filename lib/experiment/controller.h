@@ -1,0 +1,63 @@
+#pragma once
+/// @file The interface every CAV controller implements for simulation and evaluation
+/// (`idm`, `rmpc`, `rmpc_rl`, `rl`). A new controller is a class deriving from
+/// Controller plus one entry in controller_factory.cc; the episode runner never changes.
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "lib/world/vec_world.h"
+
+namespace ecodrive {
+
+/// What the CAV observes at step k of one env (all physical units).
+struct ControllerInput {
+  const VecWorld* world = nullptr;  ///< the world (model(), config(), pool() …), read-only
+  int env = 0;                      ///< env index in `world`
+  int k = 0;                        ///< episode step
+  double t_s = 0.0;                 ///< k·τ, s
+  const double* observation = nullptr;  ///< [observation_dim], SPEC §7 order
+  int observation_dim = 0;
+  Eigen::Vector2d x{0.0, 0.0};      ///< car-following state x(k) = [x1, x2]
+  /// ā_p(0..horizon−1 | k), horizon = Controller::PredictionHorizon() (nullptr if 0).
+  const double* a_p_prediction = nullptr;
+  int horizon = 0;
+  PhysicalState state{};            ///< positions/speeds of PV, CAV, HDV
+  double T_hat = 0.0;               ///< current estimate of the HDV's time headway, s
+};
+
+/// What the controller decides at step k and what the runner records.
+struct ControllerOutput {
+  double u = 0.0;  ///< CAV acceleration to apply, m/s² (the world only adds the stop clamp)
+  double u_rl = std::numeric_limits<double>::quiet_NaN();  ///< RL action before certification
+  std::string status = "ok";       ///< e.g. a certification status (ToString of its enum)
+  Eigen::Vector2d x_nominal0{std::numeric_limits<double>::quiet_NaN(),
+                             std::numeric_limits<double>::quiet_NaN()};  ///< x̄*(0|k) (tube MPC)
+  double solve_time_s = 0.0;       ///< wall time of the decision, s
+  std::vector<double> extra;       ///< values of Controller::ExtraColumns(), same order
+};
+
+/// One controller of the CAV. Controllers may keep state across steps (warm starts, the
+/// last certified plan); Reset is called at the start of every episode.
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  /// Factory name ("idm", "rmpc", …).
+  virtual std::string Name() const = 0;
+  /// N of the PV acceleration prediction ā_p(·|k) the controller needs (0: none).
+  virtual int PredictionHorizon() const { return 0; }
+  /// Names of the controller-specific trajectory columns (ControllerOutput::extra).
+  virtual std::vector<std::string> ExtraColumns() const { return {}; }
+  /// A new episode of `env` starts in `world`.
+  virtual void Reset(const VecWorld& world, int env) {
+    (void)world;
+    (void)env;
+  }
+  /// The decision at step k.
+  virtual ControllerOutput Act(const ControllerInput& input) = 0;
+};
+
+}  // namespace ecodrive
