@@ -5,6 +5,24 @@
 #include "lib/rl/binary_io.h"
 
 namespace ecodrive {
+namespace {
+
+// One fused pass over memory instead of five tensor ops; compiled for AVX2 and a generic
+// x86-64 fallback (chosen once at load time), so a checkpoint resumes bitwise on the same machine.
+__attribute__((target_clones("avx2", "default"))) void AdamKernel(
+    float* __restrict p, const float* __restrict g, float* __restrict m, float* __restrict v, int64_t n, float b1,
+    float b2, float one_minus_b1, float one_minus_b2, float step_size, float inv_sqrt_bias2, float eps) {
+  for (int64_t i = 0; i < n; ++i) {
+    const float gi = g[i];
+    const float mi = b1 * m[i] + one_minus_b1 * gi;
+    const float vi = b2 * v[i] + one_minus_b2 * gi * gi;
+    m[i] = mi;
+    v[i] = vi;
+    p[i] -= step_size * mi / (std::sqrt(vi) * inv_sqrt_bias2 + eps);
+  }
+}
+
+}  // namespace
 
 FlatAdam::FlatAdam(int64_t numel, AdamOptions options)
     : options_(options), exp_avg_(torch::zeros({numel})), exp_avg_sq_(torch::zeros({numel})) {}
@@ -23,20 +41,9 @@ void FlatAdam::Step(const torch::Tensor& param_flat, const torch::Tensor& grad_f
   const float step_size = static_cast<float>(options_.lr / bias1);
   const float inv_sqrt_bias2 = static_cast<float>(1.0 / std::sqrt(bias2));
   const float eps = static_cast<float>(options_.eps);
-  float* __restrict p = param_flat.data_ptr<float>();
-  const float* __restrict g = grad_flat.data_ptr<float>();
-  float* __restrict m = exp_avg_.data_ptr<float>();
-  float* __restrict v = exp_avg_sq_.data_ptr<float>();
-  const int64_t n = exp_avg_.numel();
-  // One fused pass (vectorised by the compiler) instead of five tensor ops.
-  for (int64_t i = 0; i < n; ++i) {
-    const float gi = g[i];
-    const float mi = b1 * m[i] + one_minus_b1 * gi;
-    const float vi = b2 * v[i] + one_minus_b2 * gi * gi;
-    m[i] = mi;
-    v[i] = vi;
-    p[i] -= step_size * mi / (std::sqrt(vi) * inv_sqrt_bias2 + eps);
-  }
+  AdamKernel(param_flat.data_ptr<float>(), grad_flat.data_ptr<float>(), exp_avg_.data_ptr<float>(),
+             exp_avg_sq_.data_ptr<float>(), exp_avg_.numel(), b1, b2, one_minus_b1, one_minus_b2, step_size,
+             inv_sqrt_bias2, eps);
 }
 
 void FlatAdam::Save(std::ostream& os) const {

@@ -30,4 +30,8 @@ class FlatParameters {
   std::vector<torch::Tensor> grads_;
 };
 
+/// Soft target update θ' ← θ' + τ (θ − θ') in one fused pass over two flat float32 buffers
+/// of equal size (e.g. FlatParameters::flat() of a target and its online network).
+void SoftUpdate(const torch::Tensor& target, const torch::Tensor& source, double tau);
+
 }  // namespace ecodrive

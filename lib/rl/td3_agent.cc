@@ -245,8 +245,8 @@ std::vector<MetricRecord> Td3Agent::UpdateFromWorkspace(int b) {
 
   // Soft target update θ' ← θ' + τ (θ − θ') on the flat buffers.
   const double tau = config_.target_rate;
-  actor_target_flat_->flat().lerp_(actor_flat_->flat(), tau);
-  critic_target_flat_->flat().lerp_(critic_flat_->flat(), tau);
+  SoftUpdate(actor_target_flat_->flat(), actor_flat_->flat(), tau);
+  SoftUpdate(critic_target_flat_->flat(), critic_flat_->flat(), tau);
   metrics.push_back({"actor_loss", -q1_sum / b});
   return metrics;
 }
