@@ -6,13 +6,15 @@
 //
 //   build-safety/bin/certify_benchmark --benchmark_counters_tabular=true
 //
-// Counters: median_us / p99_us / mean_us per certification, fast = fast-path hit rate,
+// Counters: median_us / p99_us / mean_us per certification (wall), cpu_median_us /
+// cpu_p99_us (thread CPU time, robust on a shared machine), fast = fast-path hit rate,
 // ipopt = share of calls that needed Ipopt, max_du = max |u_safe − u_safe(Ipopt)| and
 // max_dz = max |z − z(Ipopt)| over the compared states (Ipopt tol 1e-8).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -22,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "lib/safety/certifier.h"
 #include "lib/safety/tube_mpc.h"
 
 namespace ecodrive {
@@ -107,7 +110,7 @@ const std::vector<CertifyRequest>& Recorded(const std::string& cycle) {
 }
 
 struct Timing {
-  std::vector<double> us;
+  std::vector<double> us, cpu_us;  // wall and thread-CPU time per certification
   long fast = 0, ipopt = 0;
 };
 
@@ -121,11 +124,22 @@ void Report(benchmark::State& st, Timing& t) {
   st.counters["p99_us"] = pct(0.99);
   st.counters["max_us"] = t.us.back();
   st.counters["mean_us"] = sum / t.us.size();
+  std::sort(t.cpu_us.begin(), t.cpu_us.end());
+  if (!t.cpu_us.empty()) {
+    st.counters["cpu_median_us"] = t.cpu_us[t.cpu_us.size() / 2];
+    st.counters["cpu_p99_us"] = t.cpu_us[std::min(t.cpu_us.size() - 1, static_cast<std::size_t>(0.99 * t.cpu_us.size()))];
+  }
   st.counters["fast"] = static_cast<double>(t.fast) / t.us.size();
   st.counters["ipopt"] = static_cast<double>(t.ipopt) / t.us.size();
 }
 
 double Now() { return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+// CPU time of this thread (robust against other processes on a shared machine).
+double CpuNow() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e6 * ts.tv_sec + 1e-3 * ts.tv_nsec;
+}
 
 const char* kCycles[] = {"udds.csv", "us06.csv"};
 
@@ -138,8 +152,9 @@ void BM_FastPathWarm(benchmark::State& st) {
     TubeMpcState state;
     TubeMpcWorkspace ws;
     for (const auto& r : reqs) {
-      const double t0 = Now();
+      const double t0 = Now(), c0 = CpuNow();
       const CertifyResult res = mpc.Certify(r, state, ws);
+      t.cpu_us.push_back(CpuNow() - c0);
       t.us.push_back(Now() - t0);
       t.fast += res.fast_path;
       t.ipopt += res.ipopt_used;
@@ -158,8 +173,9 @@ void BM_FastPathCold(benchmark::State& st) {
     TubeMpcWorkspace ws;
     for (const auto& r : reqs) {
       TubeMpcState state;
-      const double t0 = Now();
+      const double t0 = Now(), c0 = CpuNow();
       const CertifyResult res = mpc.Certify(r, state, ws);
+      t.cpu_us.push_back(CpuNow() - c0);
       t.us.push_back(Now() - t0);
       t.fast += res.fast_path;
       t.ipopt += res.ipopt_used;
@@ -181,8 +197,9 @@ void BM_IpoptStraightforward(benchmark::State& st) {
   for (auto _ : st) {
     TubeMpcWorkspace ws, ws2;
     for (std::size_t k = 0; k < reqs.size(); k += 10) {
-      const double t0 = Now();
+      const double t0 = Now(), c0 = CpuNow();
       const CertifyResult ri = ip.SolveWithIpopt(reqs[k], ws);
+      t.cpu_us.push_back(CpuNow() - c0);
       t.us.push_back(Now() - t0);
       t.ipopt += 1;
       TubeMpcState fresh;
@@ -205,9 +222,30 @@ void BM_IpoptStraightforward(benchmark::State& st) {
   st.counters["status_mismatch"] = static_cast<double>(disagree_status);
 }
 
+// The training call: E = 8 envs per batch on mpc.threads = 2 (each env its own stretch of
+// the recorded run), time per batch.
+void BM_CertifierBatch(benchmark::State& st) {
+  const auto& reqs = Recorded(kCycles[0]);
+  auto mpc = std::shared_ptr<const TubeMpc>(&Mpc(true), [](const TubeMpc*) {});
+  const int E = 8;
+  Certifier cert(mpc, E, static_cast<int>(st.range(0)));
+  const std::size_t stride = reqs.size() / E;
+  std::vector<CertifyRequest> batch(E);
+  std::vector<CertifyResult> out;
+  std::size_t k = 0;
+  for (auto _ : st) {
+    for (int e = 0; e < E; ++e) batch[e] = reqs[e * stride + k % stride];
+    cert.CertifyBatch(batch, &out);
+    ++k;
+  }
+  st.counters["fast"] = static_cast<double>(cert.stats().fast_path) / cert.stats().calls;
+  st.counters["certs_per_s"] = benchmark::Counter(static_cast<double>(cert.stats().calls), benchmark::Counter::kIsRate);
+}
+
 BENCHMARK(BM_IpoptStraightforward)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FastPathCold)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FastPathWarm)->Arg(0)->Arg(1)->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CertifierBatch)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 }  // namespace
 }  // namespace ecodrive
