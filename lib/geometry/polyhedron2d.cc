@@ -52,6 +52,17 @@ std::vector<Eigen::Vector2d> HullPoints(std::vector<Eigen::Vector2d> p) {
   return h;
 }
 
+// Half-planes (normal, offset) as a polyhedron.
+Polyhedron2d FromRows(const std::vector<std::pair<Eigen::Vector2d, double>>& rows) {
+  Eigen::MatrixX2d A(rows.size(), 2);
+  Eigen::VectorXd b(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    A.row(i) = rows[i].first.transpose();
+    b(i) = rows[i].second;
+  }
+  return Polyhedron2d(A, b);
+}
+
 }  // namespace
 
 Polyhedron2d::Polyhedron2d(Eigen::MatrixX2d A, Eigen::VectorXd b) {
@@ -83,13 +94,7 @@ Polyhedron2d Polyhedron2d::Box(const Eigen::Vector2d& lo, const Eigen::Vector2d&
     if (std::isfinite(hi(d))) rows.push_back({e, hi(d)});
     if (std::isfinite(lo(d))) rows.push_back({-e, -lo(d)});
   }
-  Eigen::MatrixX2d A(rows.size(), 2);
-  Eigen::VectorXd b(rows.size());
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    A.row(i) = rows[i].first.transpose();
-    b(i) = rows[i].second;
-  }
-  return Polyhedron2d(A, b);
+  return FromRows(rows);
 }
 
 Polyhedron2d Polyhedron2d::Empty() {
@@ -114,13 +119,7 @@ Polyhedron2d Polyhedron2d::ConvexHull(const std::vector<Eigen::Vector2d>& points
       rows.push_back({n, n.dot(h[i])});
     }
   }
-  Eigen::MatrixX2d A(rows.size(), 2);
-  Eigen::VectorXd b(rows.size());
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    A.row(i) = rows[i].first.transpose();
-    b(i) = rows[i].second;
-  }
-  return Polyhedron2d(A, b);
+  return FromRows(rows);
 }
 
 bool Polyhedron2d::LineSupport(int i, const Eigen::Vector2d& d, double* value,
@@ -365,13 +364,7 @@ Polyhedron2d MinkowskiSum(const Polyhedron2d& P, const Polyhedron2d& Q) {
     const double h = P.Support(n) + Q.Support(n);
     if (std::isfinite(h)) rows.push_back({n, h});
   }
-  Eigen::MatrixX2d A(rows.size(), 2);
-  Eigen::VectorXd b(rows.size());
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    A.row(i) = rows[i].first.transpose();
-    b(i) = rows[i].second;
-  }
-  return Polyhedron2d(A, b).RemoveRedundant();
+  return FromRows(rows).RemoveRedundant();
 }
 
 Polyhedron2d PontryaginDifference(const Polyhedron2d& P, const Polyhedron2d& Q) {
