@@ -10,6 +10,11 @@ add_library(ecodrive_experiment
   metrics_log.cc
   progress_reporter.cc
   stop_signal.cc
+  worker_pool.cc
+  episode_record.cc
+  certification_stage.cc
+  policy_export.cc
+  trainer.cc
   # controllers, episode runner, trajectories (world engineer)
   controller_factory.cc
   idm_controller.cc
@@ -20,3 +25,5 @@ target_include_directories(ecodrive_experiment PUBLIC ${ECODRIVE_ROOT})
 target_link_libraries(ecodrive_experiment
   PUBLIC ecodrive_config ecodrive_world ecodrive_safety ecodrive_rl ecodrive_torch ${CMAKE_DL_LIBS}
   PRIVATE ecodrive_warnings)
+# evaluation: cases, runner, Table IV summary (evaluation engineer)
+target_sources(ecodrive_experiment PRIVATE evaluation_cases.cc evaluation.cc evaluation_summary.cc)

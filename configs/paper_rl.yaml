@@ -1,0 +1,29 @@
+# Unfiltered TD3 baseline (paper §V): no certification; a collision gives -500 and ends the
+# episode; critics learn at 5e-5 (paper Table III).
+#   ecodrive train configs/paper_rl.yaml --out runs/paper_rl
+name: paper_rl
+seed: 1
+world:
+  scenario: C
+  episode_steps: 300
+  reward:
+    collision_penalty: -500.0
+td3:
+  replay_capacity: 20000
+  gamma: 0.9
+  batch_size: 16
+  actor_lr: 1.0e-5
+  critic_lr: 5.0e-5
+  target_rate: 0.005
+  policy_delay: 2
+  exploration_initial: 1.0
+  exploration_decay: 0.9992
+  target_noise: 0.1
+  target_noise_clip: 0.1
+train:
+  algorithm: rl
+  episodes: 5000
+  num_envs: 8
+  checkpoint:
+    every_episodes: 100
+    keep: 3

@@ -1,0 +1,31 @@
+# Scenario B of paper §V-C: the RMPC-certified TD3 CAV optimises only its own energy
+# (state [s_pc, v_p - v_c, v_c], r = r_c + r_t + r_s); otherwise configs/paper_rmpc_rl.yaml.
+#   ecodrive train configs/paper_rmpc_rl_b.yaml --out runs/paper_rmpc_rl_b_s1
+name: paper_rmpc_rl_b
+seed: 1
+world:
+  scenario: B
+  episode_steps: 300
+mpc:
+  horizon: 50
+  r_l: 50.0
+td3:
+  replay_capacity: 20000
+  gamma: 0.9
+  batch_size: 16
+  actor_lr: 1.0e-5
+  critic_lr: 2.0e-5
+  target_rate: 0.005
+  policy_delay: 2
+  exploration_initial: 1.0
+  exploration_decay: 0.9992
+  target_noise: 0.1
+  target_noise_clip: 0.1
+train:
+  algorithm: rmpc_rl
+  episodes: 5000
+  num_envs: 8
+  stored_action: u_L
+  checkpoint:
+    every_episodes: 100
+    keep: 3

@@ -1,0 +1,432 @@
+#include "lib/experiment/evaluation.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "lib/config/config_loader.h"
+#include "lib/experiment/atomic_file.h"
+#include "lib/experiment/constraint_check.h"
+#include "lib/experiment/controller_factory.h"
+#include "lib/experiment/progress_reporter.h"
+#include "lib/safety/tube_monitor.h"
+#include "lib/safety/tube_sets_json.h"
+#include "lib/safety/tube_sets.h"
+
+namespace ecodrive {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::vector<std::string> Split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : s) {
+    if (c == sep) {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+std::string Num(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream s;
+  s << std::setprecision(10) << v;
+  return s.str();
+}
+
+bool IsFallbackStatus(const std::string& s) {
+  return s.rfind("fallback", 0) == 0 || s == "infeasible" || s == "invalid_input";
+}
+
+/// Passes everything to the wrapped controller and records ā_p(0|k) of every step (asking
+/// for a one-step prediction if the controller needs none, for the tube monitor).
+class PredictionRecorder : public Controller {
+ public:
+  explicit PredictionRecorder(Controller& inner) : inner_(inner) {}
+  std::string Name() const override { return inner_.Name(); }
+  int PredictionHorizon() const override { return std::max(1, inner_.PredictionHorizon()); }
+  std::vector<std::string> ExtraColumns() const override { return inner_.ExtraColumns(); }
+  void Reset(const VecWorld& world, int env) override {
+    ap0_.clear();
+    inner_.Reset(world, env);
+  }
+  ControllerOutput Act(const ControllerInput& input) override {
+    ap0_.push_back(input.horizon > 0 && input.a_p_prediction ? input.a_p_prediction[0] : kNaN);
+    if (inner_.PredictionHorizon() == 0) {
+      ControllerInput in = input;
+      in.a_p_prediction = nullptr;
+      in.horizon = 0;
+      return inner_.Act(in);
+    }
+    return inner_.Act(input);
+  }
+  const std::vector<double>& ap0() const { return ap0_; }
+
+ private:
+  Controller& inner_;
+  std::vector<double> ap0_;
+};
+
+struct Job {
+  int case_pos;
+  int controller;
+  int d0;
+};
+
+std::string SafeName(std::string s) {
+  for (char& c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) c = '_';
+  return s;
+}
+
+}  // namespace
+
+std::vector<ControllerSpec> ParseControllerSpecs(const ExperimentConfig& config,
+                                                 const std::vector<std::string>& policies) {
+  std::vector<ControllerSpec> specs;
+  for (const auto& entry : config.eval.controllers) {
+    const auto parts = Split(entry, ':');
+    if (parts.size() > 3 || parts[0].empty())
+      throw std::invalid_argument("eval.controllers: '" + entry + "' is not LABEL[:FACTORY[:SCENARIO]]");
+    ControllerSpec s;
+    s.label = parts[0];
+    s.factory = parts.size() > 1 && !parts[1].empty() ? parts[1] : parts[0];
+    s.scenario = parts.size() > 2 ? parts[2] : (s.factory == "idm" ? "A" : config.world.scenario);
+    if (s.scenario != "A" && s.scenario != "B" && s.scenario != "C")
+      throw std::invalid_argument("eval.controllers: '" + entry + "': scenario must be A, B or C");
+    for (const auto& o : specs)
+      if (o.label == s.label) throw std::invalid_argument("eval.controllers: duplicate label '" + s.label + "'");
+    specs.push_back(s);
+  }
+  std::vector<std::string> all = config.eval.policies;
+  all.insert(all.end(), policies.begin(), policies.end());
+  for (const auto& p : all) {
+    const auto eq = p.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == p.size())
+      throw std::invalid_argument("policy '" + p + "' is not LABEL=path");
+    const std::string label = p.substr(0, eq);
+    auto it = std::find_if(specs.begin(), specs.end(), [&](const ControllerSpec& s) { return s.label == label; });
+    if (it == specs.end())
+      throw std::invalid_argument("policy '" + p + "': no controller labelled '" + label + "' in eval.controllers");
+    it->policy = p.substr(eq + 1);
+  }
+  return specs;
+}
+
+std::vector<std::string> CaseResult::Columns() {
+  return {"case",
+          "case_name",
+          "controller",
+          "scenario",
+          "d0_m",
+          "event_id",
+          "time_headway_s",
+          "steps",
+          "seed",
+          "cav_kj_per_km",
+          "hdv_kj_per_km",
+          "holistic_kj_per_km",
+          "cav_kj_per_km_steady",
+          "hdv_kj_per_km_steady",
+          "holistic_kj_per_km_steady",
+          "min_gap_pc_m",
+          "min_gap_ch_m",
+          "min_ttc_s",
+          "constraint_violations",
+          "state_violations",
+          "input_violations",
+          "collisions",
+          "collisions_ch",
+          "fallbacks",
+          "tube_flags",
+          "max_w_excess",
+          "cert_ms_mean",
+          "cert_ms_max",
+          "mean_abs_rl_correction",
+          "mean_abs_T_error_s",
+          "final_T_hat_s"};
+}
+
+std::vector<std::string> CaseResult::Values() const {
+  return {std::to_string(case_index),
+          case_name,
+          controller,
+          scenario,
+          Num(d0),
+          std::to_string(event_id),
+          Num(time_headway),
+          std::to_string(steps),
+          std::to_string(seed),
+          Num(cav_kj_per_km),
+          Num(hdv_kj_per_km),
+          Num(holistic_kj_per_km),
+          Num(cav_kj_per_km_steady),
+          Num(hdv_kj_per_km_steady),
+          Num(holistic_kj_per_km_steady),
+          Num(min_gap_pc),
+          Num(min_gap_ch),
+          Num(min_ttc),
+          std::to_string(constraint_violations()),
+          std::to_string(state_violations),
+          std::to_string(input_violations),
+          std::to_string(collisions),
+          std::to_string(collisions_ch),
+          std::to_string(fallbacks),
+          std::to_string(tube_flags),
+          Num(max_w_excess),
+          Num(decision_ms_mean),
+          Num(decision_ms_max),
+          Num(mean_abs_rl_correction),
+          Num(mean_abs_T_error),
+          Num(final_T_hat)};
+}
+
+CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& x_final,
+                              const std::vector<double>& ap0, const CaseMetricContext& ctx) {
+  const ExperimentConfig& cfg = *ctx.config;
+  const bool no_cav = cfg.world.scenario == "A";
+  const double tau = cfg.world.dynamics.tau;
+  const EpisodeSummary& s = trace.summary;
+  const auto& rows = trace.rows;
+  const int n = static_cast<int>(rows.size());
+  CaseResult r;
+  r.scenario = cfg.world.scenario;
+  r.d0 = cfg.world.dynamics.standstill_distance;
+  r.steps = n;
+  r.cav_kj_per_km = no_cav ? kNaN : s.kj_per_km_c;
+  r.hdv_kj_per_km = s.kj_per_km_h;
+  r.holistic_kj_per_km = s.holistic_kj_per_km;
+  r.min_gap_pc = s.min_gap_pc;
+  r.min_gap_ch = no_cav ? kNaN : s.min_gap_ch;
+  r.collisions = s.collisions;
+  r.collisions_ch = no_cav ? 0 : s.collisions_ch;
+  r.mean_abs_T_error = s.mean_abs_T_error;
+  r.final_T_hat = s.final_T_hat;
+
+  // Energy without the initial transient: steps k ≥ k0, distance from the position at k0.
+  const int k0 = static_cast<int>(std::ceil(ctx.transient_s / tau - 1e-9));
+  r.cav_kj_per_km_steady = r.hdv_kj_per_km_steady = r.holistic_kj_per_km_steady = kNaN;
+  if (k0 < n) {
+    double e_c = 0.0, e_h = 0.0;
+    for (int k = k0; k < n; ++k) {
+      e_c += rows[k].P_c_W * tau;
+      e_h += rows[k].P_h_W * tau;
+    }
+    const double d_h = s.distance_h_m - (rows[k0].s_h - rows[0].s_h);
+    r.hdv_kj_per_km_steady = d_h > 0.0 ? e_h / d_h : kNaN;
+    if (no_cav) {
+      r.holistic_kj_per_km_steady = r.hdv_kj_per_km_steady;
+    } else {
+      const double d_c = s.distance_c_m - (rows[k0].s_c - rows[0].s_c);
+      r.cav_kj_per_km_steady = d_c > 0.0 ? e_c / d_c : kNaN;
+      r.holistic_kj_per_km_steady = r.cav_kj_per_km_steady + r.hdv_kj_per_km_steady;
+    }
+  }
+
+  // Constraint violations of x(1..N) and of the applied input; TTC; decisions.
+  std::unique_ptr<TubeMonitor> monitor;
+  if (ctx.sets && !no_cav) monitor = std::make_unique<TubeMonitor>(*ctx.sets);
+  r.min_ttc = std::numeric_limits<double>::infinity();
+  r.max_w_excess = monitor ? -std::numeric_limits<double>::infinity() : kNaN;
+  double t_sum = 0.0, t_max = 0.0, corr_sum = 0.0;
+  int corr_n = 0;
+  for (int k = 0; k < n; ++k) {
+    const TrajectoryRow& row = rows[k];
+    const Eigen::Vector2d x_next =
+        k + 1 < n ? Eigen::Vector2d(rows[k + 1].x1, rows[k + 1].x2) : x_final;
+    if (!InStateSet(cfg.mpc, x_next)) ++r.state_violations;
+    if (!no_cav && std::isfinite(row.u_c) && !InInputSet(cfg.mpc, row.u_c)) ++r.input_violations;
+    const double gap = no_cav ? row.s_p - row.s_h : row.s_p - row.s_c;
+    const double closing = (no_cav ? row.v_h : row.v_c) - row.v_p;
+    if (gap <= 0.0) r.min_ttc = 0.0;
+    else if (closing > 1e-9) r.min_ttc = std::min(r.min_ttc, gap / closing);
+    if (IsFallbackStatus(row.status)) ++r.fallbacks;
+    t_sum += 1e3 * row.solve_time_s;
+    t_max = std::max(t_max, 1e3 * row.solve_time_s);
+    if (std::isfinite(row.u_rl)) {
+      corr_sum += std::abs(row.u_cmd - row.u_rl);
+      ++corr_n;
+    }
+    if (monitor) {
+      const double ap = k < static_cast<int>(ap0.size()) && std::isfinite(ap0[k]) ? ap0[k] : row.a_p;
+      const TubeMonitorStep st = monitor->Record(Eigen::Vector2d(row.x1, row.x2), row.u_c, ap, x_next);
+      if (!st.inside) ++r.tube_flags;
+      r.max_w_excess = std::max(r.max_w_excess, st.excess);
+    }
+  }
+  r.decision_ms_mean = n > 0 ? t_sum / n : 0.0;
+  r.decision_ms_max = t_max;
+  r.mean_abs_rl_correction = corr_n > 0 ? corr_sum / corr_n : kNaN;
+  return r;
+}
+
+void WriteCasesCsv(const std::vector<CaseResult>& rows, const std::string& path) {
+  std::ostringstream o;
+  const auto cols = CaseResult::Columns();
+  for (std::size_t i = 0; i < cols.size(); ++i) o << (i ? "," : "") << cols[i];
+  o << "\n";
+  for (const auto& r : rows) {
+    const auto v = r.Values();
+    for (std::size_t i = 0; i < v.size(); ++i) o << (i ? "," : "") << v[i];
+    o << "\n";
+  }
+  WriteFileAtomically(path, o.str());
+}
+
+EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationOptions& options) {
+  namespace fs = std::filesystem;
+  if (options.out_dir.empty()) throw std::invalid_argument("evaluate: no output directory");
+  fs::create_directories(options.out_dir);
+  WriteFileAtomically(fs::path(options.out_dir) / "config.yaml", ToYaml(config));
+
+  EvaluationResult result;
+  result.controllers = ParseControllerSpecs(config, options.policies);
+  const auto t_cal = std::chrono::steady_clock::now();
+  result.cases = BuildEvaluationCases(config, options.out_dir, options.log);
+  result.calibration_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cal).count();
+  result.standstill_distances = config.eval.standstill_distances;
+  if (result.standstill_distances.empty())
+    result.standstill_distances.push_back(config.world.dynamics.standstill_distance);
+
+  const auto& cases = result.cases.cases;
+  const auto& specs = result.controllers;
+  const auto& d0s = result.standstill_distances;
+
+  // Sets of the tube monitor (they depend on the MPC config and τ, h only, not on d0).
+  std::shared_ptr<const TubeSets> sets;
+  const bool any_cav = std::any_of(specs.begin(), specs.end(), [](const ControllerSpec& s) { return s.scenario != "A"; });
+  if (any_cav) {
+    sets = std::make_shared<const TubeSets>(ComputeTubeSets(config.mpc, config.world.dynamics));
+    std::ostringstream json;
+    WriteTubeSetsJson(*sets, config.mpc.mrpi_epsilon, json);
+    WriteFileAtomically(fs::path(options.out_dir) / "tube_sets.json", json.str());
+  }
+
+  // Cases whose trajectories are written: the nearest to each requested T.
+  std::vector<std::uint8_t> record(cases.size(), 0);
+  if (options.write_trajectories) {
+    for (double T : config.eval.trajectory_time_headways) {
+      std::size_t best = 0;
+      for (std::size_t i = 1; i < cases.size(); ++i)
+        if (std::abs(cases[i].time_headway - T) < std::abs(cases[best].time_headway - T)) best = i;
+      record[best] = 1;
+    }
+    fs::create_directories(fs::path(options.out_dir) / "trajectories");
+  }
+
+  std::vector<Job> jobs;
+  for (int c = 0; c < static_cast<int>(cases.size()); ++c)
+    for (int j = 0; j < static_cast<int>(specs.size()); ++j)
+      for (int d = 0; d < static_cast<int>(d0s.size()); ++d) jobs.push_back({c, j, d});
+  result.rows.resize(jobs.size());
+
+  const int threads = std::max(1, std::min<int>(config.eval.threads, static_cast<int>(jobs.size())));
+  result.threads = threads;
+  if (options.log)
+    *options.log << "evaluate: " << cases.size() << " cases x " << specs.size() << " controllers x " << d0s.size()
+                 << " d0 = " << jobs.size() << " episodes on " << threads << " threads (protocol "
+                 << result.cases.protocol << "; leader: " << result.cases.leader_description << ")\n";
+
+  std::unique_ptr<ProgressReporter> progress;
+  if (options.progress)
+    progress = std::make_unique<ProgressReporter>(static_cast<std::int64_t>(jobs.size()), *options.progress,
+                                                  options.live_progress, 10.0);
+  std::mutex mutex;  // progress, first error
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::int64_t> done{0}, steps{0};
+  std::atomic<bool> failed{false};
+  std::exception_ptr error;
+
+  auto worker = [&] {
+    // Controllers of this thread, built on first use per (controller, d0).
+    std::map<std::pair<int, int>, std::unique_ptr<Controller>> controllers;
+    for (std::size_t i; !failed && (i = next.fetch_add(1)) < jobs.size();) {
+      try {
+        const Job& job = jobs[i];
+        const EvaluationCase& ec = cases[static_cast<std::size_t>(job.case_pos)];
+        const ControllerSpec& spec = specs[static_cast<std::size_t>(job.controller)];
+        ExperimentConfig cfg = config;
+        cfg.world.scenario = spec.scenario;
+        cfg.world.episode_steps = ec.steps;
+        cfg.world.dynamics.standstill_distance = d0s[static_cast<std::size_t>(job.d0)];
+        cfg.world.initial.gap_pc = config.eval.gap_pc;
+        cfg.mpc.threads = 1;  // parallelism is over cases
+        auto& ctrl = controllers[{job.controller, job.d0}];
+        if (!ctrl) {
+          ControllerOptions co;
+          co.policy_path = spec.policy;
+          ctrl = MakeController(spec.factory, cfg, co);
+        }
+        WorldOptions wo;
+        wo.num_envs = 1;
+        wo.seed = ec.seed;
+        wo.auto_reset = false;
+        VecWorld world(cfg.world, result.cases.pool, wo);
+        EpisodeRunOptions ro;
+        ro.reset_options.profile_index = ec.profile_index;
+        ro.reset_options.time_headway = ec.time_headway;
+        ro.reset_options.gap_pc = config.eval.gap_pc;
+        PredictionRecorder recorder(*ctrl);
+        EpisodeTrace trace = RunEpisode(world, 0, recorder, ro);
+        CaseMetricContext ctx;
+        ctx.config = &cfg;
+        ctx.sets = sets.get();
+        ctx.transient_s = config.eval.transient_s;
+        CaseResult row = ComputeCaseMetrics(trace, world.CarFollowingState(0), recorder.ap0(), ctx);
+        row.case_index = ec.index;
+        row.case_name = ec.name;
+        row.controller = spec.label;
+        row.event_id = ec.event_id;
+        row.time_headway = ec.time_headway;
+        row.seed = ec.seed;
+        if (record[static_cast<std::size_t>(job.case_pos)]) {
+          std::ostringstream name;
+          name << SafeName(ec.name) << "__" << SafeName(spec.label);
+          if (d0s.size() > 1) name << "__d0_" << d0s[static_cast<std::size_t>(job.d0)];
+          WriteTrajectoryCsv(trace, (fs::path(options.out_dir) / "trajectories" / (name.str() + ".csv")).string());
+        }
+        steps += row.steps;
+        result.rows[i] = std::move(row);
+        const std::int64_t d = ++done;
+        if (progress) {
+          std::lock_guard<std::mutex> lock(mutex);
+          progress->Update(d, steps.load(), spec.label + " " + ec.name);
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!failed.exchange(true)) error = std::current_exception();
+      }
+    }
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result.steps = steps.load();
+  if (progress) progress->Finish(done.load(), result.steps, "done");
+  WriteCasesCsv(result.rows, (fs::path(options.out_dir) / "cases.csv").string());
+  return result;
+}
+
+}  // namespace ecodrive

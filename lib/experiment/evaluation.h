@@ -1,0 +1,112 @@
+#pragma once
+/// @file `ecodrive evaluate`: every case × every controller (× every d0), on a thread pool,
+/// with per-case metrics (cases.csv), trajectories of named cases and the tube sets.
+
+#include <cstdint>
+#include <iosfwd>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "lib/config/experiment_config.h"
+#include "lib/experiment/episode_runner.h"
+#include "lib/experiment/evaluation_cases.h"
+
+namespace ecodrive {
+
+struct TubeSets;
+
+/// One controller of an evaluation, parsed from "LABEL[:FACTORY[:SCENARIO]]".
+struct ControllerSpec {
+  std::string label;     ///< column value in cases.csv (unique)
+  std::string factory;   ///< MakeController name
+  std::string scenario;  ///< world scenario: "A" (no CAV), "B" or "C"
+  std::string policy;    ///< policy file (may be empty)
+};
+
+/// Parses eval.controllers; `policies` ("LABEL=path", config first, then the command line,
+/// later ones win) are attached by label. Throws std::invalid_argument on bad entries,
+/// duplicate labels or a policy for an unknown label.
+std::vector<ControllerSpec> ParseControllerSpecs(const ExperimentConfig& config,
+                                                 const std::vector<std::string>& policies = {});
+
+/// Metrics of one case run by one controller (one cases.csv row). kJ/km = J/m (SPEC §4).
+struct CaseResult {
+  int case_index = 0;
+  std::string case_name;
+  std::string controller;  ///< ControllerSpec::label
+  std::string scenario;
+  double d0 = 0.0;         ///< standstill distance of this run, m
+  int event_id = -1;
+  double time_headway = 0.0;  ///< HDV's T, s
+  int steps = 0;              ///< steps actually run
+  std::uint64_t seed = 0;
+  double cav_kj_per_km = 0.0, hdv_kj_per_km = 0.0, holistic_kj_per_km = 0.0;  ///< whole episode (A: CAV NaN)
+  /// The same without the first transient_s seconds (NaN if the case is not longer).
+  double cav_kj_per_km_steady = 0.0, hdv_kj_per_km_steady = 0.0, holistic_kj_per_km_steady = 0.0;
+  double min_gap_pc = 0.0;   ///< min PV–CAV gap (A: PV–HDV), m, over k = 0..N
+  double min_gap_ch = 0.0;   ///< min CAV–HDV gap (A: NaN), m
+  double min_ttc = 0.0;      ///< min over k of gap/closing speed behind the PV (inf: never closing), s
+  int state_violations = 0;  ///< steps k = 1..N with x(k) ∉ X
+  int input_violations = 0;  ///< steps with the applied u_c ∉ U (A: not checked)
+  int collisions = 0;        ///< steps with the PV–CAV gap ≤ collision_gap (A: PV–HDV)
+  int collisions_ch = 0;     ///< steps with the CAV–HDV gap ≤ collision_gap
+  int fallbacks = 0;         ///< steps whose status is a fallback / infeasible / invalid input
+  int tube_flags = 0;        ///< steps with w(k) ∉ W (B/C; realised u, ā_p(0|k) as predicted)
+  double max_w_excess = 0.0; ///< max ‖w‖∞ − c_w, m or m/s (NaN for A)
+  double decision_ms_mean = 0.0, decision_ms_max = 0.0;  ///< controller time per step (certification), ms
+  double mean_abs_rl_correction = 0.0;  ///< mean |u − u_RL| over steps with an RL action (NaN: none)
+  double mean_abs_T_error = 0.0;        ///< mean |T̂ − T|, s
+  double final_T_hat = 0.0;             ///< s
+
+  int constraint_violations() const { return state_violations + input_violations; }
+  /// Column names of cases.csv, and one row's values as text (same order).
+  static std::vector<std::string> Columns();
+  std::vector<std::string> Values() const;
+};
+
+/// What the metrics of one episode need besides the trace.
+struct CaseMetricContext {
+  const ExperimentConfig* config = nullptr;  ///< the run's config (scenario, d0, X, U, τ)
+  const TubeSets* sets = nullptr;            ///< for the tube monitor (nullptr: no check)
+  double transient_s = 0.0;
+};
+
+/// Metrics of a finished episode: `trace` from RunEpisode, `x_final` = x(N) (the world's
+/// car-following state after the last step), `ap0[k]` = ā_p(0|k) (may be empty: a_p(k)).
+CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& x_final,
+                              const std::vector<double>& ap0, const CaseMetricContext& context);
+
+struct EvaluationOptions {
+  std::string out_dir;                 ///< created if needed; cases.csv etc. go here
+  std::vector<std::string> policies;   ///< "LABEL=path", added to eval.policies
+  std::ostream* log = nullptr;         ///< notes (calibration, cases, timing)
+  std::ostream* progress = nullptr;    ///< progress bar (nullptr: none)
+  bool live_progress = false;
+  bool write_trajectories = true;      ///< for the cases nearest eval.trajectory_time_headways
+};
+
+struct EvaluationResult {
+  EvaluationCaseSet cases;
+  std::vector<ControllerSpec> controllers;
+  std::vector<double> standstill_distances;  ///< the d0 values run
+  /// Rows in (case, controller, d0) order — the order of cases.csv.
+  std::vector<CaseResult> rows;
+  double wall_time_s = 0.0;  ///< running the cases (without calibration)
+  double calibration_time_s = 0.0;
+  int threads = 1;
+  std::int64_t steps = 0;    ///< simulated steps in total
+};
+
+/// Runs the evaluation `config.eval` describes and writes OUT/cases.csv,
+/// OUT/trajectories/*.csv, OUT/tube_sets.json (the safety room's format), OUT/calibration.csv (cache) and
+/// OUT/config.yaml. Each (case, controller, d0) job builds its own single-env world seeded
+/// with the case seed, so results do not depend on the thread count.
+EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationOptions& options);
+
+/// Writes rows as CSV (CaseResult::Columns()).
+void WriteCasesCsv(const std::vector<CaseResult>& rows, const std::string& path);
+
+}  // namespace ecodrive

@@ -1,0 +1,71 @@
+#pragma once
+/// @file The evaluation cases of `ecodrive evaluate` (issue 5): the paper protocol (one
+/// fixed leader, one case per calibrated NGSIM driver), the per-event protocol (each event's
+/// own leader and T) and the leaders protocol (drive cycles / platoon leaders × given T).
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "lib/config/experiment_config.h"
+#include "lib/world/idm_calibration.h"
+#include "lib/world/leader_profile.h"
+
+namespace ecodrive {
+
+/// One evaluation case: a leader profile, a human driver (T) and a seed. Every controller
+/// runs the same case with the same seed (common random numbers: identical PV noise and HDV
+/// noise draws), so controllers are compared on paired samples.
+struct EvaluationCase {
+  int index = 0;             ///< 0..n−1, the order of cases.csv
+  std::string name;          ///< e.g. "event_156", "nycc_T1.20"
+  int event_id = -1;         ///< calibration event the driver comes from (−1: none)
+  int profile_index = 0;     ///< into EvaluationCaseSet::pool
+  double time_headway = 0.0; ///< the HDV's IDM T, s
+  double fit_rmse = 0.0;     ///< spacing RMSE of the calibration, m (NaN: not calibrated)
+  int steps = 0;             ///< episode length, steps of τ
+  std::uint64_t seed = 0;    ///< world seed of the case
+};
+
+/// All cases of one evaluation and what they were built from.
+struct EvaluationCaseSet {
+  std::string protocol;
+  std::string leader_description;  ///< which leader(s), for the report
+  LeaderPoolPtr pool;
+  std::vector<EvaluationCase> cases;
+  /// Every calibrated pair (in and out of the accepted T range); empty for `leaders`.
+  std::vector<IdmCalibrationResult> calibration;
+  int calibrated_in_range = 0;  ///< pairs with T in [time_headway_min, time_headway_max]
+};
+
+/// Calibrates the IDM T of every pair of `pairs_file` (the world room's CalibrateIdmCases),
+/// or reads the result from `cache_path` when that file exists and was written for the
+/// same data file (name and size), IDM parameters and calibration options. Writes the cache
+/// when it had to calibrate (cache_path empty: no cache).
+std::vector<IdmCalibrationResult> CalibrateOrLoad(const std::string& pairs_file, const IdmConfig& idm,
+                                                  const IdmCalibrationOptions& options,
+                                                  const std::string& cache_path, std::ostream* log = nullptr);
+
+/// Writes / reads the calibration table (CSV with a `# key` first line; doubles in 17
+/// significant digits so that reading back is exact). Read throws std::runtime_error.
+void WriteCalibrationCsv(const std::vector<IdmCalibrationResult>& results, const std::string& key,
+                         const std::string& path);
+/// Returns false (and leaves `out` empty) when the file is absent or its key differs.
+bool ReadCalibrationCsv(const std::string& path, const std::string& key, std::vector<IdmCalibrationResult>* out);
+
+/// Concatenates profiles into one (id `id`): the speeds of part j+1 get the offset
+/// (v_end(j) − v_start(j+1))·max(0, 1 − t/blend_s) over its first blend_s seconds (t from
+/// the part's start), so the speed is continuous at each junction and unchanged after
+/// the blend; speeds are clamped at 0. The first sample of part j+1 replaces the last of j.
+LeaderProfile StitchProfiles(const std::vector<LeaderProfile>& parts, double blend_s, int id);
+
+/// The cases `config.eval` describes (paths relative to ResolveDataDir(config)). `cache_dir`
+/// (may be empty) holds calibration.csv between runs.
+EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std::string& cache_dir,
+                                       std::ostream* log = nullptr);
+
+/// Indices of an evenly spaced subset of m of n items (i·n/m, i < m); all when m ≤ 0 or m ≥ n.
+std::vector<int> EvenlySpacedSubset(int n, int m);
+
+}  // namespace ecodrive

@@ -1,0 +1,229 @@
+#include "lib/experiment/evaluation_summary.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include "lib/experiment/atomic_file.h"
+
+namespace ecodrive {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string Fixed(double v, int digits = 2) {
+  if (std::isnan(v)) return "–";
+  if (std::isinf(v)) return v > 0 ? "∞" : "−∞";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+std::string Csv(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream s;
+  s << std::setprecision(10) << v;
+  return s.str();
+}
+
+const ControllerSummary* Find(const std::vector<ControllerSummary>& rows, const std::string& label, double d0) {
+  for (const auto& r : rows)
+    if (r.controller == label && r.d0 == d0) return &r;
+  return nullptr;
+}
+
+}  // namespace
+
+const std::vector<PaperReference>& PaperTableIv() {
+  static const std::vector<PaperReference> t = {
+      {"rmpc", 1118.82, 1229.08, 1157.14},
+      {"rmpc_rl", 1013.85, 1070.69, 1031.30},
+      {"rl", 1023.68, 1062.39, 1040.04},
+  };
+  return t;
+}
+
+double ImprovementPercent(double base_mean, double other_mean) {
+  return 100.0 * (base_mean - other_mean) / base_mean;
+}
+
+std::vector<ControllerSummary> SummariseCases(const std::vector<CaseResult>& rows,
+                                              const std::vector<ControllerSpec>& controllers,
+                                              const std::vector<double>& d0s) {
+  std::vector<ControllerSummary> out;
+  for (const auto& spec : controllers) {
+    for (double d0 : d0s) {
+      ControllerSummary s;
+      s.controller = spec.label;
+      s.scenario = spec.scenario;
+      s.d0 = d0;
+      s.least = std::numeric_limits<double>::infinity();
+      s.most = -std::numeric_limits<double>::infinity();
+      s.min_gap = std::numeric_limits<double>::infinity();
+      s.min_ttc = std::numeric_limits<double>::infinity();
+      double sum = 0.0, sum2 = 0.0, steady = 0.0, cav = 0.0, hdv = 0.0, cert = 0.0;
+      int n_steady = 0;
+      for (const auto& r : rows) {
+        if (r.controller != spec.label || r.d0 != d0) continue;
+        ++s.cases;
+        const double h = r.holistic_kj_per_km;
+        s.least = std::min(s.least, h);
+        s.most = std::max(s.most, h);
+        sum += h;
+        sum2 += h * h;
+        if (std::isfinite(r.holistic_kj_per_km_steady)) {
+          steady += r.holistic_kj_per_km_steady;
+          ++n_steady;
+        }
+        cav += r.cav_kj_per_km;
+        hdv += r.hdv_kj_per_km;
+        s.collision_steps += r.collisions;
+        s.collision_cases += r.collisions > 0 ? 1 : 0;
+        s.collision_ch_steps += r.collisions_ch;
+        s.constraint_violations += r.constraint_violations();
+        s.violation_cases += r.constraint_violations() > 0 ? 1 : 0;
+        s.fallbacks += r.fallbacks;
+        s.tube_flags += r.tube_flags;
+        s.min_gap = std::min(s.min_gap, r.min_gap_pc);
+        s.min_ttc = std::min(s.min_ttc, r.min_ttc);
+        cert += r.decision_ms_mean;
+        s.cert_ms_max = std::max(s.cert_ms_max, r.decision_ms_max);
+      }
+      if (s.cases == 0) continue;
+      s.mean = sum / s.cases;
+      s.std_dev = std::sqrt(std::max(0.0, sum2 / s.cases - s.mean * s.mean));
+      s.mean_steady = n_steady > 0 ? steady / n_steady : kNaN;
+      s.mean_cav = cav / s.cases;
+      s.mean_hdv = hdv / s.cases;
+      s.cert_ms_mean = cert / s.cases;
+      out.push_back(s);
+    }
+  }
+  return out;
+}
+
+void WriteSummaryCsv(const std::vector<ControllerSummary>& rows, const std::string& path) {
+  std::ostringstream o;
+  o << "controller,scenario,d0_m,cases,least_kj_per_km,most_kj_per_km,mean_kj_per_km,std_kj_per_km,"
+       "mean_steady_kj_per_km,mean_cav_kj_per_km,mean_hdv_kj_per_km,collision_steps,collision_cases,"
+       "collision_ch_steps,constraint_violations,violation_cases,fallbacks,tube_flags,min_gap_m,min_ttc_s,"
+       "cert_ms_mean,cert_ms_max\n";
+  for (const auto& r : rows)
+    o << r.controller << "," << r.scenario << "," << Csv(r.d0) << "," << r.cases << "," << Csv(r.least) << ","
+      << Csv(r.most) << "," << Csv(r.mean) << "," << Csv(r.std_dev) << "," << Csv(r.mean_steady) << ","
+      << Csv(r.mean_cav) << "," << Csv(r.mean_hdv) << "," << r.collision_steps << "," << r.collision_cases << ","
+      << r.collision_ch_steps << "," << r.constraint_violations << "," << r.violation_cases << "," << r.fallbacks
+      << "," << r.tube_flags << "," << Csv(r.min_gap) << "," << Csv(r.min_ttc) << "," << Csv(r.cert_ms_mean) << ","
+      << Csv(r.cert_ms_max) << "\n";
+  WriteFileAtomically(path, o.str());
+}
+
+void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<ControllerSummary>& rows,
+                          const ExperimentConfig& config, const std::string& path) {
+  const EvalConfig& e = config.eval;
+  const auto& cs = result.cases;
+  std::ostringstream o;
+  o << "# Evaluation `" << config.name << "` (protocol `" << cs.protocol << "`)\n\n";
+  o << "- Leader: " << cs.leader_description << "\n";
+  o << "- Cases: " << cs.cases.size();
+  if (!cs.calibration.empty())
+    o << " drivers (IDM T calibrated to " << cs.calibration.size() << " NGSIM pairs of `" << e.calibration_file
+      << "`; " << cs.calibrated_in_range << " with T in [" << e.time_headway_min << ", " << e.time_headway_max
+      << "] s" << (e.max_cases > 0 ? ", evenly spaced subset" : "") << ")";
+  o << "; s_pc(0) = " << e.gap_pc << " m; HDV and PV noise " << (config.world.disturbance.enabled ? "on" : "off")
+    << "; case i uses seed " << e.seed << " + i for every controller (paired comparison)\n";
+  o << "- Episode length: "
+    << (e.episode_steps > 0 ? std::to_string(e.episode_steps) + " steps" : std::string("each leader's length"))
+    << (cs.protocol == "paper" ? "" : " (never beyond the recorded leader)") << ", tau = "
+    << config.world.dynamics.tau << " s, MPC horizon N = " << config.mpc.horizon << "\n";
+  o << "- Run: " << result.rows.size() << " episodes, " << result.steps << " steps on " << result.threads
+    << " threads in " << Fixed(result.wall_time_s, 1) << " s (calibration / case construction "
+    << Fixed(result.calibration_time_s, 1) << " s)\n\n";
+
+  o << "## Holistic energy consumption (paper Table IV layout), kJ/km\n\n";
+  o << "| controller | scenario | d0 (m) | cases | least | most | mean | std | mean after " << e.transient_s
+    << " s | mean CAV | mean HDV | paper least / most / mean |\n";
+  o << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rows) {
+    std::string paper = "";
+    for (const auto& p : PaperTableIv())
+      if (p.controller == r.controller) paper = Fixed(p.least) + " / " + Fixed(p.most) + " / " + Fixed(p.mean);
+    o << "| " << r.controller << " | " << r.scenario << " | " << Fixed(r.d0, 1) << " | " << r.cases << " | "
+      << Fixed(r.least) << " | " << Fixed(r.most) << " | " << Fixed(r.mean) << " | " << Fixed(r.std_dev) << " | "
+      << Fixed(r.mean_steady) << " | " << Fixed(r.mean_cav) << " | " << Fixed(r.mean_hdv) << " | " << paper
+      << " |\n";
+  }
+  o << "\n";
+
+  // Improvements over rmpc (the paper: rmpc_rl 10.88 % below rmpc).
+  bool header = false;
+  for (double d0 : result.standstill_distances) {
+    const ControllerSummary* base = Find(rows, "rmpc", d0);
+    if (!base) continue;
+    for (const auto& r : rows) {
+      if (r.d0 != d0 || r.controller == "rmpc") continue;
+      if (!header) {
+        o << "## Mean holistic consumption relative to `rmpc`\n\n| controller | d0 (m) | below rmpc (%) |\n|---|---|---|\n";
+        header = true;
+      }
+      o << "| " << r.controller << " | " << Fixed(d0, 1) << " | " << Fixed(ImprovementPercent(base->mean, r.mean))
+        << (r.controller == "rmpc_rl" ? " (paper: 10.88)" : "") << " |\n";
+    }
+  }
+  if (header) o << "\n";
+  for (double d0 : result.standstill_distances) {
+    const ControllerSummary* a = Find(rows, "rmpc_rl", d0);
+    const ControllerSummary* b = Find(rows, "rl", d0);
+    if (a && b)
+      o << "`rmpc_rl` vs `rl` (d0 = " << Fixed(d0, 1) << " m): mean holistic differs by "
+        << Fixed(100.0 * (a->mean - b->mean) / b->mean) << " % (paper: −0.84 %; the issue asks |·| ≤ 2 %)\n\n";
+  }
+
+  o << "## Safety\n\n";
+  o << "| controller | d0 (m) | collision steps (cases) | CAV–HDV collision steps | constraint violations (cases) | "
+       "fallbacks | tube-monitor flags | min gap (m) | min TTC (s) | decision ms mean / max |\n";
+  o << "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : rows)
+    o << "| " << r.controller << " | " << Fixed(r.d0, 1) << " | " << r.collision_steps << " (" << r.collision_cases
+      << ") | " << r.collision_ch_steps << " | " << r.constraint_violations << " (" << r.violation_cases << ") | "
+      << r.fallbacks << " | " << r.tube_flags << " | " << Fixed(r.min_gap) << " | " << Fixed(r.min_ttc) << " | "
+      << Fixed(r.cert_ms_mean, 3) << " / " << Fixed(r.cert_ms_max, 3) << " |\n";
+  o << "\n";
+  if (result.standstill_distances.size() > 1) {
+    o << "Collisions side by side (PV–CAV gap ≤ " << config.world.dynamics.collision_gap
+      << " m; d0 = 0 is the paper's spacing policy, whose constraint x1 ≥ " << config.mpc.x1_min
+      << " allows a negative gap below " << -config.mpc.x1_min / std::max(1e-9, config.world.dynamics.headway)
+      << " m/s):\n\n| controller |";
+    for (double d0 : result.standstill_distances) o << " d0 = " << Fixed(d0, 1) << " m |";
+    o << "\n|---|";
+    for (std::size_t i = 0; i < result.standstill_distances.size(); ++i) o << "---|";
+    o << "\n";
+    for (const auto& spec : result.controllers) {
+      o << "| " << spec.label << " |";
+      for (double d0 : result.standstill_distances) {
+        const ControllerSummary* r = Find(rows, spec.label, d0);
+        o << " " << (r ? std::to_string(r->collision_steps) + " steps in " + std::to_string(r->collision_cases) +
+                             " cases, " + std::to_string(r->constraint_violations) + " violations"
+                       : std::string("–"))
+          << " |";
+      }
+      o << "\n";
+    }
+    o << "\n";
+  }
+  o << "## Initial transient\n\n";
+  o << "Every case starts at s_pc(0) = " << e.gap_pc << " m with v_c(0) = v_p(0) − "
+    << config.world.initial.speed_diff_pc
+    << " m/s, which is not the controllers' equilibrium spacing; the first seconds are spent closing or opening the "
+       "gap. The main columns integrate the whole episode (as the paper does); the column \"mean after "
+    << e.transient_s
+    << " s\" drops the first " << e.transient_s
+    << " s (energy and distance both from that point), so that short events (per-event protocol: 15–50 s) are not "
+       "dominated by the start. Cases not longer than that have no such value.\n";
+  WriteFileAtomically(path, o.str());
+}
+
+}  // namespace ecodrive

@@ -1,0 +1,499 @@
+#include "lib/experiment/trainer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "lib/config/config_error.h"
+#include "lib/config/config_loader.h"
+#include "lib/experiment/byte_io.h"
+#include "lib/experiment/certification_stage.h"
+#include "lib/experiment/checkpoint_store.h"
+#include "lib/experiment/constraint_check.h"
+#include "lib/experiment/episode_record.h"
+#include "lib/experiment/metrics_log.h"
+#include "lib/experiment/policy_export.h"
+#include "lib/experiment/progress_reporter.h"
+#include "lib/experiment/run_directory.h"
+#include "lib/experiment/stop_signal.h"
+#include "lib/rl/td3_agent.h"
+#include "lib/world/leader_loaders.h"
+#include "lib/world/random.h"
+#include "lib/world/vec_world.h"
+
+namespace ecodrive {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+// Independent streams of one run, all derived from config.seed (world envs use
+// StreamSeed(seed, env) inside VecWorld; these indices are far from any env index).
+constexpr std::uint64_t kAgentStream = 1000001;
+constexpr std::uint64_t kTrainerStream = 1000002;
+
+/// Per-env sums of the episode in progress.
+struct EnvAccumulator {
+  double r_c = 0, r_h = 0, r_t = 0, r_s = 0;
+  int violations = 0, fallbacks = 0, tube_flags = 0, steps = 0;
+  double correction_sum = 0, cert_ms_sum = 0, cert_ms_max = 0;
+  // Global loss sums when the episode started (the episode's mean is the difference).
+  double critic_sum0 = 0, actor_sum0 = 0, q_sum0 = 0;
+  std::int64_t critic_n0 = 0, actor_n0 = 0;
+};
+
+std::string Serialize(const std::mt19937_64& rng) {
+  std::ostringstream s;
+  s << rng;
+  return s.str();
+}
+
+}  // namespace
+
+int TrainResult::ExitCode() const {
+  if (outcome == Outcome::kStopped && stop_signal > 0) return 128 + stop_signal;
+  return 0;
+}
+
+struct Trainer::State {
+  ExperimentConfig config;
+  TrainerOptions options;
+  std::optional<RunDirectory> run;
+  std::unique_ptr<CheckpointStore> store;
+  std::unique_ptr<MetricsLog> metrics;
+  std::uint64_t config_hash = 0;
+
+  LeaderPoolPtr pool;
+  std::unique_ptr<VecWorld> world;
+  std::unique_ptr<Td3Agent> agent;
+  std::unique_ptr<CertificationStage> certifier;
+  std::mt19937_64 rng;  // exploration noise
+
+  int E = 1, obs_dim = 5;
+  bool certify = true, store_safe_action = false;
+  double action_max = 3.0;
+
+  // Run counters (checkpointed).
+  std::int64_t episodes_started = 0, episodes_done = 0, transitions = 0, updates = 0, vec_steps = 0;
+  std::int64_t last_checkpoint_episodes = 0;
+  double wall_offset = 0.0;
+  double critic_sum = 0, actor_sum = 0, q_sum = 0;
+  std::int64_t critic_n = 0, actor_n = 0;
+  std::vector<std::uint8_t> active;
+  std::vector<std::int64_t> exploration_index;
+  std::vector<EnvAccumulator> acc;
+
+  // Buffers reused by every step (no allocation in the loop).
+  std::vector<float> obs, actions_f, next_obs_f;
+  std::vector<double> u_rl, u_safe;
+  std::vector<CertifiedAction> certified;
+  StepBatch batch;
+  Clock::time_point session_start;
+
+  void Build();
+  void StartFresh();
+  void Restore(const Checkpoint& checkpoint);
+  Checkpoint Snapshot() const;
+  std::string TrainerBytes() const;
+  void LoadTrainerBytes(const std::string& bytes);
+  std::string WriteCheckpoint(TrainTimeSplit* time);
+  void StartEpisode(int env);
+  void FinishEpisode(int env, const EpisodeSummary& summary);
+  double WallTime() const { return wall_offset + Seconds(session_start, Clock::now()); }
+  void Note(const std::string& text) const {
+    if (options.messages) *options.messages << "ecodrive train: " << text << "\n";
+  }
+};
+
+void Trainer::State::Build() {
+  const auto& tc = config.train;
+  if (config.world.scenario == "A") {
+    throw ConfigError("world.scenario: training needs a CAV; expected B or C, got A");
+  }
+  E = tc.num_envs;
+  certify = tc.algorithm == "rmpc_rl";
+  store_safe_action = tc.stored_action == "u_s";
+  action_max = config.td3.action_max;
+  pool = std::make_shared<const LeaderPool>(LoadLeaderPool(config.world.leader, ResolveDataDir(config),
+                                                           config.world.dynamics.tau,
+                                                           static_cast<std::uint64_t>(config.seed)));
+  WorldOptions wo;
+  wo.num_envs = E;
+  wo.seed = static_cast<std::uint64_t>(config.seed);
+  wo.terminate_on_collision = !certify;  // unfiltered RL: a collision ends the episode
+  wo.auto_reset = true;
+  world = std::make_unique<VecWorld>(config.world, pool, wo);
+  obs_dim = world->observation_dim();
+  agent = std::make_unique<Td3Agent>(config.td3, obs_dim,
+                                     StreamSeed(static_cast<std::uint64_t>(config.seed), kAgentStream));
+  if (certify) certifier = std::make_unique<CertificationStage>(config, E);
+  rng.seed(StreamSeed(static_cast<std::uint64_t>(config.seed), kTrainerStream));
+
+  obs.assign(static_cast<std::size_t>(E) * obs_dim, 0.0f);
+  next_obs_f.assign(static_cast<std::size_t>(E) * obs_dim, 0.0f);
+  actions_f.assign(E, 0.0f);
+  u_rl.assign(E, 0.0);
+  u_safe.assign(E, 0.0);
+  certified.assign(E, CertifiedAction{});
+  batch.info.reserve(E);
+  batch.finished.reserve(E);
+  active.assign(E, 0);
+  exploration_index.assign(E, 0);
+  acc.assign(E, EnvAccumulator{});
+}
+
+void Trainer::State::StartEpisode(int env) {
+  const auto e = static_cast<std::size_t>(env);
+  if (episodes_started >= config.train.episodes) {
+    active[e] = 0;
+    return;
+  }
+  active[e] = 1;
+  exploration_index[e] = episodes_started++;
+  acc[e] = EnvAccumulator{};
+  acc[e].critic_sum0 = critic_sum;
+  acc[e].critic_n0 = critic_n;
+  acc[e].actor_sum0 = actor_sum;
+  acc[e].actor_n0 = actor_n;
+  acc[e].q_sum0 = q_sum;
+}
+
+void Trainer::State::StartFresh() {
+  for (int e = 0; e < E; ++e) StartEpisode(e);
+  metrics->Start();
+}
+
+void Trainer::State::FinishEpisode(int env, const EpisodeSummary& s) {
+  const auto e = static_cast<std::size_t>(env);
+  const EnvAccumulator& a = acc[e];
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EpisodeRecord r;
+  r.episode = episodes_done;
+  r.env = env;
+  r.exploration_index = exploration_index[e];
+  r.exploration_std = agent->ExplorationStd(static_cast<int>(exploration_index[e]));
+  r.env_steps = transitions;
+  r.steps = s.steps;
+  r.driver_T = s.time_headway;
+  r.return_total = s.return_total;
+  r.r_c = a.r_c;
+  r.r_h = a.r_h;
+  r.r_t = a.r_t;
+  r.r_s = a.r_s;
+  r.cav_kj_per_km = s.kj_per_km_c;
+  r.hdv_kj_per_km = s.kj_per_km_h;
+  r.holistic_kj_per_km = s.holistic_kj_per_km;
+  r.min_gap_pc = s.min_gap_pc;
+  r.collisions = s.collisions;
+  r.collisions_ch = s.collisions_ch;
+  r.constraint_violations = a.violations;
+  r.fallbacks = a.fallbacks;
+  r.tube_flags = a.tube_flags;
+  r.mean_abs_rl_correction = a.steps > 0 ? a.correction_sum / a.steps : 0.0;
+  r.cert_ms_mean = a.steps > 0 ? a.cert_ms_sum / a.steps : 0.0;
+  r.cert_ms_max = a.cert_ms_max;
+  const std::int64_t cn = critic_n - a.critic_n0, an = actor_n - a.actor_n0;
+  r.critic_loss = cn > 0 ? (critic_sum - a.critic_sum0) / static_cast<double>(cn) : nan;
+  r.q_mean = cn > 0 ? (q_sum - a.q_sum0) / static_cast<double>(cn) : nan;
+  r.actor_loss = an > 0 ? (actor_sum - a.actor_sum0) / static_cast<double>(an) : nan;
+  r.updates = updates;
+  r.T_hat_abs_error = s.mean_abs_T_error;
+  r.final_T_hat = s.final_T_hat;
+  r.wall_time_s = WallTime();
+  metrics->Append(r.Values());
+  ++episodes_done;
+}
+
+std::string Trainer::State::TrainerBytes() const {
+  ByteWriter w;
+  w.PutString(Serialize(rng));
+  for (std::int64_t v : {episodes_started, episodes_done, transitions, updates, vec_steps, last_checkpoint_episodes,
+                         critic_n, actor_n}) {
+    w.Put<std::int64_t>(v);
+  }
+  for (double v : {critic_sum, actor_sum, q_sum}) w.Put<double>(v);
+  w.Put<double>(WallTime());
+  w.Put<std::int32_t>(E);
+  w.PutVector(active);
+  w.PutVector(exploration_index);
+  w.PutVector(acc);
+  return w.Take();
+}
+
+void Trainer::State::LoadTrainerBytes(const std::string& bytes) {
+  ByteReader r(bytes, "checkpoint section 'trainer'");
+  std::istringstream rs(r.GetString());
+  rs >> rng;
+  if (!rs) throw std::runtime_error("checkpoint section 'trainer': corrupt RNG state");
+  for (std::int64_t* v : {&episodes_started, &episodes_done, &transitions, &updates, &vec_steps,
+                          &last_checkpoint_episodes, &critic_n, &actor_n}) {
+    *v = r.Get<std::int64_t>();
+  }
+  for (double* v : {&critic_sum, &actor_sum, &q_sum}) *v = r.Get<double>();
+  wall_offset = r.Get<double>();
+  if (r.Get<std::int32_t>() != E) throw std::runtime_error("checkpoint was written with a different train.num_envs");
+  active = r.GetVector<std::uint8_t>();
+  exploration_index = r.GetVector<std::int64_t>();
+  acc = r.GetVector<EnvAccumulator>();
+  if (active.size() != static_cast<std::size_t>(E) || exploration_index.size() != active.size() ||
+      acc.size() != active.size() || !r.AtEnd()) {
+    throw std::runtime_error("checkpoint section 'trainer' is inconsistent");
+  }
+}
+
+Checkpoint Trainer::State::Snapshot() const {
+  Checkpoint c;
+  c.config_hash = config_hash;
+  c.episode = episodes_done;
+  std::ostringstream agent_bytes, world_bytes;
+  agent->Save(agent_bytes);
+  world->Save(world_bytes);
+  c.Put("agent", agent_bytes.str());
+  c.Put("world", world_bytes.str());
+  if (certifier) {
+    std::ostringstream cert_bytes;
+    certifier->Save(cert_bytes);
+    c.Put("certifier", cert_bytes.str());
+  }
+  c.Put("trainer", TrainerBytes());
+  c.Put("metrics", metrics->text());
+  return c;
+}
+
+void Trainer::State::Restore(const Checkpoint& c) {
+  {
+    std::istringstream in(c.Get("agent"));
+    agent->Load(in);
+  }
+  {
+    std::istringstream in(c.Get("world"));
+    world->Load(in);
+  }
+  if (certifier) {
+    std::istringstream in(c.Get("certifier"));
+    certifier->Load(in);
+  }
+  LoadTrainerBytes(c.Get("trainer"));
+  metrics->Restore(c.Get("metrics"));
+  if (metrics->rows() != episodes_done) {
+    throw std::runtime_error("checkpoint is inconsistent: " + std::to_string(metrics->rows()) +
+                             " metrics rows for " + std::to_string(episodes_done) + " finished episodes");
+  }
+}
+
+std::string Trainer::State::WriteCheckpoint(TrainTimeSplit* time) {
+  if (!options.write_checkpoints) return {};
+  const auto t0 = Clock::now();
+  last_checkpoint_episodes = episodes_done;
+  const auto path = store->Write(Snapshot());
+  if (time) time->checkpoint += Seconds(t0, Clock::now());
+  return path.string();
+}
+
+Trainer::Trainer(const ExperimentConfig& config, const TrainerOptions& options)
+    : s_(std::make_unique<State>()) {
+  State& s = *s_;
+  s.options = options;
+  if (options.run_dir.empty()) throw std::runtime_error("no run directory given (--out RUN_DIR)");
+  if (options.resume) {
+    s.run = RunDirectory::Open(options.run_dir);
+    s.config = s.run->LoadConfig();
+    if (!config.data_dir.empty() && config.data_dir != s.config.data_dir) s.config.data_dir = config.data_dir;
+  } else {
+    s.config = config;
+  }
+  s.config_hash = RunConfigHash(s.config);
+  // Everything that can fail on bad input (data files, sets of the MPC) is built before the
+  // run directory is touched, so a bad config leaves no half-created run behind.
+  s.Build();
+  if (!options.resume) s.run = RunDirectory::Create(options.run_dir, s.config);
+  s.store = std::make_unique<CheckpointStore>(s.run->checkpoints_dir(), s.config.train.checkpoint.keep);
+  s.metrics = std::make_unique<MetricsLog>(s.run->metrics_path(), EpisodeRecord::Columns());
+  if (!options.resume) {
+    s.StartFresh();
+    return;
+  }
+  auto loaded = s.store->LoadNewestValid(s.config_hash);
+  for (const auto& m : loaded.messages) s.Note(m);
+  if (!loaded.checkpoint) {
+    s.Note("no valid checkpoint in " + options.run_dir.string() + "; starting the run from the beginning");
+    s.StartFresh();
+    return;
+  }
+  s.Restore(*loaded.checkpoint);
+  s.store->RemoveNewerThan(loaded.checkpoint->episode);
+  s.Note("resuming " + options.run_dir.string() + " from " + loaded.path.filename().string() + " (" +
+         std::to_string(s.episodes_done) + " of " + std::to_string(s.config.train.episodes) + " episodes done)");
+}
+
+Trainer::~Trainer() = default;
+
+const ExperimentConfig& Trainer::config() const { return s_->config; }
+std::int64_t Trainer::episodes_done() const { return s_->episodes_done; }
+
+std::string Trainer::ActorParameterBytes() const {
+  std::string out;
+  for (const auto& p : s_->agent->actor()->parameters()) {
+    const torch::Tensor t = p.detach().contiguous().to(torch::kCPU);
+    out.append(static_cast<const char*>(t.data_ptr()), static_cast<std::size_t>(t.numel()) * t.element_size());
+  }
+  return out;
+}
+
+void Trainer::ExportPolicy(const std::filesystem::path& path) const {
+  ExportTrainedPolicy(*s_->agent, s_->config, path);
+}
+
+TrainResult Trainer::Run() {
+  State& s = *s_;
+  TrainResult result;
+  s.session_start = Clock::now();
+  const auto& td3 = s.config.td3;
+  const std::int64_t total = s.config.train.episodes;
+  std::optional<ProgressReporter> progress;
+  if (s.options.progress) {
+    progress.emplace(total, *s.options.progress, s.options.live_progress, s.options.progress_interval_s);
+    progress->Update(s.episodes_done, s.transitions, "");
+  }
+  std::string summary;
+  auto finish_result = [&](TrainResult::Outcome outcome) {
+    result.outcome = outcome;
+    result.episodes_done = s.episodes_done;
+    result.transitions = s.transitions;
+    result.updates = s.updates;
+    result.time.total = Seconds(s.session_start, Clock::now());
+    if (progress && outcome != TrainResult::Outcome::kAborted) progress->Finish(s.episodes_done, s.transitions, summary);
+    return result;
+  };
+
+  while (s.episodes_done < total) {
+    if (s.options.abort_after_steps >= 0 && result.session_steps >= s.options.abort_after_steps) {
+      return finish_result(TrainResult::Outcome::kAborted);
+    }
+    if (s.options.max_steps >= 0 && result.session_steps >= s.options.max_steps) {
+      return finish_result(TrainResult::Outcome::kStopped);
+    }
+    if (StopRequested() || (s.options.stop_after_steps >= 0 && result.session_steps >= s.options.stop_after_steps)) {
+      result.stop_signal = StopSignalNumber();
+      result.last_checkpoint = s.WriteCheckpoint(&result.time);
+      s.Note("stopped by request; checkpoint " + result.last_checkpoint + " (resume with --resume)");
+      return finish_result(TrainResult::Outcome::kStopped);
+    }
+
+    // 1. Act: deterministic actor on all envs, exploration noise on the active ones.
+    auto t0 = Clock::now();
+    s.world->Observations(s.obs.data());
+    s.agent->Act(s.obs.data(), s.E, s.actions_f.data());
+    for (int e = 0; e < s.E; ++e) {
+      if (!s.active[e]) {
+        s.u_rl[e] = 0.0;
+        continue;
+      }
+      const double sigma = s.agent->ExplorationStd(static_cast<int>(s.exploration_index[e]));
+      const double noisy = static_cast<double>(s.actions_f[e]) + sigma * StandardNormal(s.rng);
+      s.actions_f[e] = static_cast<float>(std::clamp(noisy, -s.action_max, s.action_max));
+      s.u_rl[e] = s.actions_f[e];
+    }
+    auto t1 = Clock::now();
+    result.time.act += Seconds(t0, t1);
+
+    // 2. Certify.
+    if (s.certify) {
+      s.certifier->Certify(*s.world, s.u_rl.data(), s.active.data(), s.certified.data());
+      for (int e = 0; e < s.E; ++e) s.u_safe[e] = s.active[e] ? s.certified[e].u_safe : 0.0;
+    } else {
+      for (int e = 0; e < s.E; ++e) s.u_safe[e] = s.u_rl[e];
+    }
+    auto t2 = Clock::now();
+    result.time.certify += Seconds(t1, t2);
+
+    // 3. Step the world.
+    s.world->Step(s.u_safe.data(), &s.batch);
+    ++s.vec_steps;
+    ++result.session_steps;
+    for (int e = 0; e < s.E; ++e) {
+      if (!s.active[e]) continue;
+      const StepInfo& info = s.batch.info[e];
+      EnvAccumulator& a = s.acc[e];
+      a.r_c += info.terms.r_c;
+      a.r_h += info.terms.r_h;
+      a.r_t += info.terms.r_t;
+      a.r_s += info.terms.r_s;
+      a.steps += 1;
+      if (!InStateSet(s.config.mpc, info.x_after) || !InInputSet(s.config.mpc, info.u_applied)) ++a.violations;
+      a.correction_sum += std::abs(s.u_safe[e] - s.u_rl[e]);
+      if (s.certify) {
+        const CertifiedAction& c = s.certified[e];
+        a.fallbacks += c.fallback ? 1 : 0;
+        a.cert_ms_sum += c.solve_ms;
+        a.cert_ms_max = std::max(a.cert_ms_max, c.solve_ms);
+        if (s.certifier->Monitor(e, info)) ++a.tube_flags;
+      }
+    }
+    for (std::size_t i = 0; i < s.batch.next_observation.size(); ++i) {
+      s.next_obs_f[i] = static_cast<float>(s.batch.next_observation[i]);
+    }
+    auto t3 = Clock::now();
+    result.time.world += Seconds(t2, t3);
+
+    // 4. Store and learn: one update per stored transition (after warmup).
+    for (int e = 0; e < s.E; ++e) {
+      if (!s.active[e]) continue;
+      const StepInfo& info = s.batch.info[e];
+      const float stored = s.store_safe_action ? static_cast<float>(s.u_safe[e]) : s.actions_f[e];
+      s.agent->Observe(&s.obs[static_cast<std::size_t>(e) * s.obs_dim], stored, static_cast<float>(info.reward),
+                       &s.next_obs_f[static_cast<std::size_t>(e) * s.obs_dim], info.terminal);
+      ++s.transitions;
+      ++result.session_transitions;
+      if (!s.agent->CanUpdate()) continue;
+      for (int u = 0; u < td3.updates_per_transition; ++u) {
+        for (const MetricRecord& m : s.agent->Update()) {
+          if (m.name == "critic_loss") {
+            s.critic_sum += m.value;
+            ++s.critic_n;
+          } else if (m.name == "actor_loss") {
+            s.actor_sum += m.value;
+            ++s.actor_n;
+          } else if (m.name == "q_mean") {
+            s.q_sum += m.value;
+          }
+        }
+        ++s.updates;
+      }
+    }
+    auto t4 = Clock::now();
+    result.time.learn += Seconds(t3, t4);
+
+    // 5. Finished episodes (world summaries come in env order).
+    for (const EpisodeSummary& summary_e : s.batch.finished) {
+      const int e = summary_e.env;
+      if (s.active[e]) {
+        s.FinishEpisode(e, summary_e);
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "return %.1f  holistic %.0f kJ/km  collisions %d", summary_e.return_total,
+                      summary_e.holistic_kj_per_km, summary_e.collisions);
+        summary = buf;
+      }
+      if (s.certifier) s.certifier->ResetEnv(e);
+      s.StartEpisode(e);
+    }
+    // 6. Periodic checkpoint.
+    const int every = s.config.train.checkpoint.every_episodes;
+    if (s.episodes_done / every > s.last_checkpoint_episodes / every && s.episodes_done < total) {
+      result.last_checkpoint = s.WriteCheckpoint(nullptr);  // timed just below
+    }
+    result.time.checkpoint += Seconds(t4, Clock::now());
+    if (progress) progress->Update(s.episodes_done, s.transitions, summary);
+  }
+
+  result.last_checkpoint = s.WriteCheckpoint(&result.time);
+  if (s.options.export_policy) ExportPolicy(s.run->policy_path());
+  return finish_result(TrainResult::Outcome::kFinished);
+}
+
+}  // namespace ecodrive

@@ -1,0 +1,235 @@
+// The training loop: resume equals uninterrupted (bitwise), graceful stop, corrupt
+// checkpoint fallback, both algorithms, scenario B, certified training never violates.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "lib/config/config_loader.h"
+#include "lib/experiment/atomic_file.h"
+#include "lib/experiment/checkpoint_store.h"
+#include "lib/experiment/episode_record.h"
+#include "lib/experiment/trainer.h"
+
+namespace ecodrive {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path TempRun(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("ecodrive_trainer_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+/// 6 episodes x 20 steps, 2 envs, N = 8: a few seconds.
+ExperimentConfig SmallConfig(const std::string& algorithm, const std::string& scenario = "C") {
+  ExperimentConfig c = LoadExperimentConfig("", {});
+  c.seed = 11;
+  c.world.scenario = scenario;
+  c.world.episode_steps = 20;
+  c.world.leader.pool_size = 2;
+  c.world.leader.synthetic.duration = 40.0;
+  c.mpc.horizon = 8;
+  c.mpc.threads = 2;
+  c.td3.replay_capacity = 150;  // smaller than the run: the ring wraps
+  c.td3.hidden = {16, 8};
+  c.td3.warmup_transitions = 16;
+  c.train.algorithm = algorithm;
+  c.train.episodes = 6;
+  c.train.num_envs = 2;
+  c.train.checkpoint.every_episodes = 2;
+  c.train.checkpoint.keep = 2;
+  return c;
+}
+
+TrainerOptions Options(const fs::path& dir, bool resume = false) {
+  TrainerOptions o;
+  o.run_dir = dir;
+  o.resume = resume;
+  o.export_policy = false;
+  return o;
+}
+
+/// metrics.csv without its timing columns (the last EpisodeRecord::kTimingColumns).
+std::string MetricsWithoutWallTime(const fs::path& run) {
+  std::istringstream in(ReadFileBytes(run / "metrics.csv"));
+  std::string out;
+  for (std::string line; std::getline(in, line);) {
+    for (int i = 0; i < EpisodeRecord::kTimingColumns; ++i) line = line.substr(0, line.rfind(','));
+    out += line + "\n";
+  }
+  return out;
+}
+
+struct RunOutput {
+  std::string actor;
+  std::string metrics;
+};
+
+RunOutput Uninterrupted(const ExperimentConfig& c, const fs::path& dir) {
+  Trainer t(c, Options(dir));
+  const TrainResult r = t.Run();
+  EXPECT_EQ(r.outcome, TrainResult::Outcome::kFinished);
+  EXPECT_EQ(r.episodes_done, c.train.episodes);
+  return {t.ActorParameterBytes(), MetricsWithoutWallTime(dir)};
+}
+
+/// Kills (abort: nothing written after the last checkpoint) after `steps`, then resumes.
+RunOutput KilledAndResumed(const ExperimentConfig& c, const fs::path& dir, std::int64_t steps) {
+  {
+    TrainerOptions o = Options(dir);
+    o.abort_after_steps = steps;
+    Trainer t(c, o);
+    EXPECT_EQ(t.Run().outcome, TrainResult::Outcome::kAborted);
+  }
+  Trainer resumed(ExperimentConfig{}, Options(dir, /*resume=*/true));
+  EXPECT_EQ(resumed.config().train.episodes, c.train.episodes);  // read from config.yaml
+  EXPECT_EQ(resumed.Run().outcome, TrainResult::Outcome::kFinished);
+  return {resumed.ActorParameterBytes(), MetricsWithoutWallTime(dir)};
+}
+
+TEST(Trainer, KilledAnywhereAndResumedEqualsUninterruptedCertified) {
+  const ExperimentConfig c = SmallConfig("rmpc_rl");
+  const fs::path a = TempRun("ref"), b = TempRun("kill");
+  const RunOutput ref = Uninterrupted(c, a);
+  // 3 pairs of episodes x 20 steps = 60 vectorised steps: kill before the first checkpoint,
+  // just after one, and mid-episode after two.
+  for (std::int64_t steps : {7, 20, 47}) {
+    fs::remove_all(b);
+    const RunOutput got = KilledAndResumed(c, b, steps);
+    EXPECT_TRUE(got.actor == ref.actor) << "actor parameters differ after a kill at step " << steps;
+    EXPECT_EQ(got.metrics, ref.metrics) << "kill at step " << steps;
+  }
+  // Six rows, one per episode, with the header.
+  EXPECT_EQ(std::count(ref.metrics.begin(), ref.metrics.end(), '\n'), 7);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(Trainer, GracefulStopWritesACheckpointAndResumesExactly) {
+  const ExperimentConfig c = SmallConfig("rmpc_rl");
+  const fs::path a = TempRun("stop_ref"), b = TempRun("stop");
+  const RunOutput ref = Uninterrupted(c, a);
+  {
+    TrainerOptions o = Options(b);
+    o.stop_after_steps = 33;  // mid-episode: the checkpoint holds a running episode
+    Trainer t(c, o);
+    const TrainResult r = t.Run();
+    EXPECT_EQ(r.outcome, TrainResult::Outcome::kStopped);
+    EXPECT_EQ(r.ExitCode(), 0);  // programmatic stop; a SIGINT gives 130
+    EXPECT_FALSE(r.last_checkpoint.empty());
+  }
+  Trainer resumed(ExperimentConfig{}, Options(b, true));
+  EXPECT_EQ(resumed.episodes_done(), 2);
+  resumed.Run();
+  EXPECT_TRUE(resumed.ActorParameterBytes() == ref.actor);
+  EXPECT_EQ(MetricsWithoutWallTime(b), ref.metrics);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(Trainer, CorruptNewestCheckpointFallsBackAndStillMatches) {
+  const ExperimentConfig c = SmallConfig("rmpc_rl");
+  const fs::path a = TempRun("corrupt_ref"), b = TempRun("corrupt");
+  const RunOutput ref = Uninterrupted(c, a);
+  {
+    TrainerOptions o = Options(b);
+    o.abort_after_steps = 45;  // checkpoints at 2 and 4 episodes exist
+    Trainer(c, o).Run();
+  }
+  const fs::path newest = b / "checkpoints" / "ckpt-00000004.bin";
+  ASSERT_TRUE(fs::exists(newest));
+  std::string bytes = ReadFileBytes(newest);
+  bytes[bytes.size() / 2] ^= 0x04;
+  WriteFileAtomically(newest, bytes);
+  std::ostringstream messages;
+  TrainerOptions o = Options(b, true);
+  o.messages = &messages;
+  Trainer resumed(ExperimentConfig{}, o);
+  EXPECT_NE(messages.str().find("checkpoint ckpt-00000004.bin is corrupt (checksum mismatch); using ckpt-00000002.bin"),
+            std::string::npos)
+      << messages.str();
+  EXPECT_EQ(resumed.episodes_done(), 2);
+  resumed.Run();
+  EXPECT_TRUE(resumed.ActorParameterBytes() == ref.actor);
+  EXPECT_EQ(MetricsWithoutWallTime(b), ref.metrics);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(Trainer, UnfilteredRlResumesExactlyToo) {
+  ExperimentConfig c = SmallConfig("rl");
+  const fs::path a = TempRun("rl_ref"), b = TempRun("rl_kill");
+  const RunOutput ref = Uninterrupted(c, a);
+  const RunOutput got = KilledAndResumed(c, b, 31);
+  EXPECT_TRUE(got.actor == ref.actor);
+  EXPECT_EQ(got.metrics, ref.metrics);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+/// Column `name` of a metrics text (header + rows), as numbers.
+std::vector<double> Column(const std::string& metrics, const std::string& name) {
+  std::istringstream in(metrics);
+  std::string line;
+  std::getline(in, line);
+  int index = -1, i = 0;
+  std::istringstream header(line);
+  for (std::string cell; std::getline(header, cell, ','); ++i) {
+    if (cell == name) index = i;
+  }
+  EXPECT_GE(index, 0) << name;
+  std::vector<double> out;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::string cell;
+    for (int j = 0; j <= index; ++j) std::getline(row, cell, ',');
+    out.push_back(std::stod(cell));
+  }
+  return out;
+}
+
+TEST(Trainer, CertifiedTrainingHasNoConstraintViolationOrCollision) {
+  ExperimentConfig c = SmallConfig("rmpc_rl");
+  c.train.episodes = 4;
+  c.td3.exploration_initial = 3.0;  // wild actions: the certifier has to work
+  const fs::path a = TempRun("safe");
+  const RunOutput out = Uninterrupted(c, a);
+  for (double v : Column(out.metrics, "constraint_violations")) EXPECT_EQ(v, 0.0);
+  for (double v : Column(out.metrics, "collisions")) EXPECT_EQ(v, 0.0);
+  for (double v : Column(out.metrics, "steps")) EXPECT_EQ(v, 20.0);
+  const auto corr = Column(out.metrics, "mean_abs_rl_correction");
+  EXPECT_GT(*std::max_element(corr.begin(), corr.end()), 0.0) << "the certifier never changed an action";
+  fs::remove_all(a);
+}
+
+TEST(Trainer, ScenarioBTrains) {
+  ExperimentConfig c = SmallConfig("rmpc_rl", "B");
+  c.train.episodes = 2;
+  const fs::path a = TempRun("scenario_b");
+  const RunOutput out = Uninterrupted(c, a);
+  for (double v : Column(out.metrics, "r_h")) EXPECT_EQ(v, 0.0);
+  fs::remove_all(a);
+}
+
+TEST(Trainer, BadInputFailsBeforeTheRunDirectoryIsCreated) {
+  ExperimentConfig c = SmallConfig("rmpc_rl");
+  c.world.leader.source = "drive_cycle";
+  c.world.leader.file = "drive_cycles/no_such_cycle.csv";
+  const fs::path a = TempRun("bad");
+  EXPECT_ANY_THROW(Trainer(c, Options(a)));
+  EXPECT_FALSE(fs::exists(a));
+  // Resuming something that is not a run.
+  EXPECT_THROW(Trainer(SmallConfig("rl"), Options(a, true)), std::runtime_error);
+  // A new run never overwrites an existing one.
+  const ExperimentConfig ok = SmallConfig("rl");
+  fs::create_directories(a);
+  WriteFileAtomically(a / "something", "x");
+  EXPECT_THROW(Trainer(ok, Options(a)), std::runtime_error);
+  fs::remove_all(a);
+}
+
+}  // namespace
+}  // namespace ecodrive
