@@ -60,6 +60,22 @@ struct Td3Agent::Workspace {
     done.assign(b, 0.0f);
     target.assign(b, 0.0f);
   }
+
+  /// Writes transition k of the minibatch (physical observations) into the network inputs.
+  void SetRow(const ObservationNormalizer& norm, int k, const float* obs, const float* next, float action,
+              float r, float d_flag) {
+    const int d = norm.obs_dim();
+    float* on = obs_n.data_ptr<float>() + k * d;
+    float* nn = next_obs_n.data_ptr<float>() + k * d;
+    norm.NormalizeRow(obs, on);
+    norm.NormalizeRow(next, nn);
+    std::copy(on, on + d, critic_in.data_ptr<float>() + k * (d + 1));
+    std::copy(on, on + d, pi_in.data_ptr<float>() + k * (d + 1));
+    std::copy(nn, nn + d, target_in.data_ptr<float>() + k * (d + 1));
+    critic_in.data_ptr<float>()[k * (d + 1) + d] = action;
+    reward[k] = r;
+    done[k] = d_flag;
+  }
 };
 
 Td3Agent::Td3Agent(const Td3Config& config, int obs_dim, std::uint64_t seed)
@@ -135,21 +151,10 @@ std::vector<MetricRecord> Td3Agent::Update() {
   Workspace& w = *ws_;
   w.Resize(b, d);
   replay_.SampleIndices(b, replay_rng_, w.idx);
-  float* on = w.obs_n.data_ptr<float>();
-  float* nn = w.next_obs_n.data_ptr<float>();
-  float* ci = w.critic_in.data_ptr<float>();
-  float* ti = w.target_in.data_ptr<float>();
-  float* pi = w.pi_in.data_ptr<float>();
   for (int k = 0; k < b; ++k) {
     const int i = w.idx[k];
-    normalizer_.NormalizeRow(replay_.obs(i), on + k * d);
-    normalizer_.NormalizeRow(replay_.next_obs(i), nn + k * d);
-    std::copy(on + k * d, on + (k + 1) * d, ci + k * (d + 1));
-    std::copy(on + k * d, on + (k + 1) * d, pi + k * (d + 1));
-    std::copy(nn + k * d, nn + (k + 1) * d, ti + k * (d + 1));
-    ci[k * (d + 1) + d] = replay_.action(i);
-    w.reward[k] = replay_.reward(i);
-    w.done[k] = replay_.done(i);
+    w.SetRow(normalizer_, k, replay_.obs(i), replay_.next_obs(i), replay_.action(i), replay_.reward(i),
+             replay_.done(i));
   }
   return UpdateFromWorkspace(b);
 }
@@ -165,20 +170,9 @@ std::vector<MetricRecord> Td3Agent::Update(const ReplayBatch& batch) {
   const torch::Tensor act = batch.action.to(torch::kFloat32).contiguous();
   const torch::Tensor rew = batch.reward.to(torch::kFloat32).contiguous();
   const torch::Tensor dn = batch.done.to(torch::kFloat32).contiguous();
-  float* on = w.obs_n.data_ptr<float>();
-  float* nn = w.next_obs_n.data_ptr<float>();
-  float* ci = w.critic_in.data_ptr<float>();
-  float* ti = w.target_in.data_ptr<float>();
-  float* pi = w.pi_in.data_ptr<float>();
   for (int k = 0; k < b; ++k) {
-    normalizer_.NormalizeRow(obs.data_ptr<float>() + k * d, on + k * d);
-    normalizer_.NormalizeRow(next.data_ptr<float>() + k * d, nn + k * d);
-    std::copy(on + k * d, on + (k + 1) * d, ci + k * (d + 1));
-    std::copy(on + k * d, on + (k + 1) * d, pi + k * (d + 1));
-    std::copy(nn + k * d, nn + (k + 1) * d, ti + k * (d + 1));
-    ci[k * (d + 1) + d] = act.data_ptr<float>()[k];
-    w.reward[k] = rew.data_ptr<float>()[k];
-    w.done[k] = dn.data_ptr<float>()[k];
+    w.SetRow(normalizer_, k, obs.data_ptr<float>() + k * d, next.data_ptr<float>() + k * d, act.data_ptr<float>()[k],
+             rew.data_ptr<float>()[k], dn.data_ptr<float>()[k]);
   }
   return UpdateFromWorkspace(b);
 }
