@@ -1,6 +1,8 @@
 add_executable(ecodrive
   main.cc
   cmd_config.cc
+  cmd_simulate.cc
+  cmd_calibrate.cc
   cmd_evaluate.cc
   cmd_sets.cc
   cmd_certify.cc

@@ -6,6 +6,8 @@
 namespace ecodrive::app {
 
 void RegisterConfigCommand(CLI::App& app);
+void RegisterSimulateCommand(CLI::App& app);
+void RegisterCalibrateCommand(CLI::App& app);
 void RegisterEvaluateCommand(CLI::App& app);
 void RegisterSetsCommand(CLI::App& app);
 void RegisterCertifyCommand(CLI::App& app);

@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   CLI::App app{"ecodrive: RMPC-certified TD3 eco-driving of a CAV in mixed traffic"};
   app.require_subcommand(1);
   ecodrive::app::RegisterConfigCommand(app);
+  ecodrive::app::RegisterSimulateCommand(app);
+  ecodrive::app::RegisterCalibrateCommand(app);
   ecodrive::app::RegisterEvaluateCommand(app);
   ecodrive::app::RegisterSetsCommand(app);
   ecodrive::app::RegisterCertifyCommand(app);
