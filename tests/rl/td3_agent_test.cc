@@ -137,6 +137,28 @@ TEST(Td3AgentTest, TargetsMoveByExactlyTau) {
   EXPECT_LT((ct1 - ct0 - 0.005 * (c1 - ct0)).abs().max().item<double>(), 1e-7);
 }
 
+TEST(Td3AgentTest, TargetPolicyNoiseIsClipped) {
+  // σ = 10 with clip 0 must give exactly the noise-free update; with clip 0.1 it must not.
+  Td3Config base;
+  base.hidden = {32, 16};
+  base.target_noise = 0.0;
+  Td3Config clipped_to_zero = base, clipped = base;
+  clipped_to_zero.target_noise = 10.0;
+  clipped_to_zero.target_noise_clip = 0.0;
+  clipped.target_noise = 10.0;
+  clipped.target_noise_clip = 0.1;
+  Td3Agent a(base, 5, 8), b(clipped_to_zero, 5, 8), c(clipped, 5, 8);
+  const ReplayBatch batch = MakeBatch(16, 5, 4);
+  const double ya = Metric(a.Update(batch), "target_mean");
+  const double yb = Metric(b.Update(batch), "target_mean");
+  const double yc = Metric(c.Update(batch), "target_mean");
+  EXPECT_EQ(ya, yb);
+  EXPECT_TRUE(torch::equal(Flatten(*a.critic()), Flatten(*b.critic())));
+  EXPECT_NE(ya, yc);
+  // |ε| ≤ 0.1 moves each Q' by at most 0.1 · max |∂Q'/∂a|; far below what unclipped σ = 10 would.
+  EXPECT_LT(std::abs(ya - yc), 0.05);
+}
+
 TEST(Td3AgentTest, ExplorationScheduleAndClipping) {
   Td3Config c;
   c.exploration_initial = 2.0;
