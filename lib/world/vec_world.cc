@@ -372,9 +372,16 @@ void VecWorld::Load(std::istream& in) {
     io::ReadEngine(in, &rng_[e]);
     est_[e].Load(in);
   }
-  for (std::size_t e = 0; e < rng_.size(); ++e)
-    if (s_p_.size() != rng_.size() || profile_[e] < 0 || profile_[e] >= pool_->size())
-      throw std::runtime_error("VecWorld::Load: corrupt state");
+  const std::size_t count = rng_.size();
+  bool sizes_ok = k_.size() == count && profile_.size() == count && episode_.size() == count &&
+                  collisions_.size() == count && collisions_ch_.size() == count &&
+                  ended_by_collision_.size() == count && acc_c_.size() == count && acc_h_.size() == count;
+  for (const auto* v : {&s_p_, &v_p_, &s_c_, &v_c_, &s_h_, &v_h_, &T_, &return_, &min_gap_pc_, &min_gap_ch_,
+                        &abs_T_err_})
+    sizes_ok = sizes_ok && v->size() == count;
+  for (std::size_t e = 0; sizes_ok && e < count; ++e)
+    sizes_ok = profile_[e] >= 0 && profile_[e] < pool_->size();
+  if (!sizes_ok) throw std::runtime_error("VecWorld::Load: corrupt state");
 }
 
 }  // namespace ecodrive

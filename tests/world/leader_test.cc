@@ -152,7 +152,7 @@ TEST(SyntheticLeader, SeededWithinAccelerationAndJerkBounds) {
   }
   EXPECT_GT(stopped, 10);          // stop-and-go phases happen
   EXPECT_LE(max_v, c.max_speed + 1e-12);
-  EXPECT_LE(jerk_violations, 20);  // only at the steps reaching standstill / the speed cap
+  EXPECT_EQ(jerk_violations, 0);
 }
 
 }  // namespace

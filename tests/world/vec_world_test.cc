@@ -132,6 +132,11 @@ TEST(VecWorld, SaveLoadContinuesBitwise) {
   std::stringstream again;
   a.Save(again);
   EXPECT_THROW(c2.Load(again), std::runtime_error);
+  std::stringstream full;
+  a.Save(full);
+  std::stringstream truncated(full.str().substr(0, full.str().size() / 2));
+  VecWorld d(c, pool, o);
+  EXPECT_THROW(d.Load(truncated), std::runtime_error);
 }
 
 TEST(VecWorld, OneStepByHandWithoutDisturbances) {
