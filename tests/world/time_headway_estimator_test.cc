@@ -20,11 +20,12 @@ struct Sample {
 
 // A follower driven by the IDM (time headway T(k)) behind a leader with a wavy speed;
 // noise_bound > 0 multiplies the IDM acceleration by (1 + Δ), Δ ~ N(0, 0.1²) truncated.
-std::vector<Sample> FollowerData(int n, double T_first, double T_second, double noise_bound, unsigned seed) {
+std::vector<Sample> FollowerData(int n, double T_first, double T_second, double noise_bound, unsigned seed,
+                                 double v_lead0 = 12.0, double v_follower0 = 11.0, double gap0 = 30.0) {
   const IdmModel idm;
   const double tau = 0.5;
   std::mt19937_64 rng(seed);
-  VehicleState lead{30.0, 12.0}, f{0.0, 11.0};
+  VehicleState lead{gap0, v_lead0}, f{0.0, v_follower0};
   std::vector<Sample> out;
   for (int k = 0; k < n; ++k) {
     const double T = k < n / 2 ? T_first : T_second;
@@ -73,6 +74,20 @@ TEST(TimeHeadwayEstimator, StaysCloseUnderHdvNoiseAndMatchesGridReference) {
     const auto data = FollowerData(300, T, T, 0.05, 5);
     const double estimate = Estimate(data, EstimatorConfig());
     EXPECT_NEAR(estimate, T, 0.1) << T;
+    EXPECT_NEAR(estimate, GridLeastSquares(data, 0.5, 3.0), 2e-4) << T;
+  }
+}
+
+TEST(TimeHeadwayEstimator, ClippedSamplesOfAFastLeaderStayConsistentWithGridReference) {
+  // The leader starts 14 m/s faster: T v + v Δv / (2√(a0 b0)) < 0, i.e. the max(0, ·) of s*
+  // is active, for T below T_c = 14 / 8.94 ≈ 1.57 s in the first samples.
+  for (double T : {0.9, 2.2}) {
+    const auto data = FollowerData(120, T, T, 0.0, 1, 20.0, 6.0, 60.0);
+    int clipped = 0;
+    for (const auto& s : data) clipped += (s.v_lead - s.v) * IdmModel().inv_2sqrt_ab() > 0.5;
+    EXPECT_GT(clipped, 3);
+    const double estimate = Estimate(data, EstimatorConfig());
+    EXPECT_NEAR(estimate, T, 1e-6) << T;
     EXPECT_NEAR(estimate, GridLeastSquares(data, 0.5, 3.0), 2e-4) << T;
   }
 }
