@@ -219,6 +219,9 @@ void VecWorld::Step(const double* u_applied, StepBatch* out) {
     // CAV.
     VehicleState c1 = c0;
     if (has_cav) {
+      if (!std::isfinite(u_applied[e]))
+        throw std::invalid_argument("VecWorld::Step: CAV acceleration of env " + std::to_string(e) +
+                                    " is not finite");
       info.u_applied = EffectiveAcceleration(c0.v, u_applied[e], tau);
       info.power_c_W = energy_.Power(c0.v, info.u_applied);
       c1 = StepVehicle(c0, info.u_applied, tau);

@@ -159,7 +159,9 @@ class VecWorld {
   double LeaderAcceleration(int env) const;
 
   /// Applies u_applied[e] (m/s², CAV acceleration; ignored in A) to every env, fills
-  /// `out` (resized to E), auto-resets finished envs if enabled. Not thread-safe.
+  /// `out` (resized to E), auto-resets finished envs if enabled. The world does not clip
+  /// u to U (controllers do); it only applies the stop clamp. A non-finite u throws
+  /// std::invalid_argument (envs before it have already stepped). Not thread-safe.
   void Step(const double* u_applied, StepBatch* out);
 
   /// All mutable state (vehicles, clocks, RNGs, estimators, accumulators), binary. Load

@@ -265,6 +265,9 @@ TEST(VecWorld, ResetOntoChosenProfileTAndGap) {
   EXPECT_DOUBLE_EQ(obs[0], 15.0);
   EXPECT_DOUBLE_EQ(w.State(0).v_p, pool->profiles[4].speed[0]);
   EXPECT_THROW(w.ResetEnv(0, EnvResetOptions{9}), std::out_of_range);
+  StepBatch b;
+  const double bad = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(w.Step(&bad, &b), std::invalid_argument);
 }
 
 TEST(VecWorld, DriverPopulationIsSampled) {
