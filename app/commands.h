@@ -13,3 +13,5 @@ void RegisterSetsCommand(CLI::App& app);
 void RegisterCertifyCommand(CLI::App& app);
 
 }  // namespace ecodrive::app
+void RegisterTrainCommand(CLI::App& app);
+void RegisterExportCommand(CLI::App& app);

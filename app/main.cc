@@ -40,3 +40,5 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+  ecodrive::app::RegisterTrainCommand(app);
+  ecodrive::app::RegisterExportCommand(app);

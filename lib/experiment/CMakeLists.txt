@@ -10,11 +10,11 @@ add_library(ecodrive_experiment
   metrics_log.cc
   progress_reporter.cc
   stop_signal.cc
-  worker_pool.cc
   episode_record.cc
   certification_stage.cc
   policy_export.cc
   trainer.cc
+  policy_controller.cc
   # controllers, episode runner, trajectories (world engineer)
   controller_factory.cc
   idm_controller.cc

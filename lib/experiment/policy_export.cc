@@ -3,8 +3,11 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <sstream>
 #include <stdexcept>
 
+#include "lib/experiment/atomic_file.h"
+#include "lib/experiment/checkpoint_store.h"
 #include "lib/experiment/run_directory.h"
 #include "lib/rl/td3_agent.h"
 #include "lib/rl/torchscript_policy.h"
@@ -24,6 +27,45 @@ void ExportTrainedPolicy(const Td3Agent& agent, const ExperimentConfig& config, 
     std::filesystem::remove(tmp, ec);
     throw std::runtime_error("cannot write policy '" + path.string() + "'");
   }
+}
+
+std::filesystem::path ExportPolicyFromRun(const std::filesystem::path& source, const std::filesystem::path& out) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(source)) throw std::runtime_error("'" + source.string() + "' does not exist");
+  const bool is_file = fs::is_regular_file(source);
+  const fs::path run_root = is_file ? source.parent_path().parent_path() : source;
+  const RunDirectory run = RunDirectory::Open(run_root);
+  const ExperimentConfig config = run.LoadConfig();
+  Checkpoint checkpoint;
+  fs::path used = source;
+  if (is_file) {
+    ParsedCheckpoint parsed = ParseCheckpoint(ReadFileBytes(source));
+    if (parsed.status != CheckpointStatus::kOk) {
+      throw std::runtime_error("checkpoint " + source.string() + " is " + ToString(parsed.status));
+    }
+    checkpoint = std::move(parsed.checkpoint);
+  } else {
+    // Read-only look-up: unlike resuming, exporting must not rename damaged files.
+    const CheckpointStore store(run.checkpoints_dir(), config.train.checkpoint.keep);
+    const auto files = store.List();
+    for (auto it = files.rbegin(); it != files.rend() && used == source; ++it) {
+      ParsedCheckpoint parsed = ParseCheckpoint(ReadFileBytes(*it));
+      if (parsed.status == CheckpointStatus::kOk) {
+        checkpoint = std::move(parsed.checkpoint);
+        used = *it;
+      }
+    }
+    if (used == source) throw std::runtime_error("no valid checkpoint in " + run.checkpoints_dir().string());
+  }
+  if (checkpoint.config_hash != RunConfigHash(config)) {
+    throw std::runtime_error("checkpoint " + used.string() + " does not belong to " + run.config_path().string());
+  }
+  const int obs_dim = config.world.scenario == "C" ? 5 : 3;
+  Td3Agent agent(config.td3, obs_dim, 0);
+  std::istringstream in(checkpoint.Get("agent"));
+  agent.Load(in);
+  ExportTrainedPolicy(agent, config, out);
+  return used;
 }
 
 }  // namespace ecodrive

@@ -15,3 +15,14 @@ class Td3Agent;
 void ExportTrainedPolicy(const Td3Agent& agent, const ExperimentConfig& config, const std::filesystem::path& path);
 
 }  // namespace ecodrive
+
+namespace ecodrive {
+
+/// `ecodrive export`: the policy of a run directory (its newest valid checkpoint) or of one
+/// checkpoint file (RUN_DIR/checkpoints/ckpt-*.bin; the config is RUN_DIR/config.yaml).
+/// Throws std::runtime_error with a clear message if there is no valid checkpoint.
+/// @return the checkpoint file used
+std::filesystem::path ExportPolicyFromRun(const std::filesystem::path& run_or_checkpoint,
+                                          const std::filesystem::path& out);
+
+}  // namespace ecodrive
