@@ -6,10 +6,10 @@ add_executable(ecodrive
   cmd_evaluate.cc
   cmd_sets.cc
   cmd_certify.cc
+  cmd_train.cc
+  cmd_export.cc
 )
 target_include_directories(ecodrive PRIVATE ${ECODRIVE_ROOT})
 target_link_libraries(ecodrive PRIVATE ecodrive_config CLI11::CLI11 ${CMAKE_DL_LIBS} ecodrive_warnings)
 target_link_libraries(ecodrive PRIVATE ecodrive_safety)
 target_link_libraries(ecodrive PRIVATE ecodrive_experiment)
-  cmd_train.cc
-  cmd_export.cc

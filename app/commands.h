@@ -11,7 +11,7 @@ void RegisterCalibrateCommand(CLI::App& app);
 void RegisterEvaluateCommand(CLI::App& app);
 void RegisterSetsCommand(CLI::App& app);
 void RegisterCertifyCommand(CLI::App& app);
-
-}  // namespace ecodrive::app
 void RegisterTrainCommand(CLI::App& app);
 void RegisterExportCommand(CLI::App& app);
+
+}  // namespace ecodrive::app

@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   ecodrive::app::RegisterEvaluateCommand(app);
   ecodrive::app::RegisterSetsCommand(app);
   ecodrive::app::RegisterCertifyCommand(app);
+  ecodrive::app::RegisterTrainCommand(app);
+  ecodrive::app::RegisterExportCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -40,5 +42,3 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
-  ecodrive::app::RegisterTrainCommand(app);
-  ecodrive::app::RegisterExportCommand(app);
