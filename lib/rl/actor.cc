@@ -44,6 +44,14 @@ const torch::Tensor& ActorImpl::ForwardTape(const torch::Tensor& x, ActorTape& t
     tape.pre_tanh = torch::empty({batch, 1}, opts);
     tape.tanh = torch::empty({batch, 1}, opts);
     tape.action = torch::empty({batch, 1}, opts);
+    tape.grad_scaled = torch::empty({batch, 1}, opts);
+    tape.grad_out = torch::empty({batch, 1}, opts);
+    tape.grad_hidden.clear();
+    tape.grad_tmp.clear();
+    for (int h : hidden_) {
+      tape.grad_hidden.push_back(torch::empty({batch, h}, opts));
+      tape.grad_tmp.push_back(torch::empty({batch, h}, opts));
+    }
   }
   tape.input = x;
   const torch::Tensor* cur = &x;
@@ -61,14 +69,17 @@ const torch::Tensor& ActorImpl::ForwardTape(const torch::Tensor& x, ActorTape& t
 void ActorImpl::BackwardTape(ActorTape& tape, const torch::Tensor& grad_action,
                              std::vector<torch::Tensor>& grads) const {
   // da/dz = action_max (1 − tanh²).
-  tape.delta = at::tanh_backward(grad_action * action_max_, tape.tanh);
+  at::mul_out(tape.grad_scaled, grad_action, action_max_);
+  at::tanh_backward_out(tape.grad_out, tape.grad_scaled, tape.tanh);
+  const torch::Tensor* delta = &tape.grad_out;
   for (std::size_t l = layers_.size(); l-- > 0;) {
     const torch::Tensor& input = l == 0 ? tape.input : tape.hidden[l - 1];
-    at::mm_out(grads[2 * l], tape.delta.t(), input);  // dW = δᵀ x, [out, in]
-    at::sum_out(grads[2 * l + 1], tape.delta, 0);      // db = Σ_batch δ
+    at::mm_out(grads[2 * l], delta->t(), input);  // dW = δᵀ x, [out, in]
+    at::sum_out(grads[2 * l + 1], *delta, 0);      // db = Σ_batch δ
     if (l > 0) {
-      tape.delta_tmp = at::mm(tape.delta, layers_[l]->weight);  // [B, in]
-      tape.delta = at::threshold_backward(tape.delta_tmp, tape.hidden[l - 1], 0);
+      at::mm_out(tape.grad_tmp[l - 1], *delta, layers_[l]->weight);  // [B, in]
+      at::threshold_backward_out(tape.grad_hidden[l - 1], tape.grad_tmp[l - 1], tape.hidden[l - 1], 0);
+      delta = &tape.grad_hidden[l - 1];
     }
   }
 }

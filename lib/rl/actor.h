@@ -22,7 +22,10 @@ struct ActorTape {
   torch::Tensor tanh;                 ///< [B, 1]
   torch::Tensor action;               ///< [B, 1] = tanh × action_max
   torch::Tensor input;                ///< the normalised observations of the pass (not owned)
-  torch::Tensor delta, delta_tmp;     ///< backward scratch
+  // Backward scratch, allocated with the forward buffers: dL/dz of the output layer and
+  // dL/dh (pre- and post-ReLU mask) of each hidden layer.
+  torch::Tensor grad_scaled, grad_out;
+  std::vector<torch::Tensor> grad_hidden, grad_tmp;
 };
 
 /// Deterministic policy network. Layer l is a torch::nn::Linear "fc<l>" (the output layer is

@@ -49,7 +49,13 @@ const torch::Tensor& TwinCriticImpl::ForwardTape(const torch::Tensor& input, Twi
   const int64_t batch = input.size(0);
   if (tape.hidden.size() != hidden_.size() || !tape.q.defined() || tape.q.size(1) != batch) {
     tape.hidden.clear();
-    for (int h : hidden_) tape.hidden.push_back(torch::empty({2, batch, h}, input.options()));
+    tape.grad_hidden.clear();
+    tape.grad_tmp.clear();
+    for (int h : hidden_) {
+      tape.hidden.push_back(torch::empty({2, batch, h}, input.options()));
+      tape.grad_hidden.push_back(torch::empty({2, batch, h}, input.options()));
+      tape.grad_tmp.push_back(torch::empty({2, batch, h}, input.options()));
+    }
     tape.q = torch::empty({2, batch, 1}, input.options());
   }
   tape.input = input.unsqueeze(0).expand({2, batch, input.size(1)});
@@ -71,9 +77,9 @@ void TwinCriticImpl::BackwardTape(TwinCriticTape& tape, const torch::Tensor& gra
     at::bmm_out(grads[2 * l], input.transpose(1, 2), *delta);  // dW = xᵀ δ, [2, in, out]
     at::sum_out(grads[2 * l + 1], *delta, {1}, /*keepdim=*/true);
     if (l > 0) {
-      tape.delta_tmp = at::bmm(*delta, weights_[l].transpose(1, 2));
-      tape.delta = at::threshold_backward(tape.delta_tmp, tape.hidden[l - 1], 0);
-      delta = &tape.delta;
+      at::bmm_out(tape.grad_tmp[l - 1], *delta, weights_[l].transpose(1, 2));
+      at::threshold_backward_out(tape.grad_hidden[l - 1], tape.grad_tmp[l - 1], tape.hidden[l - 1], 0);
+      delta = &tape.grad_hidden[l - 1];
     }
   }
 }
@@ -82,8 +88,15 @@ const torch::Tensor& TwinCriticImpl::ForwardQ1Tape(const torch::Tensor& input, C
   const int64_t batch = input.size(0);
   if (tape.hidden.size() != hidden_.size() || !tape.q1.defined() || tape.q1.size(0) != batch) {
     tape.hidden.clear();
-    for (int h : hidden_) tape.hidden.push_back(torch::empty({batch, h}, input.options()));
+    tape.grad_hidden.clear();
+    tape.grad_tmp.clear();
+    for (int h : hidden_) {
+      tape.hidden.push_back(torch::empty({batch, h}, input.options()));
+      tape.grad_hidden.push_back(torch::empty({batch, h}, input.options()));
+      tape.grad_tmp.push_back(torch::empty({batch, h}, input.options()));
+    }
     tape.q1 = torch::empty({batch, 1}, input.options());
+    tape.grad_action = torch::empty({batch, 1}, input.options());
   }
   const torch::Tensor* cur = &input;
   for (std::size_t l = 0; l < hidden_.size(); ++l) {
@@ -98,12 +111,12 @@ const torch::Tensor& TwinCriticImpl::ForwardQ1Tape(const torch::Tensor& input, C
 const torch::Tensor& TwinCriticImpl::BackwardQ1ToAction(CriticInputGradTape& tape, const torch::Tensor& grad_q1) const {
   const torch::Tensor* delta = &grad_q1;
   for (std::size_t l = weights_.size(); l-- > 1;) {
-    tape.delta_tmp = at::mm(*delta, weights_[l][0].t());
-    tape.delta = at::threshold_backward(tape.delta_tmp, tape.hidden[l - 1], 0);
-    delta = &tape.delta;
+    at::mm_out(tape.grad_tmp[l - 1], *delta, weights_[l][0].t());
+    at::threshold_backward_out(tape.grad_hidden[l - 1], tape.grad_tmp[l - 1], tape.hidden[l - 1], 0);
+    delta = &tape.grad_hidden[l - 1];
   }
   // dQ1/da uses the action row (index obs_dim) of the first layer's [in, out] weights.
-  tape.grad_action = at::mm(*delta, weights_[0][0].narrow(0, obs_dim_, 1).t());
+  at::mm_out(tape.grad_action, *delta, weights_[0][0].narrow(0, obs_dim_, 1).t());
   return tape.grad_action;
 }
 

@@ -20,7 +20,7 @@ struct TwinCriticTape {
   torch::Tensor input;                ///< [2, B, obs_dim + 1] (expanded view, not owned)
   std::vector<torch::Tensor> hidden;  ///< post-ReLU, [2, B, hidden[l]]
   torch::Tensor q;                    ///< [2, B, 1]
-  torch::Tensor delta, delta_tmp;     ///< backward scratch
+  std::vector<torch::Tensor> grad_hidden, grad_tmp;  ///< backward scratch, [2, B, hidden[l]]
 };
 
 /// Activations of a pass through critic 1 alone (for the actor's gradient dQ1/da).
@@ -28,7 +28,7 @@ struct CriticInputGradTape {
   std::vector<torch::Tensor> hidden;  ///< [B, hidden[l]]
   torch::Tensor q1;                   ///< [B, 1]
   torch::Tensor grad_action;          ///< [B, 1] dL/da of the last backward
-  torch::Tensor delta, delta_tmp;
+  std::vector<torch::Tensor> grad_hidden, grad_tmp;  ///< backward scratch, [B, hidden[l]]
 };
 
 /// Two independent critics Q_k(s, a) = W_L relu(… relu(W_0 [obs_n, a] + b_0) …) + b_L, k = 1, 2,
