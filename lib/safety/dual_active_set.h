@@ -51,9 +51,10 @@ bool KktHolds(const KktResiduals& r, const Eigen::VectorXd& f, const KktToleranc
 
 /// Scratch storage of the fast path (one per thread).
 struct DualActiveSetWorkspace {
-  Eigen::VectorXd zu, s0, slack, lambda_p, mu, Gz;
-  Eigen::MatrixXd Mpp, Mpp_full;
-  std::vector<int> active;
+  Eigen::VectorXd zu, s0, slack, lambda_p, mu, tmp;
+  Eigen::MatrixXd L;      ///< Cholesky factor of M_PP (top-left k×k)
+  int k = 0;              ///< working-set size
+  std::vector<int> rows;  ///< working-set rows, in factor order
 };
 
 /// Outcome of the fast path.
