@@ -23,7 +23,10 @@ td3:
 train:
   algorithm: rl
   episodes: 5000
-  num_envs: 8
+  # E = 1 is the paper's loop exactly (act -> certify -> store -> update per transition);
+  # train_pipeline_benchmark measures ~0.43 ms per certified transition here (~11 min
+  # for the 1.5 M transitions). Run a second seed or the rl baseline on the other core.
+  num_envs: 1
   checkpoint:
     every_episodes: 100
     keep: 3

@@ -9,6 +9,7 @@ world:
   episode_steps: 300
 mpc:
   horizon: 50
+  threads: 1   # one env: the certifier's second thread would only add hand-over latency
   r_l: 50.0
 td3:
   replay_capacity: 20000
@@ -25,7 +26,10 @@ td3:
 train:
   algorithm: rmpc_rl
   episodes: 5000
-  num_envs: 8
+  # E = 1 is the paper's loop exactly (act -> certify -> store -> update per transition);
+  # train_pipeline_benchmark measures ~0.43 ms per certified transition here (~11 min
+  # for the 1.5 M transitions). Run a second seed or the rl baseline on the other core.
+  num_envs: 1
   stored_action: u_L
   checkpoint:
     every_episodes: 100
