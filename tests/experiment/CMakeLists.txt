@@ -5,5 +5,8 @@ ecodrive_add_test(experiment_tests
     run_directory_test.cc
     trainer_test.cc
   LIBS ecodrive_experiment)
+# The real `ecodrive train` process killed and resumed (needs the binary).
+ecodrive_add_test(train_process_tests SOURCES train_process_test.cc LIBS ecodrive_experiment)
+add_dependencies(train_process_tests ecodrive)
 # Controllers, episode runner and trajectory CSV (world engineer).
 ecodrive_add_test(experiment_runner_tests SOURCES episode_runner_test.cc controller_factory_test.cc LIBS ecodrive_experiment)

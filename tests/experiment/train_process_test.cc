@@ -1,0 +1,154 @@
+// End to end: the real `ecodrive train` process is SIGKILLed (or SIGTERMed) mid-run, then
+// `ecodrive train --resume` finishes it; the final agent/world state and the metrics equal
+// those of an uninterrupted process run bit for bit.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "lib/experiment/atomic_file.h"
+#include "lib/experiment/checkpoint.h"
+#include "lib/experiment/episode_record.h"
+
+namespace ecodrive {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kBinary = std::string(ECODRIVE_BINARY_DIR) + "/bin/ecodrive";
+const std::string kConfig = std::string(ECODRIVE_SOURCE_DIR) + "/configs/quick_train.yaml";
+constexpr int kEpisodes = 60;
+
+pid_t Spawn(const std::vector<std::string>& args) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    // Quiet child: progress goes to a file, not the test log.
+    ::execv(kBinary.c_str(), argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+int Wait(pid_t pid, int* signal_out = nullptr) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (signal_out) *signal_out = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::vector<std::string> TrainArgs(const fs::path& out) {
+  return {kBinary, "train", kConfig, "--out", out.string(), "--data-dir", ECODRIVE_SHARED_DATA,
+          "--set", "train.episodes=" + std::to_string(kEpisodes), "--progress-interval", "1000"};
+}
+
+std::vector<std::string> ResumeArgs(const fs::path& run) {
+  return {kBinary, "train", "--resume", run.string(), "--data-dir", ECODRIVE_SHARED_DATA};
+}
+
+fs::path TempRun(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("ecodrive_process_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+/// Waits until `file` exists (or the process ended); true if it appeared while running.
+bool WaitForFile(pid_t pid, const fs::path& file) {
+  for (int i = 0; i < 60000; ++i) {
+    if (fs::exists(file)) return true;
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) return false;
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+  return false;
+}
+
+std::string MetricsWithoutTimings(const fs::path& run) {
+  std::istringstream in(ReadFileBytes(run / "metrics.csv"));
+  std::string out;
+  for (std::string line; std::getline(in, line);) {
+    for (int i = 0; i < EpisodeRecord::kTimingColumns; ++i) line = line.substr(0, line.rfind(','));
+    out += line + "\n";
+  }
+  return out;
+}
+
+Checkpoint Final(const fs::path& run) {
+  char name[64];
+  std::snprintf(name, sizeof name, "ckpt-%08d.bin", kEpisodes);
+  const ParsedCheckpoint p = ParseCheckpoint(ReadFileBytes(run / "checkpoints" / name));
+  EXPECT_EQ(p.status, CheckpointStatus::kOk);
+  return p.checkpoint;
+}
+
+void ExpectSameRun(const fs::path& ref, const fs::path& got) {
+  EXPECT_EQ(MetricsWithoutTimings(got), MetricsWithoutTimings(ref));
+  const Checkpoint a = Final(ref), b = Final(got);
+  // Networks, targets, Adam states, counters, RNGs and replay buffer; world; certifier.
+  for (const char* section : {"agent", "world", "certifier"}) {
+    EXPECT_TRUE(a.Get(section) == b.Get(section)) << "section " << section << " differs";
+  }
+  EXPECT_TRUE(fs::exists(got / "policy.pt"));
+}
+
+class TrainProcess : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    ref_ = TempRun("reference");
+    ASSERT_EQ(Wait(Spawn(TrainArgs(ref_))), 0);
+  }
+  static void TearDownTestSuite() { fs::remove_all(ref_); }
+  static fs::path ref_;
+};
+fs::path TrainProcess::ref_;
+
+TEST_F(TrainProcess, SigkillMidRunThenResumeEqualsUninterrupted) {
+  const fs::path run = TempRun("sigkill");
+  const pid_t pid = Spawn(TrainArgs(run));
+  ASSERT_TRUE(WaitForFile(pid, run / "checkpoints" / "ckpt-00000006.bin")) << "run ended before the kill";
+  ::kill(pid, SIGKILL);
+  int sig = 0;
+  Wait(pid, &sig);
+  ASSERT_EQ(sig, SIGKILL);
+  ASSERT_FALSE(fs::exists(run / "policy.pt"));
+  EXPECT_EQ(Wait(Spawn(ResumeArgs(run))), 0);
+  ExpectSameRun(ref_, run);
+  fs::remove_all(run);
+}
+
+TEST_F(TrainProcess, SigtermWritesACheckpointExits143AndResumesExactly) {
+  const fs::path run = TempRun("sigterm");
+  const pid_t pid = Spawn(TrainArgs(run));
+  ASSERT_TRUE(WaitForFile(pid, run / "checkpoints" / "ckpt-00000004.bin")) << "run ended before the signal";
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(Wait(pid), 143);
+  ASSERT_FALSE(fs::exists(run / "policy.pt"));
+  EXPECT_EQ(Wait(Spawn(ResumeArgs(run))), 0);
+  ExpectSameRun(ref_, run);
+  fs::remove_all(run);
+}
+
+TEST_F(TrainProcess, BadConfigFailsBeforeTraining) {
+  const fs::path run = TempRun("bad");
+  std::vector<std::string> args = TrainArgs(run);
+  args.push_back("--set");
+  args.push_back("world.leader.source=drive_cycle");
+  args.push_back("--set");
+  args.push_back("world.leader.file=drive_cycles/none.csv");
+  EXPECT_EQ(Wait(Spawn(args)), 2);
+  EXPECT_FALSE(fs::exists(run));
+  EXPECT_EQ(Wait(Spawn({kBinary, "train", kConfig, "--out", run.string(), "--set", "td3.gamma=7"})), 2);
+  EXPECT_FALSE(fs::exists(run));
+}
+
+}  // namespace
+}  // namespace ecodrive
