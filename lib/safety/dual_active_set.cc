@@ -100,13 +100,14 @@ KktResiduals ComputeKkt(const CondensedQp& qp, const QpInstance& inst, const Eig
   r.dual = std::max(0.0, -lambda.minCoeff());
   r.stationarity = (qp.H * z + inst.f + qp.G.transpose() * lambda).cwiseAbs().maxCoeff();
   r.complementarity = (lambda.array() * slack.array()).abs().maxCoeff();
+  r.lambda_max = lambda.cwiseAbs().maxCoeff();
   return r;
 }
 
 bool KktHolds(const KktResiduals& r, const Eigen::VectorXd& f, const KktTolerances& tol) {
-  const double scale = 1.0 + f.cwiseAbs().maxCoeff();
+  const double scale = 1.0 + std::max(f.cwiseAbs().maxCoeff(), r.lambda_max);
   return r.primal <= tol.primal && r.dual <= tol.dual && r.stationarity <= tol.stationarity * scale &&
-         r.complementarity <= tol.complementarity;
+         r.complementarity <= tol.complementarity * (1.0 + r.lambda_max);
 }
 
 void SolveDualActiveSet(const CondensedQp& qp, const QpInstance& inst, const std::vector<int>& guess,

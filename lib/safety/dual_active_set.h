@@ -32,10 +32,12 @@ struct KktResiduals {
   double dual = 0.0;            ///< max(−λ, 0)
   double stationarity = 0.0;    ///< ‖H z + f + Gᵀ λ‖∞
   double complementarity = 0.0; ///< max |λᵢ (h − G z)ᵢ|
+  double lambda_max = 0.0;      ///< ‖λ‖∞ (scale of the rounding in the two above)
 };
 
-/// Tolerances of the verification (primal/complementarity in the units of h: m, m/s,
-/// m/s²; stationarity relative to 1 + ‖f‖∞).
+/// Tolerances of the verification: primal in the units of h (m, m/s, m/s²); stationarity
+/// relative to 1 + max(‖f‖∞, ‖λ‖∞) and complementarity relative to 1 + ‖λ‖∞ (multipliers
+/// reach 10⁴ when many stages are active, and rounding scales with them).
 struct KktTolerances {
   double primal = 1e-8;
   double dual = 0.0;
