@@ -200,7 +200,8 @@ std::vector<std::string> CaseResult::Values() const {
 }
 
 CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& x_final,
-                              const std::vector<double>& ap0, const CaseMetricContext& ctx) {
+                              const PhysicalState& final_state, const std::vector<double>& ap0,
+                              const CaseMetricContext& ctx) {
   const ExperimentConfig& cfg = *ctx.config;
   const bool no_cav = cfg.world.scenario == "A";
   const double tau = cfg.world.dynamics.tau;
@@ -214,10 +215,23 @@ CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& 
   r.cav_kj_per_km = no_cav ? kNaN : s.kj_per_km_c;
   r.hdv_kj_per_km = s.kj_per_km_h;
   r.holistic_kj_per_km = s.holistic_kj_per_km;
-  r.min_gap_pc = s.min_gap_pc;
-  r.min_gap_ch = no_cav ? kNaN : s.min_gap_ch;
-  r.collisions = s.collisions;
-  r.collisions_ch = no_cav ? 0 : s.collisions_ch;
+  // Gaps at k = 0..N from the positions (A: PV–HDV); collisions count k = 1..N.
+  const double collision_gap = cfg.world.dynamics.collision_gap;
+  r.min_gap_pc = std::numeric_limits<double>::infinity();
+  r.min_gap_ch = no_cav ? kNaN : std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= n; ++k) {
+    const PhysicalState st = k < n ? PhysicalState{rows[k].s_p, rows[k].v_p, rows[k].s_c, rows[k].v_c, rows[k].s_h,
+                                                   rows[k].v_h}
+                                   : final_state;
+    const double gap_pc = no_cav ? st.s_p - st.s_h : st.s_p - st.s_c;
+    r.min_gap_pc = std::min(r.min_gap_pc, gap_pc);
+    if (k > 0 && gap_pc <= collision_gap) ++r.collisions;
+    if (!no_cav) {
+      const double gap_ch = st.s_c - st.s_h;
+      r.min_gap_ch = std::min(r.min_gap_ch, gap_ch);
+      if (k > 0 && gap_ch <= collision_gap) ++r.collisions_ch;
+    }
+  }
   r.mean_abs_T_error = s.mean_abs_T_error;
   r.final_T_hat = s.final_T_hat;
 
@@ -390,7 +404,7 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
         ctx.config = &cfg;
         ctx.sets = sets.get();
         ctx.transient_s = config.eval.transient_s;
-        CaseResult row = ComputeCaseMetrics(trace, world.CarFollowingState(0), recorder.ap0(), ctx);
+        CaseResult row = ComputeCaseMetrics(trace, world.CarFollowingState(0), world.State(0), recorder.ap0(), ctx);
         row.case_index = ec.index;
         row.case_name = ec.name;
         row.controller = spec.label;

@@ -74,10 +74,13 @@ struct CaseMetricContext {
   double transient_s = 0.0;
 };
 
-/// Metrics of a finished episode: `trace` from RunEpisode, `x_final` = x(N) (the world's
-/// car-following state after the last step), `ap0[k]` = ā_p(0|k) (may be empty: a_p(k)).
+/// Metrics of a finished episode: `trace` from RunEpisode, `x_final` = x(N) and `final_state`
+/// (the world's state after the last step), `ap0[k]` = ā_p(0|k) (may be empty: a_p(k)).
+/// Gaps, collisions and TTC are computed here from the positions (k = 0..N), not taken from
+/// the world's summary; energies are the summary's.
 CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& x_final,
-                              const std::vector<double>& ap0, const CaseMetricContext& context);
+                              const PhysicalState& final_state, const std::vector<double>& ap0,
+                              const CaseMetricContext& context);
 
 struct EvaluationOptions {
   std::string out_dir;                 ///< created if needed; cases.csv etc. go here

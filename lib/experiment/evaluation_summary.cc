@@ -164,7 +164,7 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
     const ControllerSummary* base = Find(rows, "rmpc", d0);
     if (!base) continue;
     for (const auto& r : rows) {
-      if (r.d0 != d0 || r.controller == "rmpc") continue;
+      if (r.d0 != d0 || r.controller == "rmpc" || r.scenario == "A") continue;  // A: HDV only
       if (!header) {
         o << "## Mean holistic consumption relative to `rmpc`\n\n| controller | d0 (m) | below rmpc (%) |\n|---|---|---|\n";
         header = true;

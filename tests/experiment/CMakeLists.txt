@@ -10,3 +10,6 @@ ecodrive_add_test(train_process_tests SOURCES train_process_test.cc LIBS ecodriv
 add_dependencies(train_process_tests ecodrive)
 # Controllers, episode runner and trajectory CSV (world engineer).
 ecodrive_add_test(experiment_runner_tests SOURCES episode_runner_test.cc controller_factory_test.cc LIBS ecodrive_experiment)
+
+# Evaluation: cases, metrics, Table IV summary, report script (evaluation engineer).
+ecodrive_add_test(evaluation_tests SOURCES evaluation_test.cc LIBS ecodrive_experiment)

@@ -1,0 +1,65 @@
+// `ecodrive evaluate CONFIG [--policy LABEL=policy.pt ...] --out DIR`: every evaluation case
+// (config `eval`) for every listed controller; writes cases.csv, summary.csv, summary.md.
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/commands.h"
+#include "app/config_options.h"
+#include "lib/experiment/evaluation.h"
+#include "lib/experiment/evaluation_summary.h"
+#include "lib/experiment/progress_reporter.h"
+#include "lib/rl/math_threads.h"
+
+namespace ecodrive::app {
+namespace {
+
+struct EvaluateOptions {
+  ConfigOptions config;
+  std::vector<std::string> policies;
+  std::string out;
+  int threads = 0;
+  bool quiet = false;
+};
+
+void RunEvaluate(const EvaluateOptions& o) {
+  ExperimentConfig config = o.config.Load();
+  if (o.threads > 0) config.eval.threads = o.threads;
+  LimitMathThreads(1);  // parallelism is over cases; one LibTorch thread per policy call
+  EvaluationOptions eo;
+  eo.out_dir = o.out;
+  eo.policies = o.policies;
+  eo.log = &std::cerr;
+  if (!o.quiet) {
+    eo.progress = &std::cerr;
+    eo.live_progress = ProgressReporter::StderrIsTerminal();
+  }
+  const EvaluationResult result = RunEvaluation(config, eo);
+  const auto summary = SummariseCases(result.rows, result.controllers, result.standstill_distances);
+  WriteSummaryCsv(summary, o.out + "/summary.csv");
+  WriteSummaryMarkdown(result, summary, config, o.out + "/summary.md");
+  std::cout << "evaluate: " << result.rows.size() << " episodes (" << result.cases.cases.size() << " cases) in "
+            << result.wall_time_s << " s on " << result.threads << " threads\n";
+  for (const auto& s : summary)
+    std::cout << "  " << s.controller << " (d0 " << s.d0 << " m): holistic kJ/km least " << s.least << ", most "
+              << s.most << ", mean " << s.mean << "; collisions " << s.collision_steps << ", violations "
+              << s.constraint_violations << ", fallbacks " << s.fallbacks << "\n";
+  std::cout << "results: " << o.out << "/cases.csv, " << o.out << "/summary.md\n";
+}
+
+}  // namespace
+
+void RegisterEvaluateCommand(CLI::App& app) {
+  auto o = std::make_shared<EvaluateOptions>();
+  CLI::App* cmd = app.add_subcommand("evaluate", "Evaluate controllers on the calibrated real cases (paper Table IV)");
+  o->config.AddTo(cmd, true);
+  cmd->add_option("--policy", o->policies, "policy of a learning controller: --policy rmpc_rl=runs/x/policy.pt")
+      ->type_name("LABEL=PATH");
+  cmd->add_option("--out", o->out, "output directory (cases.csv, summary.md, trajectories/)")->required();
+  cmd->add_option("--threads", o->threads, "worker threads over cases (default: eval.threads)");
+  cmd->add_flag("--quiet", o->quiet, "no progress bar");
+  cmd->callback([o] { RunEvaluate(*o); });
+}
+
+}  // namespace ecodrive::app

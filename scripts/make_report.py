@@ -1,0 +1,380 @@
+#!/usr/bin/python3
+"""Figures and report.md from `ecodrive evaluate` directories and `ecodrive train` run dirs.
+
+    /usr/bin/python3 scripts/make_report.py --eval results/eval_paper \
+        [--scenarios results/eval_scenarios] [--runs runs/paper_rmpc_rl_s1 runs/paper_rl_s1 ...] \
+        --out results/report
+
+Figures (PNG, in OUT/figures): tube trajectory in (x1, x2) with the constraint lines, the
+tightened set and the nominal plan; PV/CAV/HDV speeds per controller; RL action vs
+certified action; training reward curves (mean and spread over seeds); holistic energy
+distributions per controller; HDV energy distributions for scenarios A/B/C; calibrated T
+distribution; T-hat over time against the true T. OUT/report.md embeds them next to the
+evaluation's summary table(s). Every figure whose inputs are missing is skipped with a note.
+Needs matplotlib and numpy only (the system python, /usr/bin/python3).
+"""
+
+import argparse
+import csv
+import glob
+import json
+import math
+import os
+import re
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+try:
+    import yaml
+except ImportError:  # config.yaml is only used for labels
+    yaml = None
+
+COLORS = {"idm": "tab:gray", "rmpc": "tab:blue", "rmpc_rl": "tab:green", "rl": "tab:red"}
+
+
+def color(label, i=0):
+    return COLORS.get(label, "C%d" % (i % 10))
+
+
+def read_csv(path):
+    """Rows as dicts; numeric fields converted to float where possible."""
+    with open(path, newline="") as f:
+        lines = [l for l in f if not l.startswith("#")]
+    rows = []
+    for r in csv.DictReader(lines):
+        out = {}
+        for k, v in r.items():
+            try:
+                out[k] = float(v)
+            except (TypeError, ValueError):
+                out[k] = v
+        rows.append(out)
+    return rows
+
+
+def col(rows, key):
+    return np.array([r[key] for r in rows], dtype=float)
+
+
+def load_yaml(path):
+    if yaml is None or not os.path.exists(path):
+        return {}
+    with open(path) as f:
+        return yaml.safe_load(f) or {}
+
+
+class EvalDir:
+    """One `ecodrive evaluate` output directory."""
+
+    def __init__(self, path):
+        self.path = path
+        self.cases = read_csv(os.path.join(path, "cases.csv"))
+        self.config = load_yaml(os.path.join(path, "config.yaml"))
+        self.controllers = []
+        for r in self.cases:
+            if r["controller"] not in self.controllers:
+                self.controllers.append(r["controller"])
+        self.d0s = sorted({r["d0_m"] for r in self.cases})
+        self.sets = None
+        p = os.path.join(path, "tube_sets.json")
+        if os.path.exists(p):
+            with open(p) as f:
+                self.sets = json.load(f)
+        self.trajectories = {}  # (case_name, controller, d0 or None) -> rows
+        for p in sorted(glob.glob(os.path.join(path, "trajectories", "*.csv"))):
+            parts = os.path.basename(p)[:-4].split("__")
+            d0 = float(parts[2][3:]) if len(parts) > 2 and parts[2].startswith("d0_") else None
+            self.trajectories[(parts[0], parts[1], d0)] = read_csv(p)
+        self.scenario = {r["controller"]: r["scenario"] for r in self.cases}
+
+    def safe_d0(self):
+        """The largest d0 run (the safe formulation when both were run)."""
+        return self.d0s[-1]
+
+    def rows(self, controller, d0=None):
+        d0 = self.safe_d0() if d0 is None else d0
+        return [r for r in self.cases if r["controller"] == controller and r["d0_m"] == d0]
+
+    def trajectory(self, controller, d0=None):
+        """The trajectory of `controller` (first recorded case), at d0 (safe d0 by default)."""
+        want = self.safe_d0() if d0 is None else d0
+        for (case, ctrl, tr_d0), rows in self.trajectories.items():
+            if ctrl == controller and (tr_d0 is None or tr_d0 == want):
+                return case, rows
+        return None, None
+
+
+def savefig(fig, out_dir, name, made):
+    path = os.path.join(out_dir, name)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    made.append(name)
+    return path
+
+
+def fig_tube(ev, out_dir, made, notes):
+    ctrls = [c for c in ev.controllers if ev.scenario.get(c) != "A"]
+    ctrls = [c for c in ctrls if ev.trajectory(c)[1] and np.isfinite(col(ev.trajectory(c)[1], "x_nom1")).any()]
+    if not ctrls or ev.sets is None:
+        notes.append("tube trajectory: no B/C trajectory with a nominal plan or no tube_sets.json")
+        return
+    s = ev.sets
+    fig, axes = plt.subplots(1, len(ctrls), figsize=(5.2 * len(ctrls), 4.4), squeeze=False)
+    Z = np.array(s["Z"]["vertices"])
+    for ax, c in zip(axes[0], ctrls):
+        case, tr = ev.trajectory(c)
+        x1, x2 = col(tr, "x1"), col(tr, "x2")
+        n1, n2 = col(tr, "x_nom1"), col(tr, "x_nom2")
+        ok = np.isfinite(n1) & np.isfinite(n2)
+        for k in np.nonzero(ok)[0][:: max(1, ok.sum() // 12)]:
+            poly = Z + np.array([n1[k], n2[k]])
+            ax.fill(poly[:, 0], poly[:, 1], color="tab:orange", alpha=0.12, lw=0)
+        ax.plot(n1[ok], n2[ok], "--", color="tab:orange", lw=1.2, label=r"nominal $\bar x^*(0|k)$")
+        ax.plot(x1, x2, "-", color=color(c), lw=1.2, label="actual x(k)")
+        ax.plot(x1[:1], x2[:1], "o", color="k", ms=4, label="k = 0")
+        X, Xb = s["X"], s["X_bar"]
+        ax.axvline(X["x1_min"], color="k", lw=1.2, label="X bounds")
+        for v in (X["x2_min"], X["x2_max"]):
+            ax.axhline(v, color="k", lw=1.2)
+        ax.axvline(Xb["x1_min"], color="k", ls=":", lw=1, label=r"$\bar X$ = X ⊖ Z")
+        for v in (Xb["x2_min"], Xb["x2_max"]):
+            ax.axhline(v, color="k", ls=":", lw=1)
+        lo = min(X["x1_min"] - 1, np.nanmin(x1) - 1)
+        hi = max(np.nanmax(x1) + 1, 5)
+        ax.set_xlim(lo, hi)
+        ax.set_ylim(min(X["x2_min"], np.nanmin(x2)) - 0.8, max(X["x2_max"], np.nanmax(x2)) + 0.8)
+        ax.set_xlabel(r"$x_1 = s_{pc} - h v_c - d_0$ (m)")
+        ax.set_ylabel(r"$x_2 = v_p - v_c$ (m/s)")
+        ax.set_title("%s, %s (T = %.2f s)" % (c, case, tr[0]["T_true"]))
+        ax.legend(fontsize=7, loc="best")
+    savefig(fig, out_dir, "tube_trajectory.png", made)
+
+
+def fig_velocity(ev, out_dir, made, notes):
+    ctrls = [c for c in ev.controllers if ev.trajectory(c)[1]]
+    if not ctrls:
+        notes.append("velocity profiles: no trajectories")
+        return
+    fig, axes = plt.subplots(len(ctrls), 1, figsize=(8, 2.3 * len(ctrls)), sharex=True, squeeze=False)
+    for ax, c in zip(axes[:, 0], ctrls):
+        case, tr = ev.trajectory(c)
+        t = col(tr, "t_s")
+        ax.plot(t, col(tr, "v_p"), color="k", lw=1.2, label="PV")
+        if ev.scenario.get(c) != "A":
+            ax.plot(t, col(tr, "v_c"), color=color(c), lw=1.2, label="CAV")
+        ax.plot(t, col(tr, "v_h"), color="tab:purple", lw=1.0, ls="--", label="HDV")
+        ax.set_ylabel("speed (m/s)")
+        ax.set_title("%s (%s, T = %.2f s)" % (c, case, tr[0]["T_true"]), fontsize=9)
+        ax.legend(fontsize=7, ncol=3, loc="lower right")
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel("time (s)")
+    savefig(fig, out_dir, "velocity_profiles.png", made)
+
+
+def fig_actions(ev, out_dir, made, notes):
+    ctrls = []
+    for c in ev.controllers:
+        tr = ev.trajectory(c)[1]
+        if tr and np.isfinite(col(tr, "u_rl")).any():
+            ctrls.append(c)
+    if not ctrls:
+        notes.append("RL vs certified action: no trajectory with an RL action (needs rmpc_rl / rl policies)")
+        return
+    fig, axes = plt.subplots(len(ctrls), 1, figsize=(8, 2.6 * len(ctrls)), sharex=True, squeeze=False)
+    for ax, c in zip(axes[:, 0], ctrls):
+        case, tr = ev.trajectory(c)
+        t = col(tr, "t_s")
+        ax.plot(t, col(tr, "u_rl"), color="tab:red", lw=1.0, label=r"RL action $u_L$")
+        ax.plot(t, col(tr, "u_c"), color=color(c), lw=1.2, label="applied (certified) $u_s$")
+        ax.set_ylabel(r"accel. (m/s$^2$)")
+        ax.set_title("%s (%s)" % (c, case), fontsize=9)
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel("time (s)")
+    savefig(fig, out_dir, "rl_vs_certified_action.png", made)
+
+
+def smooth(y, w):
+    if w <= 1 or len(y) < w:
+        return y
+    k = np.ones(w) / w
+    return np.convolve(y, k, mode="valid")
+
+
+def fig_training(runs, out_dir, made, notes):
+    groups = {}
+    for run in runs:
+        path = os.path.join(run, "metrics.csv")
+        if not os.path.exists(path):
+            notes.append("training curves: %s has no metrics.csv" % run)
+            continue
+        cfg = load_yaml(os.path.join(run, "config.yaml"))
+        algo = (cfg.get("train") or {}).get("algorithm") or re.sub(r"_s\d+$", "", os.path.basename(run.rstrip("/")))
+        scen = (cfg.get("world") or {}).get("scenario", "")
+        label = "%s%s" % (algo, "" if scen in ("", "C") else " (%s)" % scen)
+        rows = read_csv(path)
+        if rows:
+            groups.setdefault(label, []).append(col(rows, "return"))
+    if not groups:
+        notes.append("training curves: no run directories given")
+        return
+    fig, ax = plt.subplots(figsize=(7.5, 4))
+    for i, (label, curves) in enumerate(sorted(groups.items())):
+        n = min(len(c) for c in curves)
+        w = max(1, n // 50)
+        Y = np.array([smooth(c[:n], w) for c in curves])
+        x = np.arange(Y.shape[1]) + w
+        m = Y.mean(axis=0)
+        ax.plot(x, m, color=color(label.split()[0], i), label="%s (%d seed%s)" % (label, len(curves), "s" * (len(curves) > 1)))
+        if len(curves) > 1:
+            ax.fill_between(x, Y.min(axis=0), Y.max(axis=0), color=color(label.split()[0], i), alpha=0.2)
+    ax.set_xlabel("episode")
+    ax.set_ylabel("episode return (moving mean)")
+    ax.set_title("Training reward (band: min–max over seeds)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    savefig(fig, out_dir, "training_rewards.png", made)
+
+
+def fig_energy(ev, out_dir, made, notes):
+    ctrls = ev.controllers
+    fig, axes = plt.subplots(1, len(ev.d0s), figsize=(6.5 * len(ev.d0s), 4), squeeze=False)
+    for ax, d0 in zip(axes[0], ev.d0s):
+        data = [col(ev.rows(c, d0), "holistic_kj_per_km") for c in ctrls]
+        lo = min(np.nanmin(d) for d in data)
+        hi = max(np.nanmax(d) for d in data)
+        bins = np.linspace(lo, hi, 30) if hi > lo else 10
+        for i, (c, d) in enumerate(zip(ctrls, data)):
+            ax.hist(d, bins=bins, alpha=0.55, color=color(c, i), label="%s (mean %.1f)" % (c, np.nanmean(d)))
+        ax.set_xlabel("holistic consumption (kJ/km)")
+        ax.set_ylabel("cases")
+        ax.set_title("d0 = %.1f m" % d0)
+        ax.legend(fontsize=8)
+    savefig(fig, out_dir, "holistic_energy_distribution.png", made)
+
+
+def fig_hdv_scenarios(evs, out_dir, made, notes):
+    series = []  # (label, values)
+    for ev in evs:
+        for c in ev.controllers:
+            sc = ev.scenario.get(c, "?")
+            label = "%s: %s" % (sc, c)
+            if any(l == label for l, _ in series):
+                continue
+            series.append((label, col(ev.rows(c), "hdv_kj_per_km")))
+    scen = {l.split(":")[0] for l, _ in series}
+    if len(scen) < 2:
+        notes.append("HDV energy per scenario: fewer than two scenarios evaluated")
+        return
+    series.sort()
+    fig, ax = plt.subplots(figsize=(7.5, 4))
+    ax.boxplot([v for _, v in series], labels=[l for l, _ in series], showmeans=True)
+    ax.set_ylabel("HDV consumption (kJ/km)")
+    ax.set_title("HDV energy per scenario (A: no CAV; B: CAV-only objective; C: holistic)")
+    ax.grid(alpha=0.3, axis="y")
+    plt.setp(ax.get_xticklabels(), rotation=15, fontsize=8)
+    savefig(fig, out_dir, "hdv_energy_scenarios.png", made)
+
+
+def fig_T_distribution(ev, out_dir, made, notes):
+    path = os.path.join(ev.path, "calibration.csv")
+    if not os.path.exists(path):
+        notes.append("T distribution: no calibration.csv (protocol without calibration)")
+        return
+    rows = read_csv(path)
+    T = col(rows, "time_headway")
+    lo, hi = 0.5, 3.0
+    ec = ev.config.get("eval") or {}
+    lo, hi = ec.get("time_headway_min", lo), ec.get("time_headway_max", hi)
+    inside = (T >= lo) & (T <= hi)
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    bins = np.linspace(0, max(5.0, T.max()), 51)
+    ax.hist(T[inside], bins=bins, color="tab:blue", alpha=0.8, label="in [%.1f, %.1f] s: %d" % (lo, hi, inside.sum()))
+    ax.hist(T[~inside], bins=bins, color="tab:gray", alpha=0.6, label="outside: %d" % (~inside).sum())
+    ax.set_xlabel("calibrated IDM time headway T (s)")
+    ax.set_ylabel("drivers")
+    ax.set_title("Driver preferences from %d NGSIM I-80 events" % len(T))
+    ax.legend(fontsize=8)
+    savefig(fig, out_dir, "T_distribution.png", made)
+
+
+def fig_T_hat(ev, out_dir, made, notes):
+    ctrls = [c for c in ev.controllers if ev.scenario.get(c) != "A" and ev.trajectory(c)[1]]
+    if not ctrls:
+        notes.append("T-hat: no B/C trajectories")
+        return
+    fig, ax = plt.subplots(figsize=(7.5, 3.6))
+    T = None
+    for i, c in enumerate(ctrls):
+        case, tr = ev.trajectory(c)
+        ax.plot(col(tr, "t_s"), col(tr, "T_hat"), color=color(c, i), lw=1.2, label=r"$\hat T$ behind %s" % c)
+        T = tr[0]["T_true"]
+    ax.axhline(T, color="k", ls="--", lw=1, label="true T = %.2f s" % T)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("time headway (s)")
+    ax.set_title("Online estimate of the HDV's time headway")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    savefig(fig, out_dir, "T_hat.png", made)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--eval", nargs="+", required=True, help="evaluate output directories (first: main one)")
+    ap.add_argument("--scenarios", nargs="*", default=[], help="evaluation directories of scenarios A/B/C")
+    ap.add_argument("--runs", nargs="*", default=[], help="training run directories (metrics.csv)")
+    ap.add_argument("--out", required=True, help="report directory")
+    a = ap.parse_args()
+
+    fig_dir = os.path.join(a.out, "figures")
+    os.makedirs(fig_dir, exist_ok=True)
+    evs = [EvalDir(p) for p in a.eval]
+    scen = [EvalDir(p) for p in a.scenarios]
+    main_ev = evs[0]
+    made, notes = [], []
+    fig_tube(main_ev, fig_dir, made, notes)
+    fig_velocity(main_ev, fig_dir, made, notes)
+    fig_actions(main_ev, fig_dir, made, notes)
+    fig_training(a.runs, fig_dir, made, notes)
+    fig_energy(main_ev, fig_dir, made, notes)
+    fig_hdv_scenarios(scen + [main_ev], fig_dir, made, notes)
+    fig_T_distribution(main_ev, fig_dir, made, notes)
+    fig_T_hat(scen[0] if scen else main_ev, fig_dir, made, notes)
+
+    captions = {
+        "tube_trajectory.png": "Tube trajectory in (x1, x2): actual state, nominal plan x̄*(0|k) with the tube "
+        "x̄ ⊕ Z (shaded), constraint lines of X (solid) and X̄ (dotted).",
+        "velocity_profiles.png": "PV / CAV / HDV speeds per controller (named case).",
+        "rl_vs_certified_action.png": "RL action u_L against the applied, certified action u_s.",
+        "training_rewards.png": "Training reward curves, mean and spread over seeds.",
+        "holistic_energy_distribution.png": "Holistic (CAV + HDV) consumption over the cases, per controller.",
+        "hdv_energy_scenarios.png": "HDV consumption in scenarios A / B / C.",
+        "T_distribution.png": "Calibrated driver time headways T.",
+        "T_hat.png": "Online estimate T̂ over time against the true T.",
+    }
+    lines = ["# ecodrive report", ""]
+    for ev in evs + scen:
+        p = os.path.join(ev.path, "summary.md")
+        if os.path.exists(p):
+            with open(p) as f:
+                text = f.read()
+            lines += [text.replace("\n# ", "\n## ").replace("# Evaluation", "## Evaluation", 1), ""]
+    lines += ["## Figures", ""]
+    for name in made:
+        lines += ["### %s" % captions.get(name, name), "", "![%s](figures/%s)" % (name, name), ""]
+    if notes:
+        lines += ["## Figures not made", ""] + ["- %s" % n for n in notes] + [""]
+    with open(os.path.join(a.out, "report.md"), "w") as f:
+        f.write("\n".join(lines))
+    print("report: %s/report.md, %d figures%s" % (a.out, len(made), (", skipped: " + "; ".join(notes)) if notes else ""))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
