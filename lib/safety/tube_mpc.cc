@@ -11,6 +11,13 @@
 #include "lib/safety/ipopt_qp_solver.h"
 
 namespace ecodrive {
+namespace {
+// An Ipopt point that the KKT polish could not confirm is used when its plan (re-simulated
+// with the exact dynamics) violates no constraint by more than this (m, m/s, m/s²): Ipopt's
+// residual on the 2N dynamics rows accumulates to ~1e-6 over the horizon at tol = 1e-8, far
+// below the tightening margins (Z reaches ±1.2).
+constexpr double kIpoptFeasibilityTol = 1e-5;
+}  // namespace
 
 std::string ToString(CertificationStatus s) {
   switch (s) {
@@ -245,7 +252,7 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
           z = ws.dres_.z;
           res.kkt = ws.dres_.kkt;
           res.qp = QpOutcome::kOptimal;
-        } else if (-slack.minCoeff() <= 1e-6) {
+        } else if (-slack.minCoeff() <= kIpoptFeasibilityTol) {
           solved = true;
           z = zi;
           res.kkt = KktResiduals{};

@@ -107,14 +107,14 @@ inline RunStats RunLoop(const TubeMpc& mpc, const DynamicsConfig& dyn, const std
       ++st.certified;
       st.fast += r.fast_path;
       // The plan's own constraints: KKT-verified points are feasible to 1e-8, an unpolished
-      // Ipopt point is accepted when feasible to 1e-6 (TubeMpc's documented tolerance).
+      // Ipopt point is accepted when feasible to 1e-5 (TubeMpc's documented tolerance).
       for (int i = 0; i < N; ++i) {
-        EXPECT_LE(s.Xbar.MaxViolation(r.plan.xbar.row(i).transpose()), 1e-6);
-        EXPECT_LE(r.plan.ubar(i), s.Ubar(1) + 1e-6);
-        EXPECT_GE(r.plan.ubar(i), s.Ubar(0) - 1e-6);
+        EXPECT_LE(s.Xbar.MaxViolation(r.plan.xbar.row(i).transpose()), 1e-5);
+        EXPECT_LE(r.plan.ubar(i), s.Ubar(1) + 1e-5);
+        EXPECT_GE(r.plan.ubar(i), s.Ubar(0) - 1e-5);
       }
-      EXPECT_LE(s.Xf.MaxViolation(r.plan.xbar.row(N).transpose()), 1e-6);
-      EXPECT_LE(s.Z.MaxViolation(x - r.xbar0), 1e-6);
+      EXPECT_LE(s.Xf.MaxViolation(r.plan.xbar.row(N).transpose()), 1e-5);
+      EXPECT_LE(s.Z.MaxViolation(x - r.xbar0), 1e-5);
       // Dynamics of the plan.
       for (int i = 0; i < N; ++i) {
         const Eigen::Vector2d nx = A * r.plan.xbar.row(i).transpose() + Bc * r.plan.ubar(i) + B * req.predicted_ap(i);
