@@ -11,6 +11,10 @@
 #include "lib/experiment/atomic_file.h"
 #include "lib/experiment/checkpoint_store.h"
 #include "lib/experiment/episode_record.h"
+#include "lib/experiment/policy_controller.h"
+#include "lib/experiment/policy_export.h"
+#include "lib/rl/td3_agent.h"
+#include "lib/rl/torchscript_policy.h"
 #include "lib/experiment/trainer.h"
 
 namespace ecodrive {
@@ -229,6 +233,71 @@ TEST(Trainer, BadInputFailsBeforeTheRunDirectoryIsCreated) {
   WriteFileAtomically(a / "something", "x");
   EXPECT_THROW(Trainer(ok, Options(a)), std::runtime_error);
   fs::remove_all(a);
+}
+
+TEST(Trainer, ExportedPolicyActsLikeTheCheckpointedActor) {
+  ExperimentConfig c = SmallConfig("rmpc_rl");
+  c.train.episodes = 2;
+  const fs::path run = TempRun("export");
+  TrainerOptions o = Options(run);
+  o.export_policy = true;
+  Trainer(c, o).Run();
+  ASSERT_TRUE(fs::exists(run / "policy.pt"));
+  const fs::path ckpt = run / "checkpoints" / "ckpt-00000002.bin";
+  const fs::path from_run = run / "from_run.pt", from_ckpt = run / "from_ckpt.pt";
+  EXPECT_EQ(ExportPolicyFromRun(run, from_run), ckpt);
+  EXPECT_EQ(ExportPolicyFromRun(ckpt, from_ckpt), ckpt);
+
+  // Reference: an agent restored from the checkpoint's own bytes.
+  const ParsedCheckpoint parsed = ParseCheckpoint(ReadFileBytes(ckpt));
+  ASSERT_EQ(parsed.status, CheckpointStatus::kOk);
+  Td3Agent agent(c.td3, 5, 999);
+  std::istringstream in(parsed.checkpoint.Get("agent"));
+  agent.Load(in);
+  std::vector<float> states;
+  for (int i = 0; i < 32; ++i) {
+    for (float v : {5.0f + i, 30.0f - 0.5f * i, -3.0f + 0.2f * i, 2.0f + 0.5f * i, 15.0f - 0.3f * i}) states.push_back(v);
+  }
+  std::vector<float> want(32), got(32);
+  agent.Act(states.data(), 32, want.data());
+  for (const fs::path& p : {run / "policy.pt", from_run, from_ckpt}) {
+    TorchScriptPolicy policy(p.string());
+    EXPECT_EQ(policy.metadata().algorithm, "rmpc_rl");
+    policy.Act(states.data(), 32, got.data());
+    for (int i = 0; i < 32; ++i) EXPECT_NEAR(got[i], want[i], 1e-6) << p << " row " << i;
+  }
+
+  // The simulate controllers built on it.
+  LeaderPool pool;
+  pool.profiles.push_back(LeaderProfile::FromSpeeds(0, "test", 0.5, std::vector<double>(100, 10.0)));
+  WorldOptions wo;
+  VecWorld world(c.world, std::make_shared<const LeaderPool>(pool), wo);
+  std::vector<double> obs(5), ap(static_cast<std::size_t>(c.mpc.horizon), 0.0);
+  world.Observation(0, obs.data());
+  ControllerInput input;
+  input.world = &world;
+  input.observation = obs.data();
+  input.observation_dim = 5;
+  input.x = world.CarFollowingState(0);
+  input.a_p_prediction = ap.data();
+  input.horizon = c.mpc.horizon;
+  PolicyController rl(from_run.string(), 5, nullptr);
+  const ControllerOutput a = rl.Act(input);
+  EXPECT_EQ(a.u, a.u_rl);
+  PolicyController certified(from_run.string(), 5, std::make_shared<const TubeMpc>(c.mpc, c.world.dynamics));
+  const ControllerOutput b = certified.Act(input);
+  EXPECT_EQ(b.u_rl, a.u_rl);
+  EXPECT_GE(b.u, c.mpc.u_min);
+  EXPECT_LE(b.u, c.mpc.u_max);
+  EXPECT_EQ(b.status, "certified");
+  EXPECT_THROW(PolicyController(from_run.string(), 3, nullptr), std::runtime_error);
+
+  // A damaged checkpoint is refused with its status.
+  std::string bytes = ReadFileBytes(ckpt);
+  bytes[bytes.size() / 2] ^= 1;
+  WriteFileAtomically(ckpt, bytes);
+  EXPECT_THROW(ExportPolicyFromRun(ckpt, run / "x.pt"), std::runtime_error);
+  fs::remove_all(run);
 }
 
 }  // namespace
