@@ -11,14 +11,14 @@
 #include "lib/experiment/checkpoint.h"
 #include "lib/experiment/checkpoint_store.h"
 #include "lib/experiment/checksum.h"
+#include "tests/experiment/test_paths.h"
 
 namespace ecodrive {
 namespace {
 namespace fs = std::filesystem;
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("ecodrive_ckpt_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const fs::path dir = testing_support::ScratchPath("ckpt_" + name);
   fs::create_directories(dir);
   return dir;
 }

@@ -13,16 +13,13 @@
 #include "lib/experiment/progress_reporter.h"
 #include "lib/experiment/run_directory.h"
 #include "lib/experiment/stop_signal.h"
+#include "tests/experiment/test_paths.h"
 
 namespace ecodrive {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path TempPath(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("ecodrive_run_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+fs::path TempPath(const std::string& name) { return testing_support::ScratchPath("run_" + name); }
 
 TEST(AtomicFile, WritesAndReplacesWithoutLeavingTemporaries) {
   const fs::path dir = TempPath("atomic");

@@ -17,6 +17,7 @@
 #include "lib/experiment/atomic_file.h"
 #include "lib/experiment/checkpoint.h"
 #include "lib/experiment/episode_record.h"
+#include "tests/experiment/test_paths.h"
 
 namespace ecodrive {
 namespace {
@@ -55,11 +56,7 @@ std::vector<std::string> ResumeArgs(const fs::path& run) {
   return {kBinary, "train", "--resume", run.string(), "--data-dir", ECODRIVE_SHARED_DATA};
 }
 
-fs::path TempRun(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("ecodrive_process_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+fs::path TempRun(const std::string& name) { return testing_support::ScratchPath("process_" + name); }
 
 /// Waits until `file` exists (or the process ended); true if it appeared while running.
 bool WaitForFile(pid_t pid, const fs::path& file) {
@@ -72,16 +69,6 @@ bool WaitForFile(pid_t pid, const fs::path& file) {
   return false;
 }
 
-std::string MetricsWithoutTimings(const fs::path& run) {
-  std::istringstream in(ReadFileBytes(run / "metrics.csv"));
-  std::string out;
-  for (std::string line; std::getline(in, line);) {
-    for (int i = 0; i < EpisodeRecord::kTimingColumns; ++i) line = line.substr(0, line.rfind(','));
-    out += line + "\n";
-  }
-  return out;
-}
-
 Checkpoint Final(const fs::path& run) {
   char name[64];
   std::snprintf(name, sizeof name, "ckpt-%08d.bin", kEpisodes);
@@ -91,7 +78,7 @@ Checkpoint Final(const fs::path& run) {
 }
 
 void ExpectSameRun(const fs::path& ref, const fs::path& got) {
-  EXPECT_EQ(MetricsWithoutTimings(got), MetricsWithoutTimings(ref));
+  EXPECT_EQ(testing_support::MetricsWithoutTimings(got), testing_support::MetricsWithoutTimings(ref));
   const Checkpoint a = Final(ref), b = Final(got);
   // Networks, targets, Adam states, counters, RNGs and replay buffer; world; certifier.
   for (const char* section : {"agent", "world", "certifier"}) {

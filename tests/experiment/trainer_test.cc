@@ -15,17 +15,14 @@
 #include "lib/experiment/policy_export.h"
 #include "lib/rl/td3_agent.h"
 #include "lib/rl/torchscript_policy.h"
+#include "tests/experiment/test_paths.h"
 #include "lib/experiment/trainer.h"
 
 namespace ecodrive {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path TempRun(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("ecodrive_trainer_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+fs::path TempRun(const std::string& name) { return testing_support::ScratchPath("trainer_" + name); }
 
 /// 6 episodes x 20 steps, 2 envs, N = 8: a few seconds.
 ExperimentConfig SmallConfig(const std::string& algorithm, const std::string& scenario = "C") {
@@ -56,16 +53,7 @@ TrainerOptions Options(const fs::path& dir, bool resume = false) {
   return o;
 }
 
-/// metrics.csv without its timing columns (the last EpisodeRecord::kTimingColumns).
-std::string MetricsWithoutWallTime(const fs::path& run) {
-  std::istringstream in(ReadFileBytes(run / "metrics.csv"));
-  std::string out;
-  for (std::string line; std::getline(in, line);) {
-    for (int i = 0; i < EpisodeRecord::kTimingColumns; ++i) line = line.substr(0, line.rfind(','));
-    out += line + "\n";
-  }
-  return out;
-}
+std::string MetricsWithoutWallTime(const fs::path& run) { return testing_support::MetricsWithoutTimings(run); }
 
 struct RunOutput {
   std::string actor;
@@ -94,10 +82,24 @@ RunOutput KilledAndResumed(const ExperimentConfig& c, const fs::path& dir, std::
   return {resumed.ActorParameterBytes(), MetricsWithoutWallTime(dir)};
 }
 
-TEST(Trainer, KilledAnywhereAndResumedEqualsUninterruptedCertified) {
+/// The certified small run, uninterrupted, computed once for the resume tests.
+class CertifiedResume : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = TempRun("reference");
+    ref_ = Uninterrupted(SmallConfig("rmpc_rl"), dir_);
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static fs::path dir_;
+  static RunOutput ref_;
+};
+fs::path CertifiedResume::dir_;
+RunOutput CertifiedResume::ref_;
+
+TEST_F(CertifiedResume, KilledAnywhereAndResumedEqualsUninterrupted) {
   const ExperimentConfig c = SmallConfig("rmpc_rl");
-  const fs::path a = TempRun("ref"), b = TempRun("kill");
-  const RunOutput ref = Uninterrupted(c, a);
+  const fs::path b = TempRun("kill");
+  const RunOutput& ref = ref_;
   // 3 pairs of episodes x 20 steps = 60 vectorised steps: kill before the first checkpoint,
   // just after one, and mid-episode after two.
   for (std::int64_t steps : {7, 20, 47}) {
@@ -108,14 +110,13 @@ TEST(Trainer, KilledAnywhereAndResumedEqualsUninterruptedCertified) {
   }
   // Six rows, one per episode, with the header.
   EXPECT_EQ(std::count(ref.metrics.begin(), ref.metrics.end(), '\n'), 7);
-  fs::remove_all(a);
   fs::remove_all(b);
 }
 
-TEST(Trainer, GracefulStopWritesACheckpointAndResumesExactly) {
+TEST_F(CertifiedResume, GracefulStopWritesACheckpointAndResumesExactly) {
   const ExperimentConfig c = SmallConfig("rmpc_rl");
-  const fs::path a = TempRun("stop_ref"), b = TempRun("stop");
-  const RunOutput ref = Uninterrupted(c, a);
+  const fs::path b = TempRun("stop");
+  const RunOutput& ref = ref_;
   {
     TrainerOptions o = Options(b);
     o.stop_after_steps = 33;  // mid-episode: the checkpoint holds a running episode
@@ -130,14 +131,13 @@ TEST(Trainer, GracefulStopWritesACheckpointAndResumesExactly) {
   resumed.Run();
   EXPECT_TRUE(resumed.ActorParameterBytes() == ref.actor);
   EXPECT_EQ(MetricsWithoutWallTime(b), ref.metrics);
-  fs::remove_all(a);
   fs::remove_all(b);
 }
 
-TEST(Trainer, CorruptNewestCheckpointFallsBackAndStillMatches) {
+TEST_F(CertifiedResume, CorruptNewestCheckpointFallsBackAndStillMatches) {
   const ExperimentConfig c = SmallConfig("rmpc_rl");
-  const fs::path a = TempRun("corrupt_ref"), b = TempRun("corrupt");
-  const RunOutput ref = Uninterrupted(c, a);
+  const fs::path b = TempRun("corrupt");
+  const RunOutput& ref = ref_;
   {
     TrainerOptions o = Options(b);
     o.abort_after_steps = 45;  // checkpoints at 2 and 4 episodes exist
@@ -159,7 +159,6 @@ TEST(Trainer, CorruptNewestCheckpointFallsBackAndStillMatches) {
   resumed.Run();
   EXPECT_TRUE(resumed.ActorParameterBytes() == ref.actor);
   EXPECT_EQ(MetricsWithoutWallTime(b), ref.metrics);
-  fs::remove_all(a);
   fs::remove_all(b);
 }
 
