@@ -152,7 +152,7 @@ def fig_tube(ev, out_dir, made, notes):
         ax.set_xlabel(r"$x_1 = s_{pc} - h v_c - d_0$ (m)")
         ax.set_ylabel(r"$x_2 = v_p - v_c$ (m/s)")
         ax.set_title("%s, %s (T = %.2f s)" % (c, case, tr[0]["T_true"]))
-        ax.legend(fontsize=7, loc="best")
+        ax.legend(fontsize=7, loc="lower right")
     savefig(fig, out_dir, "tube_trajectory.png", made)
 
 
@@ -190,8 +190,9 @@ def fig_actions(ev, out_dir, made, notes):
     for ax, c in zip(axes[:, 0], ctrls):
         case, tr = ev.trajectory(c)
         t = col(tr, "t_s")
-        ax.plot(t, col(tr, "u_rl"), color="tab:red", lw=1.0, label=r"RL action $u_L$")
-        ax.plot(t, col(tr, "u_c"), color=color(c), lw=1.2, label="applied (certified) $u_s$")
+        applied = "applied, certified $u_s$" if "rmpc" in c else "applied (no certification)"
+        ax.plot(t, col(tr, "u_c"), color=color(c), lw=1.2, label=applied)
+        ax.plot(t, col(tr, "u_rl"), color="tab:red", ls="--", lw=1.0, label=r"RL action $u_L$")
         ax.set_ylabel(r"accel. (m/s$^2$)")
         ax.set_title("%s (%s)" % (c, case), fontsize=9)
         ax.legend(fontsize=7)
@@ -231,9 +232,9 @@ def fig_training(runs, out_dir, made, notes):
         Y = np.array([smooth(c[:n], w) for c in curves])
         x = np.arange(Y.shape[1]) + w
         m = Y.mean(axis=0)
-        ax.plot(x, m, color=color(label.split()[0], i), label="%s (%d seed%s)" % (label, len(curves), "s" * (len(curves) > 1)))
+        ax.plot(x, m, color=color(label, i), label="%s (%d seed%s)" % (label, len(curves), "s" * (len(curves) > 1)))
         if len(curves) > 1:
-            ax.fill_between(x, Y.min(axis=0), Y.max(axis=0), color=color(label.split()[0], i), alpha=0.2)
+            ax.fill_between(x, Y.min(axis=0), Y.max(axis=0), color=color(label, i), alpha=0.2)
     ax.set_xlabel("episode")
     ax.set_ylabel("episode return (moving mean)")
     ax.set_title("Training reward (band: min–max over seeds)")
@@ -243,18 +244,31 @@ def fig_training(runs, out_dir, made, notes):
 
 
 def fig_energy(ev, out_dir, made, notes):
-    ctrls = ev.controllers
+    """Holistic consumption per CAV controller (scenario A has no CAV: its holistic figure is
+    the HDV's alone, so it is left out). Controllers far off the others' scale (median more
+    than twice the lowest) are listed in the legend but not drawn, to keep the rest readable."""
+    ctrls = [c for c in ev.controllers if ev.scenario.get(c) != "A"]
+    if not ctrls:
+        notes.append("holistic energy distribution: no CAV controller")
+        return
     fig, axes = plt.subplots(1, len(ev.d0s), figsize=(6.5 * len(ev.d0s), 4), squeeze=False)
     for ax, d0 in zip(axes[0], ev.d0s):
-        data = [col(ev.rows(c, d0), "holistic_kj_per_km") for c in ctrls]
-        lo = min(np.nanmin(d) for d in data)
-        hi = max(np.nanmax(d) for d in data)
-        bins = np.linspace(lo, hi, 30) if hi > lo else 10
-        for i, (c, d) in enumerate(zip(ctrls, data)):
-            ax.hist(d, bins=bins, alpha=0.55, color=color(c, i), label="%s (mean %.1f)" % (c, np.nanmean(d)))
-        ax.set_xlabel("holistic consumption (kJ/km)")
+        data = {c: col(ev.rows(c, d0), "holistic_kj_per_km") for c in ctrls}
+        med = {c: np.nanmedian(v) for c, v in data.items()}
+        base = min(med.values())
+        shown = [c for c in ctrls if med[c] <= 2 * base]
+        lo = min(np.nanpercentile(data[c], 0.5) for c in shown)
+        hi = max(np.nanpercentile(data[c], 99.5) for c in shown)
+        bins = np.linspace(lo, hi, 35) if hi > lo else 10
+        for i, c in enumerate(ctrls):
+            d = data[c]
+            if c in shown:
+                ax.hist(d, bins=bins, alpha=0.55, color=color(c, i), label="%s (mean %.1f)" % (c, np.nanmean(d)))
+            else:
+                ax.plot([], [], " ", label="%s: off scale (mean %.0f)" % (c, np.nanmean(d)))
+        ax.set_xlabel("holistic consumption CAV + HDV (kJ/km)")
         ax.set_ylabel("cases")
-        ax.set_title("d0 = %.1f m" % d0)
+        ax.set_title("d0 = %.1f m, %d cases" % (d0, len(data[ctrls[0]])))
         ax.legend(fontsize=8)
     savefig(fig, out_dir, "holistic_energy_distribution.png", made)
 

@@ -18,6 +18,7 @@
 #include "lib/experiment/evaluation.h"
 #include "lib/experiment/evaluation_cases.h"
 #include "lib/experiment/evaluation_summary.h"
+#include "lib/experiment/trainer.h"
 
 namespace ecodrive {
 namespace {
@@ -369,6 +370,83 @@ TEST_F(EvaluationEndToEnd, ReportScriptRuns) {
   for (const char* png : {"tube_trajectory.png", "velocity_profiles.png", "holistic_energy_distribution.png",
                           "T_distribution.png", "T_hat.png"})
     EXPECT_TRUE(fs::exists(out / "figures" / png)) << png;
+}
+
+ExperimentConfig LoadQuick(const std::string& name) {
+  ExperimentConfig c = LoadExperimentConfig(std::string(ECODRIVE_SOURCE_DIR) + "/configs/" + name);
+  c.data_dir = ECODRIVE_SHARED_DATA;
+  return c;
+}
+
+const ControllerSummary& Row(const std::vector<ControllerSummary>& s, const std::string& label, double d0) {
+  for (const auto& r : s)
+    if (r.controller == label && r.d0 == d0) return r;
+  throw std::runtime_error("no summary row " + label);
+}
+
+TEST(EvaluationQuickConfigs, DriveCycleWithBothStandstillDistances) {
+  const ExperimentConfig c = LoadQuick("quick_eval_cycles.yaml");
+  const fs::path dir = TempDir("cycles");
+  EvaluationOptions o;
+  o.out_dir = dir.string();
+  const EvaluationResult r = RunEvaluation(c, o);
+  ASSERT_EQ(r.cases.cases.size(), 1u);
+  EXPECT_EQ(r.cases.cases[0].steps, 120);  // the first 60 s of NYCC at τ = 0.5 s
+  const auto s = SummariseCases(r.rows, r.controllers, r.standstill_distances);
+  ASSERT_EQ(s.size(), 4u);
+  EXPECT_EQ(Row(s, "rmpc", 0.0).constraint_violations, 0);
+  EXPECT_EQ(Row(s, "rmpc", 3.0).constraint_violations, 0);
+  EXPECT_EQ(Row(s, "rmpc", 3.0).collision_steps, 0);  // the safe d0 keeps the gap positive
+  // d0 = 3 m shifts the certified spacing by 3 m: the closest approach grows accordingly.
+  EXPECT_GT(Row(s, "rmpc", 3.0).min_gap, Row(s, "rmpc", 0.0).min_gap + 1.0);
+  fs::remove_all(dir);
+}
+
+TEST(EvaluationQuickConfigs, PerEventProtocol) {
+  const ExperimentConfig c = LoadQuick("quick_eval_per_event.yaml");
+  const fs::path dir = TempDir("per_event");
+  EvaluationOptions o;
+  o.out_dir = dir.string();
+  const EvaluationResult r = RunEvaluation(c, o);
+  ASSERT_EQ(r.rows.size(), 4u * 2u);
+  std::set<int> events;
+  for (const auto& row : r.rows) {
+    events.insert(row.event_id);
+    EXPECT_LE(row.steps, 60);
+    if (row.controller == "rmpc") EXPECT_EQ(row.constraint_violations(), 0) << row.case_name;
+  }
+  EXPECT_EQ(events.size(), 4u);
+  fs::remove_all(dir);
+}
+
+TEST(EvaluationQuickConfigs, TrainedPolicyThroughTheFactory) {
+  // A tiny training run gives a policy; rmpc_rl (certified) and rl (unfiltered) evaluate it.
+  ExperimentConfig train = LoadQuick("quick_train.yaml");
+  const fs::path run = TempDir("train");
+  TrainerOptions to;
+  to.run_dir = run;
+  {
+    Trainer t(train, to);
+    ASSERT_EQ(t.Run().outcome, TrainResult::Outcome::kFinished);
+  }
+  ASSERT_TRUE(fs::exists(run / "policy.pt"));
+  ExperimentConfig c = QuickConfig();
+  c.eval.controllers = {"rmpc_rl", "rl"};
+  c.eval.standstill_distances = {3.0};
+  const fs::path dir = TempDir("policy");
+  EvaluationOptions o;
+  o.out_dir = dir.string();
+  o.policies = {"rmpc_rl=" + (run / "policy.pt").string(), "rl=" + (run / "policy.pt").string()};
+  const EvaluationResult r = RunEvaluation(c, o);
+  ASSERT_EQ(r.rows.size(), 3u * 2u);
+  for (const auto& row : r.rows) {
+    if (row.controller != "rmpc_rl") continue;
+    EXPECT_EQ(row.constraint_violations(), 0) << row.case_name;
+    EXPECT_EQ(row.collisions, 0) << row.case_name;
+    EXPECT_TRUE(std::isfinite(row.mean_abs_rl_correction));
+  }
+  fs::remove_all(dir);
+  fs::remove_all(run);
 }
 
 }  // namespace
