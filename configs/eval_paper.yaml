@@ -7,7 +7,7 @@
 # The world section must match the training configs (configs/paper_rmpc_rl.yaml, paper_rl.yaml).
 #   ecodrive evaluate configs/eval_paper.yaml --out results/eval_paper \
 #     --policy rmpc_rl=runs/paper_rmpc_rl_s1/policy.pt --policy rl=runs/paper_rl_s1/policy.pt
-# Without policies:  --set 'eval.controllers=[idm, rmpc]'
+# Without policies:  --set 'eval.controllers=[idm, "idm_c:idm:C", rmpc]'
 name: eval_paper
 seed: 1
 world:
@@ -17,7 +17,9 @@ mpc:
   horizon: 50
 eval:
   protocol: paper
-  controllers: [idm, rmpc, rmpc_rl, rl]
+  # idm: scenario A (no CAV, the HDV follows the PV); idm_c: a human (IDM, T = world.idm.time_headway)
+  # in the CAV slot of scenario C, the human baseline of the holistic figure.
+  controllers: ["idm", "idm_c:idm:C", "rmpc", "rmpc_rl", "rl"]
   calibration_file: ngsim_i80_events/events.csv
   time_headway_min: 0.5
   time_headway_max: 3.0

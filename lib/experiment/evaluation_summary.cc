@@ -192,6 +192,10 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
       << r.fallbacks << " | " << r.tube_flags << " | " << Fixed(r.min_gap) << " | " << Fixed(r.min_ttc) << " | "
       << Fixed(r.cert_ms_mean, 3) << " / " << Fixed(r.cert_ms_max, 3) << " |\n";
   o << "\n";
+  if (std::any_of(rows.begin(), rows.end(), [](const ControllerSummary& r) { return r.scenario == "A"; }))
+    o << "Scenario A has no CAV: its gaps, collisions and \"violations\" are those of the human HDV behind the PV "
+         "(x = PV–HDV state checked against X, for reference only; a human is not bound by X or U), and its "
+         "holistic figure is the HDV's consumption alone — compare it with the other rows' HDV column.\n\n";
   if (result.standstill_distances.size() > 1) {
     o << "Collisions side by side (PV–CAV gap ≤ " << config.world.dynamics.collision_gap
       << " m; d0 = 0 is the paper's spacing policy, whose constraint x1 ≥ " << config.mpc.x1_min
