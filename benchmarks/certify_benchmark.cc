@@ -143,8 +143,9 @@ double CpuNow() {
 
 const char* kCycles[] = {"udds.csv", "us06.csv"};
 
-// The real use: one env's states in order, warm-started from its previous step.
-void BM_FastPathWarm(benchmark::State& st) {
+// Replays the recorded states on one core; warm: one env's states in order, each step
+// warm-started from the previous one (the real use); cold: every state on its own.
+void ReplayFastPath(benchmark::State& st, bool warm) {
   const auto& reqs = Recorded(kCycles[st.range(0)]);
   const TubeMpc& mpc = Mpc(true);
   Timing t;
@@ -152,6 +153,7 @@ void BM_FastPathWarm(benchmark::State& st) {
     TubeMpcState state;
     TubeMpcWorkspace ws;
     for (const auto& r : reqs) {
+      if (!warm) state.Reset();
       const double t0 = Now(), c0 = CpuNow();
       const CertifyResult res = mpc.Certify(r, state, ws);
       t.cpu_us.push_back(CpuNow() - c0);
@@ -163,27 +165,8 @@ void BM_FastPathWarm(benchmark::State& st) {
   }
   Report(st, t);
 }
-
-// Every state certified on its own (no warm start).
-void BM_FastPathCold(benchmark::State& st) {
-  const auto& reqs = Recorded(kCycles[st.range(0)]);
-  const TubeMpc& mpc = Mpc(true);
-  Timing t;
-  for (auto _ : st) {
-    TubeMpcWorkspace ws;
-    for (const auto& r : reqs) {
-      TubeMpcState state;
-      const double t0 = Now(), c0 = CpuNow();
-      const CertifyResult res = mpc.Certify(r, state, ws);
-      t.cpu_us.push_back(CpuNow() - c0);
-      t.us.push_back(Now() - t0);
-      t.fast += res.fast_path;
-      t.ipopt += res.ipopt_used;
-      benchmark::DoNotOptimize(res.u_safe);
-    }
-  }
-  Report(st, t);
-}
+void BM_FastPathWarm(benchmark::State& st) { ReplayFastPath(st, true); }
+void BM_FastPathCold(benchmark::State& st) { ReplayFastPath(st, false); }
 
 // The straightforward solve: Ipopt on the sparse QP from a fresh start, on every 10th
 // state; also the largest difference to the fast path's solution of the same state.
