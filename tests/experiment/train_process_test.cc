@@ -124,7 +124,7 @@ TEST_F(TrainProcess, SigtermWritesACheckpointExits143AndResumesExactly) {
   fs::remove_all(run);
 }
 
-TEST_F(TrainProcess, BadConfigFailsBeforeTraining) {
+TEST(TrainProcessInput, BadConfigFailsBeforeTraining) {
   const fs::path run = TempRun("bad");
   std::vector<std::string> args = TrainArgs(run);
   args.push_back("--set");
