@@ -13,3 +13,6 @@ ecodrive_add_test(experiment_runner_tests SOURCES episode_runner_test.cc control
 
 # Evaluation: cases, metrics, Table IV summary, report script (evaluation engineer).
 ecodrive_add_test(evaluation_tests SOURCES evaluation_test.cc LIBS ecodrive_experiment)
+
+# The safety room's own car-following matrices against the world's (safety engineer).
+ecodrive_add_test(safety_world_tests SOURCES safety_world_consistency_test.cc LIBS ecodrive_safety ecodrive_world)
