@@ -44,14 +44,6 @@ std::vector<std::string> Split(const std::string& s, char sep) {
   return out;
 }
 
-std::string Num(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream s;
-  s << std::setprecision(10) << v;
-  return s.str();
-}
-
 bool IsFallbackStatus(const std::string& s) {
   return s.rfind("fallback", 0) == 0 || s == "infeasible" || s == "invalid_input";
 }
@@ -98,6 +90,14 @@ std::string SafeName(std::string s) {
 }
 
 }  // namespace
+
+std::string CsvNumber(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream s;
+  s << std::setprecision(10) << v;
+  return s.str();
+}
 
 std::vector<ControllerSpec> ParseControllerSpecs(const ExperimentConfig& config,
                                                  const std::vector<std::string>& policies) {
@@ -170,20 +170,20 @@ std::vector<std::string> CaseResult::Values() const {
           case_name,
           controller,
           scenario,
-          Num(d0),
+          CsvNumber(d0),
           std::to_string(event_id),
-          Num(time_headway),
+          CsvNumber(time_headway),
           std::to_string(steps),
           std::to_string(seed),
-          Num(cav_kj_per_km),
-          Num(hdv_kj_per_km),
-          Num(holistic_kj_per_km),
-          Num(cav_kj_per_km_steady),
-          Num(hdv_kj_per_km_steady),
-          Num(holistic_kj_per_km_steady),
-          Num(min_gap_pc),
-          Num(min_gap_ch),
-          Num(min_ttc),
+          CsvNumber(cav_kj_per_km),
+          CsvNumber(hdv_kj_per_km),
+          CsvNumber(holistic_kj_per_km),
+          CsvNumber(cav_kj_per_km_steady),
+          CsvNumber(hdv_kj_per_km_steady),
+          CsvNumber(holistic_kj_per_km_steady),
+          CsvNumber(min_gap_pc),
+          CsvNumber(min_gap_ch),
+          CsvNumber(min_ttc),
           std::to_string(constraint_violations()),
           std::to_string(state_violations),
           std::to_string(input_violations),
@@ -191,12 +191,12 @@ std::vector<std::string> CaseResult::Values() const {
           std::to_string(collisions_ch),
           std::to_string(fallbacks),
           std::to_string(tube_flags),
-          Num(max_w_excess),
-          Num(decision_ms_mean),
-          Num(decision_ms_max),
-          Num(mean_abs_rl_correction),
-          Num(mean_abs_T_error),
-          Num(final_T_hat)};
+          CsvNumber(max_w_excess),
+          CsvNumber(decision_ms_mean),
+          CsvNumber(decision_ms_max),
+          CsvNumber(mean_abs_rl_correction),
+          CsvNumber(mean_abs_T_error),
+          CsvNumber(final_T_hat)};
 }
 
 CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& x_final,

@@ -103,6 +103,9 @@ struct EvaluationResult {
   std::int64_t steps = 0;    ///< simulated steps in total
 };
 
+/// A number as written in the CSV files: 10 significant digits, "nan", "inf", "-inf".
+std::string CsvNumber(double v);
+
 /// Runs the evaluation `config.eval` describes and writes OUT/cases.csv,
 /// OUT/trajectories/*.csv, OUT/tube_sets.json (the safety room's format), OUT/calibration.csv (cache) and
 /// OUT/config.yaml. Each (case, controller, d0) job builds its own single-env world seeded

@@ -21,14 +21,6 @@ std::string Fixed(double v, int digits = 2) {
   return s.str();
 }
 
-std::string Csv(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream s;
-  s << std::setprecision(10) << v;
-  return s.str();
-}
-
 const ControllerSummary* Find(const std::vector<ControllerSummary>& rows, const std::string& label, double d0) {
   for (const auto& r : rows)
     if (r.controller == label && r.d0 == d0) return &r;
@@ -112,12 +104,12 @@ void WriteSummaryCsv(const std::vector<ControllerSummary>& rows, const std::stri
        "collision_ch_steps,constraint_violations,violation_cases,fallbacks,tube_flags,min_gap_m,min_ttc_s,"
        "cert_ms_mean,cert_ms_max\n";
   for (const auto& r : rows)
-    o << r.controller << "," << r.scenario << "," << Csv(r.d0) << "," << r.cases << "," << Csv(r.least) << ","
-      << Csv(r.most) << "," << Csv(r.mean) << "," << Csv(r.std_dev) << "," << Csv(r.mean_steady) << ","
-      << Csv(r.mean_cav) << "," << Csv(r.mean_hdv) << "," << r.collision_steps << "," << r.collision_cases << ","
+    o << r.controller << "," << r.scenario << "," << CsvNumber(r.d0) << "," << r.cases << "," << CsvNumber(r.least) << ","
+      << CsvNumber(r.most) << "," << CsvNumber(r.mean) << "," << CsvNumber(r.std_dev) << "," << CsvNumber(r.mean_steady) << ","
+      << CsvNumber(r.mean_cav) << "," << CsvNumber(r.mean_hdv) << "," << r.collision_steps << "," << r.collision_cases << ","
       << r.collision_ch_steps << "," << r.constraint_violations << "," << r.violation_cases << "," << r.fallbacks
-      << "," << r.tube_flags << "," << Csv(r.min_gap) << "," << Csv(r.min_ttc) << "," << Csv(r.cert_ms_mean) << ","
-      << Csv(r.cert_ms_max) << "\n";
+      << "," << r.tube_flags << "," << CsvNumber(r.min_gap) << "," << CsvNumber(r.min_ttc) << "," << CsvNumber(r.cert_ms_mean) << ","
+      << CsvNumber(r.cert_ms_max) << "\n";
   WriteFileAtomically(path, o.str());
 }
 

@@ -378,6 +378,18 @@ ExperimentConfig LoadQuick(const std::string& name) {
   return c;
 }
 
+/// Runs `c` into a fresh temporary directory (removed again), with optional policies.
+EvaluationResult RunInTemp(const ExperimentConfig& c, const std::string& name,
+                           const std::vector<std::string>& policies = {}) {
+  const fs::path dir = TempDir(name);
+  EvaluationOptions o;
+  o.out_dir = dir.string();
+  o.policies = policies;
+  EvaluationResult r = RunEvaluation(c, o);
+  fs::remove_all(dir);
+  return r;
+}
+
 const ControllerSummary& Row(const std::vector<ControllerSummary>& s, const std::string& label, double d0) {
   for (const auto& r : s)
     if (r.controller == label && r.d0 == d0) return r;
@@ -385,11 +397,7 @@ const ControllerSummary& Row(const std::vector<ControllerSummary>& s, const std:
 }
 
 TEST(EvaluationQuickConfigs, DriveCycleWithBothStandstillDistances) {
-  const ExperimentConfig c = LoadQuick("quick_eval_cycles.yaml");
-  const fs::path dir = TempDir("cycles");
-  EvaluationOptions o;
-  o.out_dir = dir.string();
-  const EvaluationResult r = RunEvaluation(c, o);
+  const EvaluationResult r = RunInTemp(LoadQuick("quick_eval_cycles.yaml"), "cycles");
   ASSERT_EQ(r.cases.cases.size(), 1u);
   EXPECT_EQ(r.cases.cases[0].steps, 120);  // the first 60 s of NYCC at τ = 0.5 s
   const auto s = SummariseCases(r.rows, r.controllers, r.standstill_distances);
@@ -399,24 +407,20 @@ TEST(EvaluationQuickConfigs, DriveCycleWithBothStandstillDistances) {
   EXPECT_EQ(Row(s, "rmpc", 3.0).collision_steps, 0);  // the safe d0 keeps the gap positive
   // d0 = 3 m shifts the certified spacing by 3 m: the closest approach grows accordingly.
   EXPECT_GT(Row(s, "rmpc", 3.0).min_gap, Row(s, "rmpc", 0.0).min_gap + 1.0);
-  fs::remove_all(dir);
 }
 
 TEST(EvaluationQuickConfigs, PerEventProtocol) {
-  const ExperimentConfig c = LoadQuick("quick_eval_per_event.yaml");
-  const fs::path dir = TempDir("per_event");
-  EvaluationOptions o;
-  o.out_dir = dir.string();
-  const EvaluationResult r = RunEvaluation(c, o);
+  const EvaluationResult r = RunInTemp(LoadQuick("quick_eval_per_event.yaml"), "per_event");
   ASSERT_EQ(r.rows.size(), 4u * 2u);
   std::set<int> events;
   for (const auto& row : r.rows) {
     events.insert(row.event_id);
     EXPECT_LE(row.steps, 60);
-    if (row.controller == "rmpc") EXPECT_EQ(row.constraint_violations(), 0) << row.case_name;
+    if (row.controller == "rmpc") {
+      EXPECT_EQ(row.constraint_violations(), 0) << row.case_name;
+    }
   }
   EXPECT_EQ(events.size(), 4u);
-  fs::remove_all(dir);
 }
 
 TEST(EvaluationQuickConfigs, TrainedPolicyThroughTheFactory) {
@@ -433,11 +437,8 @@ TEST(EvaluationQuickConfigs, TrainedPolicyThroughTheFactory) {
   ExperimentConfig c = QuickConfig();
   c.eval.controllers = {"rmpc_rl", "rl"};
   c.eval.standstill_distances = {3.0};
-  const fs::path dir = TempDir("policy");
-  EvaluationOptions o;
-  o.out_dir = dir.string();
-  o.policies = {"rmpc_rl=" + (run / "policy.pt").string(), "rl=" + (run / "policy.pt").string()};
-  const EvaluationResult r = RunEvaluation(c, o);
+  const EvaluationResult r =
+      RunInTemp(c, "policy", {"rmpc_rl=" + (run / "policy.pt").string(), "rl=" + (run / "policy.pt").string()});
   ASSERT_EQ(r.rows.size(), 3u * 2u);
   for (const auto& row : r.rows) {
     if (row.controller != "rmpc_rl") continue;
@@ -445,7 +446,6 @@ TEST(EvaluationQuickConfigs, TrainedPolicyThroughTheFactory) {
     EXPECT_EQ(row.collisions, 0) << row.case_name;
     EXPECT_TRUE(std::isfinite(row.mean_abs_rl_correction));
   }
-  fs::remove_all(dir);
   fs::remove_all(run);
 }
 
