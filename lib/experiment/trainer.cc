@@ -21,6 +21,7 @@
 #include "lib/experiment/progress_reporter.h"
 #include "lib/experiment/run_directory.h"
 #include "lib/experiment/stop_signal.h"
+#include "lib/rl/math_threads.h"
 #include "lib/rl/td3_agent.h"
 #include "lib/world/leader_loaders.h"
 #include "lib/world/random.h"
@@ -299,6 +300,9 @@ Trainer::Trainer(const ExperimentConfig& config, const TrainerOptions& options)
     : s_(std::make_unique<State>()) {
   State& s = *s_;
   s.options = options;
+  // Single-threaded math (process-wide): batch-16 tensors gain nothing from more threads, and
+  // one thread keeps every reduction in a fixed order (bitwise reproducible runs).
+  LimitMathThreads(1);
   if (options.run_dir.empty()) throw std::runtime_error("no run directory given (--out RUN_DIR)");
   if (options.resume) {
     s.run = RunDirectory::Open(options.run_dir);

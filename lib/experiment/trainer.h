@@ -86,7 +86,8 @@ class Trainer {
   /// Validates everything (config, data files, run directory) before any training: a new
   /// run refuses a non-empty run_dir; a resume reads RUN_DIR/config.yaml (the `config`
   /// argument is ignored then) and restores the newest valid checkpoint.
-  /// Throws std::runtime_error / ConfigError with a clear message.
+  /// Throws std::runtime_error / ConfigError with a clear message. Sets the process's math
+  /// libraries to one thread (LimitMathThreads(1)) for reproducibility.
   Trainer(const ExperimentConfig& config, const TrainerOptions& options);
   ~Trainer();
   Trainer(const Trainer&) = delete;
