@@ -134,6 +134,7 @@ std::vector<ControllerSpec> ParseControllerSpecs(const ExperimentConfig& config,
 std::vector<std::string> CaseResult::Columns() {
   return {"case",
           "case_name",
+          "leader",
           "controller",
           "scenario",
           "d0_m",
@@ -168,6 +169,7 @@ std::vector<std::string> CaseResult::Columns() {
 std::vector<std::string> CaseResult::Values() const {
   return {std::to_string(case_index),
           case_name,
+          leader,
           controller,
           scenario,
           CsvNumber(d0),
@@ -407,6 +409,7 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
         CaseResult row = ComputeCaseMetrics(trace, world.CarFollowingState(0), world.State(0), recorder.ap0(), ctx);
         row.case_index = ec.index;
         row.case_name = ec.name;
+        row.leader = ec.leader;
         row.controller = spec.label;
         row.event_id = ec.event_id;
         row.time_headway = ec.time_headway;

@@ -36,6 +36,7 @@ std::vector<ControllerSpec> ParseControllerSpecs(const ExperimentConfig& config,
 struct CaseResult {
   int case_index = 0;
   std::string case_name;
+  std::string leader;      ///< EvaluationCase::leader
   std::string controller;  ///< ControllerSpec::label
   std::string scenario;
   double d0 = 0.0;         ///< standstill distance of this run, m

@@ -185,6 +185,7 @@ EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std
     } else {
       leader = loaded.profiles[static_cast<std::size_t>(e.leader_id < 0 ? 0 : loaded.IndexOfId(e.leader_id))];
     }
+    const int leader_id = leader.id;
     std::ostringstream d;
     d << leader.source << ", window [" << e.leader.window_start << ", "
       << e.leader.window_start + leader.duration() << "] s, " << leader.size() << " samples at tau = " << tau
@@ -198,6 +199,7 @@ EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std
       const auto& r = accepted[static_cast<std::size_t>(i)];
       EvaluationCase c;
       c.name = "driver_" + std::to_string(r.event_id);
+      c.leader = e.stitch_leader ? "stitched_" + e.leader.source : e.leader.source + "_" + std::to_string(leader_id);
       c.event_id = r.event_id;
       c.profile_index = 0;
       c.time_headway = r.time_headway;
@@ -216,6 +218,7 @@ EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std
       const auto& r = accepted[static_cast<std::size_t>(i)];
       EvaluationCase c;
       c.name = "event_" + std::to_string(r.event_id);
+      c.leader = c.name;
       c.event_id = r.event_id;
       c.profile_index = p.IndexOfId(r.event_id);
       c.time_headway = r.time_headway;
@@ -242,6 +245,7 @@ EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std
         for (double T : e.leader_time_headways) {
           EvaluationCase c;
           c.name = base + "_T" + FormatT(T);
+          c.leader = base;
           c.profile_index = index;
           c.time_headway = T;
           c.fit_rmse = std::numeric_limits<double>::quiet_NaN();

@@ -20,6 +20,7 @@ namespace ecodrive {
 struct EvaluationCase {
   int index = 0;             ///< 0..n−1, the order of cases.csv
   std::string name;          ///< e.g. "event_156", "nycc_T1.20"
+  std::string leader;        ///< the leader profile's short name, e.g. "stitched_ngsim", "nycc", "platoons_2"
   int event_id = -1;         ///< calibration event the driver comes from (−1: none)
   int profile_index = 0;     ///< into EvaluationCaseSet::pool
   double time_headway = 0.0; ///< the HDV's IDM T, s

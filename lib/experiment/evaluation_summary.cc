@@ -210,6 +210,40 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
     }
     o << "\n";
   }
+  // Per leader (drive cycles, platoons): collisions and violations at each d0, side by side.
+  if (cs.protocol == "leaders") {
+    std::vector<std::string> leaders;
+    for (const auto& r : result.rows)
+      if (std::find(leaders.begin(), leaders.end(), r.leader) == leaders.end()) leaders.push_back(r.leader);
+    o << "Per leader: collision steps / constraint violations / min gap (m) over its cases, each d0:\n\n"
+      << "| leader | controller |";
+    for (double d0 : result.standstill_distances) o << " d0 = " << Fixed(d0, 1) << " m |";
+    o << " mean holistic kJ/km (d0 = " << Fixed(result.standstill_distances.back(), 1) << " m) |\n|---|---|";
+    for (std::size_t i = 0; i <= result.standstill_distances.size(); ++i) o << "---|";
+    o << "\n";
+    for (const auto& leader : leaders) {
+      for (const auto& spec : result.controllers) {
+        o << "| " << leader << " | " << spec.label << " |";
+        double mean = 0.0;
+        for (double d0 : result.standstill_distances) {
+          int coll = 0, viol = 0, n = 0;
+          double gap = std::numeric_limits<double>::infinity(), sum = 0.0;
+          for (const auto& r : result.rows) {
+            if (r.leader != leader || r.controller != spec.label || r.d0 != d0) continue;
+            coll += r.collisions;
+            viol += r.constraint_violations();
+            gap = std::min(gap, r.min_gap_pc);
+            sum += r.holistic_kj_per_km;
+            ++n;
+          }
+          mean = n > 0 ? sum / n : kNaN;
+          o << " " << coll << " / " << viol << " / " << Fixed(gap) << " |";
+        }
+        o << " " << Fixed(mean) << " |\n";
+      }
+    }
+    o << "\n";
+  }
   o << "## Initial transient\n\n";
   o << "Every case starts at s_pc(0) = " << e.gap_pc << " m with v_c(0) = v_p(0) − "
     << config.world.initial.speed_diff_pc
