@@ -9,3 +9,5 @@ ecodrive_add_benchmark(world_step_benchmark SOURCES world_step_benchmark.cc LIBS
 ecodrive_add_benchmark(td3_update_benchmark SOURCES td3_update_benchmark.cc LIBS ecodrive_rl)
 ecodrive_add_benchmark(certify_benchmark SOURCES certify_benchmark.cc LIBS ecodrive_safety)
 ecodrive_add_benchmark(train_pipeline_benchmark SOURCES train_pipeline_benchmark.cc LIBS ecodrive_experiment)
+ecodrive_add_benchmark(evaluation_benchmark SOURCES evaluation_benchmark.cc LIBS ecodrive_experiment)
+target_compile_definitions(evaluation_benchmark PRIVATE ECODRIVE_SOURCE_DIR="${ECODRIVE_ROOT}")
