@@ -58,6 +58,13 @@ fs::path CheckpointStore::Write(const Checkpoint& checkpoint) const {
 
 CheckpointStore::LoadResult CheckpointStore::LoadNewestValid(std::uint64_t expected_config_hash) const {
   LoadResult result;
+  // Temporaries of writes a killed process never finished (WriteFileAtomically's *.tmp.<pid>).
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    if (entry.path().filename().string().find(".bin.tmp.") != std::string::npos) {
+      std::error_code ec;
+      fs::remove(entry.path(), ec);
+    }
+  }
   const auto all = List();
   std::vector<std::string> skipped;  // "checkpoint X is <status>" waiting for the "; using Y"
   for (auto it = all.rbegin(); it != all.rend(); ++it) {

@@ -35,7 +35,7 @@ class CheckpointStore {
 
   /// Tries the files newest first and returns the first valid one. Files found
   /// damaged are renamed to `<name>.corrupt` (kept for inspection, never loaded again, and
-  /// no longer counted among the newest). Throws std::runtime_error if a valid checkpoint
+  /// no longer counted among the newest); temporaries of unfinished writes are deleted. Throws std::runtime_error if a valid checkpoint
   /// was written for a different config (hash mismatch): resuming it would silently mix runs.
   LoadResult LoadNewestValid(std::uint64_t expected_config_hash) const;
 

@@ -120,7 +120,9 @@ TEST(CheckpointStore, FallsBackToThePreviousValidCheckpointWithAMessage) {
   const std::string b2 = ReadFileBytes(second);
   WriteFileAtomically(second, b2.substr(0, b2.size() - 100));
 
+  WriteFileAtomically(dir / "ckpt-00000400.bin.tmp.12345", "half a file");  // a killed write
   const auto loaded = store.LoadNewestValid(Sample(0).config_hash);
+  EXPECT_FALSE(fs::exists(dir / "ckpt-00000400.bin.tmp.12345"));
   ASSERT_TRUE(loaded.checkpoint.has_value());
   EXPECT_EQ(loaded.checkpoint->episode, 100);
   EXPECT_EQ(loaded.checkpoint->sections, Sample(100).sections);
