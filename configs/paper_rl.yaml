@@ -1,6 +1,6 @@
 # Unfiltered TD3 baseline (paper §V): no certification; a collision gives -500 and ends the
 # episode; critics learn at 5e-5 (paper Table III).
-#   ecodrive train configs/paper_rl.yaml --out runs/paper_rl
+#   ecodrive train configs/paper_rl.yaml --out runs/paper_rl_s1
 name: paper_rl
 seed: 1
 world:

@@ -1,7 +1,7 @@
 # RMPC-certified TD3 (paper §IV-V): 5000 episodes x 300 steps, every action certified by
 # the tube MPC (N = 50). Paper values everywhere except the standstill distance d0
 # (world.dynamics.standstill_distance, SPEC §2; set it to 0 to reproduce the paper's hole).
-#   ecodrive train configs/paper_rmpc_rl.yaml --out runs/paper_rmpc_rl
+#   ecodrive train configs/paper_rmpc_rl.yaml --out runs/paper_rmpc_rl_s1   (seed 2: --set seed=2 --out runs/paper_rmpc_rl_s2)
 name: paper_rmpc_rl
 seed: 1
 world:
