@@ -338,6 +338,34 @@ def fig_T_hat(ev, out_dir, made, notes):
     savefig(fig, out_dir, "T_hat.png", made)
 
 
+def training_table(runs):
+    """Markdown rows per training run: episodes, collisions (the RL baseline's count of
+    paper §V-B), constraint violations, fallbacks, final mean return and holistic kJ/km."""
+    lines = []
+    for run in runs:
+        path = os.path.join(run, "metrics.csv")
+        if not os.path.exists(path):
+            continue
+        rows = read_csv(path)
+        if not rows:
+            continue
+        cfg = load_yaml(os.path.join(run, "config.yaml"))
+        algo = (cfg.get("train") or {}).get("algorithm", "?")
+        scen = (cfg.get("world") or {}).get("scenario", "?")
+        tail = rows[-max(1, len(rows) // 10):]
+        lines.append("| %s | %s | %s | %s | %d | %d | %d | %d | %.2f | %.1f |" % (
+            os.path.basename(run.rstrip("/")), algo, scen, cfg.get("seed", "?"), len(rows),
+            int(col(rows, "collisions").sum()), int(col(rows, "constraint_violations").sum()),
+            int(col(rows, "fallbacks").sum()), np.mean(col(tail, "return")),
+            np.nanmean(col(tail, "holistic_kj_per_km"))))
+    if not lines:
+        return []
+    return ["## Training runs", "",
+            "| run | algorithm | scenario | seed | episodes | collisions | constraint violations | fallbacks | "
+            "mean return (last 10 %) | holistic kJ/km (last 10 %) |",
+            "|---|---|---|---|---|---|---|---|---|---|"] + lines + [""]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--eval", nargs="+", required=True, help="evaluate output directories (first: main one)")
@@ -378,7 +406,8 @@ def main():
         if os.path.exists(p):
             with open(p) as f:
                 text = f.read()
-            lines += [text.replace("\n# ", "\n## ").replace("# Evaluation", "## Evaluation", 1), ""]
+            lines += [re.sub(r"^(#+) ", r"#\1 ", text, flags=re.M), ""]  # one level below the report's title
+    lines += training_table(a.runs)
     lines += ["## Figures", ""]
     for name in made:
         lines += ["### %s" % captions.get(name, name), "", "![%s](figures/%s)" % (name, name), ""]
