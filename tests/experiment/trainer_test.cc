@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -203,6 +204,15 @@ TEST(Trainer, CertifiedTrainingHasNoConstraintViolationOrCollision) {
   for (double v : Column(out.metrics, "constraint_violations")) EXPECT_EQ(v, 0.0);
   for (double v : Column(out.metrics, "collisions")) EXPECT_EQ(v, 0.0);
   for (double v : Column(out.metrics, "steps")) EXPECT_EQ(v, 20.0);
+  // One TD3 update per stored transition once the buffer holds warmup_transitions.
+  const auto steps = Column(out.metrics, "env_steps"), updates = Column(out.metrics, "updates");
+  EXPECT_EQ(steps.back(), 4 * 20);
+  EXPECT_EQ(updates.back(), steps.back() - (c.td3.warmup_transitions - 1));
+  // Exploration std of the i-th started episode: initial * decay^i.
+  const auto index = Column(out.metrics, "exploration_index"), sigma = Column(out.metrics, "exploration_std");
+  for (std::size_t i = 0; i < index.size(); ++i) {
+    EXPECT_NEAR(sigma[i], 3.0 * std::pow(0.9992, index[i]), 1e-9);
+  }
   const auto corr = Column(out.metrics, "mean_abs_rl_correction");
   EXPECT_GT(*std::max_element(corr.begin(), corr.end()), 0.0) << "the certifier never changed an action";
   fs::remove_all(a);
