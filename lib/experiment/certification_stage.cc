@@ -55,6 +55,9 @@ void CertificationStage::Certify(const VecWorld& world, const double* u_rl, cons
     out[e].u_safe = res.u_safe;
     out[e].fallback = res.status != CertificationStatus::kCertified;
     out[e].solve_ms = res.solve_time_us * 1e-3;
+    out[e].status = static_cast<int>(res.status);
+    out[e].qp = static_cast<int>(res.qp);
+    out[e].plan_age = res.plan_age;
   }
 }
 

@@ -18,6 +18,9 @@ struct CertifiedAction {
   double u_safe = 0.0;      ///< u_s to apply, m/s²
   bool fallback = false;    ///< not the solution of this step's QP (shifted plan / K x)
   double solve_ms = 0.0;    ///< time spent certifying this env's action, ms
+  int status = 0;           ///< CertificationStatus as its enum index (0 = certified)
+  int qp = 0;               ///< QpOutcome as its enum index (0 = optimal)
+  int plan_age = 0;         ///< fallback on the shifted plan: steps since it was certified
 };
 
 /// Certifies batches of RL actions with the tube MPC (SPEC §9), keeping each env's

@@ -4,6 +4,9 @@
 ///   RUN_DIR/config.yaml       fully resolved config (ToYaml), written once at creation
 ///   RUN_DIR/metrics.csv       one row per finished episode
 ///   RUN_DIR/checkpoints/      ckpt-<episode>.bin (CheckpointStore)
+///   RUN_DIR/fallbacks.csv     every step whose certification fell back or that left X/U:
+///                             status / qp = CertificationStatus / QpOutcome enum index
+///                             (-1: rl, no certification), x before and after, u_rl, u_safe
 ///   RUN_DIR/policy.pt         final TorchScript policy
 
 #include <cstdint>

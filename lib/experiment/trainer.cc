@@ -67,6 +67,7 @@ struct Trainer::State {
   std::optional<RunDirectory> run;
   std::unique_ptr<CheckpointStore> store;
   std::unique_ptr<MetricsLog> metrics;
+  std::unique_ptr<MetricsLog> events;  // fallbacks.csv: every fallback or violating step
   std::uint64_t config_hash = 0;
 
   LeaderPoolPtr pool;
@@ -167,6 +168,7 @@ void Trainer::State::StartEpisode(int env) {
 void Trainer::State::StartFresh() {
   for (int e = 0; e < E; ++e) StartEpisode(e);
   metrics->Start();
+  events->Start();
 }
 
 void Trainer::State::FinishEpisode(int env, const EpisodeSummary& s) {
@@ -263,6 +265,7 @@ Checkpoint Trainer::State::Snapshot() const {
   }
   c.Put("trainer", TrainerBytes());
   c.Put("metrics", metrics->text());
+  c.Put("fallbacks", events->text());
   return c;
 }
 
@@ -281,6 +284,7 @@ void Trainer::State::Restore(const Checkpoint& c) {
   }
   LoadTrainerBytes(c.Get("trainer"));
   metrics->Restore(c.Get("metrics"));
+  events->Restore(c.Get("fallbacks"));
   if (metrics->rows() != episodes_done) {
     throw std::runtime_error("checkpoint is inconsistent: " + std::to_string(metrics->rows()) +
                              " metrics rows for " + std::to_string(episodes_done) + " finished episodes");
@@ -318,6 +322,10 @@ Trainer::Trainer(const ExperimentConfig& config, const TrainerOptions& options)
   if (!options.resume) s.run = RunDirectory::Create(options.run_dir, s.config);
   s.store = std::make_unique<CheckpointStore>(s.run->checkpoints_dir(), s.config.train.checkpoint.keep);
   s.metrics = std::make_unique<MetricsLog>(s.run->metrics_path(), EpisodeRecord::Columns());
+  s.events = std::make_unique<MetricsLog>(
+      s.run->root() / "fallbacks.csv",
+      std::vector<std::string>{"exploration_index", "env", "k", "status", "qp", "plan_age", "x1", "x2", "u_rl",
+                               "u_safe", "x1_next", "x2_next", "violation", "tube_flag"});
   if (!options.resume) {
     s.StartFresh();
     return;
@@ -429,14 +437,28 @@ TrainResult Trainer::Run() {
       a.r_t += info.terms.r_t;
       a.r_s += info.terms.r_s;
       a.steps += 1;
-      if (!InStateSet(s.config.mpc, info.x_after) || !InInputSet(s.config.mpc, info.u_applied)) ++a.violations;
+      const bool violation =
+          !InStateSet(s.config.mpc, info.x_after) || !InInputSet(s.config.mpc, info.u_applied);
+      if (violation) ++a.violations;
       a.correction_sum += std::abs(s.u_safe[e] - s.u_rl[e]);
       if (s.certify) {
         const CertifiedAction& c = s.certified[e];
         a.fallbacks += c.fallback ? 1 : 0;
         a.cert_ms_sum += c.solve_ms;
         a.cert_ms_max = std::max(a.cert_ms_max, c.solve_ms);
-        if (s.certifier->Monitor(e, info)) ++a.tube_flags;
+        const bool flagged = s.certifier->Monitor(e, info);
+        if (flagged) ++a.tube_flags;
+        if (c.fallback || violation) {
+          s.events->Append({static_cast<double>(s.exploration_index[e]), static_cast<double>(e),
+                            static_cast<double>(info.k), static_cast<double>(c.status), static_cast<double>(c.qp),
+                            static_cast<double>(c.plan_age), info.x_before(0), info.x_before(1), s.u_rl[e],
+                            s.u_safe[e], info.x_after(0), info.x_after(1), violation ? 1.0 : 0.0,
+                            flagged ? 1.0 : 0.0});
+        }
+      } else if (violation) {
+        s.events->Append({static_cast<double>(s.exploration_index[e]), static_cast<double>(e),
+                          static_cast<double>(info.k), -1.0, -1.0, 0.0, info.x_before(0), info.x_before(1),
+                          s.u_rl[e], s.u_safe[e], info.x_after(0), info.x_after(1), 1.0, 0.0});
       }
     }
     for (std::size_t i = 0; i < s.batch.next_observation.size(); ++i) {
