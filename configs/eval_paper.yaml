@@ -28,8 +28,8 @@ eval:
     ids: [156, 370, 66, 293]
     window_start: 0.0
     window_length: 150.0
-  stitch_leader: true
-  stitch_blend_s: 5.0
+    stitch: true
+    stitch_blend: 5.0
   episode_steps: 300
   gap_pc: 15.0
   standstill_distances: [0.0, 3.0]

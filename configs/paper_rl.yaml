@@ -6,6 +6,16 @@ seed: 1
 world:
   scenario: C
   episode_steps: 300
+  leader:
+    # The paper trains behind one fixed 150 s NGSIM profile and evaluates behind the same
+    # one: the leaders of NGSIM I-80 events 156, 370, 66, 293 stitched, first 150 s (the
+    # same profile as eval.leader of configs/eval_paper.yaml).
+    source: ngsim_events
+    ids: [156, 370, 66, 293]
+    stitch: true
+    stitch_blend: 5.0
+    window_start: 0.0
+    window_length: 150.0
   reward:
     collision_penalty: -500.0
 td3:

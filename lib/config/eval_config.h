@@ -28,6 +28,8 @@ struct EvalConfig {
     c.ids = {156, 370, 66, 293};
     c.window_start = 0.0;
     c.window_length = 150.0;
+    c.stitch = true;
+    c.stitch_blend = 5.0;
     return c;
   }
 
@@ -49,10 +51,6 @@ struct EvalConfig {
   /// The paper protocol's fixed leader; `window_*` select the part used. Default: the four
   /// longest NGSIM I-80 events' leaders (ids 156, 370, 66, 293; 194 s) stitched, first 150 s.
   LeaderConfig leader = DefaultPaperLeader();
-  /// Concatenate the pool's profiles (in `leader.ids` order) into one before the window is
-  /// taken; each junction is made continuous in speed by a linearly fading offset.
-  bool stitch_leader = true;
-  double stitch_blend_s = 5.0;  ///< duration of the fading offset at a junction, s
   int leader_id = -1;           ///< profile id of the pool to use (−1: the first)
 
   /// `leaders` protocol: files relative to data_dir (the source follows from the path:
@@ -87,8 +85,6 @@ struct EvalConfig {
     v.Field("time_headway_max", time_headway_max, Positive());
     v.Field("max_cases", max_cases, NonNegative());
     v.Field("leader", leader);
-    v.Field("stitch_leader", stitch_leader);
-    v.Field("stitch_blend_s", stitch_blend_s, NonNegative());
     v.Field("leader_id", leader_id, AtLeast(-1));
     v.Field("leader_files", leader_files);
     v.Field("leader_time_headways", leader_time_headways, Positive());

@@ -204,6 +204,11 @@ struct LeaderConfig {
   double window_start = 0.0;   ///< s into each profile
   double window_length = 0.0;  ///< s (0: to the end)
   int pool_size = 8;         ///< synthetic: number of profiles generated
+  /// Concatenate the selected profiles (in `ids` order) into ONE profile before the window
+  /// is taken; each junction is made continuous in speed by an offset fading linearly over
+  /// `stitch_blend` seconds. How a 150 s leader is built from the short NGSIM events.
+  bool stitch = false;
+  double stitch_blend = 5.0;  ///< s
   SyntheticLeaderConfig synthetic;
 
   template <class V>
@@ -214,6 +219,8 @@ struct LeaderConfig {
     v.Field("window_start", window_start, NonNegative());
     v.Field("window_length", window_length, NonNegative());
     v.Field("pool_size", pool_size, AtLeast(1));
+    v.Field("stitch", stitch);
+    v.Field("stitch_blend", stitch_blend, NonNegative());
     v.Field("synthetic", synthetic);
   }
 };

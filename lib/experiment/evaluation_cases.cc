@@ -128,27 +128,6 @@ std::vector<IdmCalibrationResult> CalibrateOrLoad(const std::string& pairs_file,
   return results;
 }
 
-LeaderProfile StitchProfiles(const std::vector<LeaderProfile>& parts, double blend_s, int id) {
-  if (parts.empty()) throw std::invalid_argument("StitchProfiles: no profiles");
-  const double tau = parts.front().tau;
-  std::vector<double> v = parts.front().speed;
-  std::string source = "stitched:" + parts.front().source;
-  for (std::size_t j = 1; j < parts.size(); ++j) {
-    const LeaderProfile& p = parts[j];
-    if (std::abs(p.tau - tau) > 1e-12) throw std::invalid_argument("StitchProfiles: profiles differ in tau");
-    if (p.speed.empty()) continue;
-    const double offset = v.back() - p.speed.front();
-    for (std::size_t i = 1; i < p.speed.size(); ++i) {
-      const double t = tau * static_cast<double>(i);
-      const double fade = blend_s > 0.0 ? std::max(0.0, 1.0 - t / blend_s) : 0.0;
-      v.push_back(std::max(0.0, p.speed[i] + offset * fade));
-    }
-  }
-  std::ostringstream ids;
-  for (std::size_t j = 0; j < parts.size(); ++j) ids << (j ? "+" : "") << parts[j].id;
-  return LeaderProfile::FromSpeeds(id, source + "[" + ids.str() + "]", tau, std::move(v));
-}
-
 EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std::string& cache_dir,
                                        std::ostream* log) {
   const EvalConfig& e = config.eval;
@@ -172,19 +151,9 @@ EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std
   }
 
   if (e.protocol == "paper") {
-    LeaderConfig lc = e.leader;
-    if (e.stitch_leader) {
-      lc.window_start = 0.0;
-      lc.window_length = 0.0;
-    }
-    LeaderPool loaded = LoadLeaderPool(lc, data_dir, tau, static_cast<std::uint64_t>(config.seed));
-    LeaderProfile leader;
-    if (e.stitch_leader) {
-      leader = WindowProfile(StitchProfiles(loaded.profiles, e.stitch_blend_s, 0), e.leader.window_start,
-                             e.leader.window_length);
-    } else {
-      leader = loaded.profiles[static_cast<std::size_t>(e.leader_id < 0 ? 0 : loaded.IndexOfId(e.leader_id))];
-    }
+    LeaderPool loaded = LoadLeaderPool(e.leader, data_dir, tau, static_cast<std::uint64_t>(config.seed));
+    LeaderProfile leader =
+        loaded.profiles[static_cast<std::size_t>(e.leader_id < 0 ? 0 : loaded.IndexOfId(e.leader_id))];
     const int leader_id = leader.id;
     std::ostringstream d;
     d << leader.source << ", window [" << e.leader.window_start << ", "
@@ -199,7 +168,7 @@ EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std
       const auto& r = accepted[static_cast<std::size_t>(i)];
       EvaluationCase c;
       c.name = "driver_" + std::to_string(r.event_id);
-      c.leader = e.stitch_leader ? "stitched_" + e.leader.source : e.leader.source + "_" + std::to_string(leader_id);
+      c.leader = e.leader.stitch ? "stitched_" + e.leader.source : e.leader.source + "_" + std::to_string(leader_id);
       c.event_id = r.event_id;
       c.profile_index = 0;
       c.time_headway = r.time_headway;

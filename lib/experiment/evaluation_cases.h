@@ -55,11 +55,6 @@ void WriteCalibrationCsv(const std::vector<IdmCalibrationResult>& results, const
 /// Returns false (and leaves `out` empty) when the file is absent or its key differs.
 bool ReadCalibrationCsv(const std::string& path, const std::string& key, std::vector<IdmCalibrationResult>* out);
 
-/// Concatenates profiles into one (id `id`): the speeds of part j+1 get the offset
-/// (v_end(j) − v_start(j+1))·max(0, 1 − t/blend_s) over its first blend_s seconds (t from
-/// the part's start), so the speed is continuous at each junction and unchanged after
-/// the blend; speeds are clamped at 0. The first sample of part j+1 replaces the last of j.
-LeaderProfile StitchProfiles(const std::vector<LeaderProfile>& parts, double blend_s, int id);
 
 /// The cases `config.eval` describes (paths relative to ResolveDataDir(config)). `cache_dir`
 /// (may be empty) holds calibration.csv between runs.

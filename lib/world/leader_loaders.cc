@@ -237,6 +237,10 @@ LeaderPool LoadLeaderPool(const LeaderConfig& c, const std::string& data_dir, do
     LeaderPool everything{std::move(all)};
     for (int id : c.ids) pool.profiles.push_back(everything.profiles[static_cast<std::size_t>(everything.IndexOfId(id))]);
   }
+  if (c.stitch && pool.profiles.size() > 1) {
+    const int id = pool.profiles.front().id;
+    pool.profiles = {StitchProfiles(pool.profiles, c.stitch_blend, id)};
+  }
   for (auto& p : pool.profiles) p = WindowProfile(p, c.window_start, c.window_length);
   return pool;
 }

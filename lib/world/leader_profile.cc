@@ -1,5 +1,6 @@
 #include "lib/world/leader_profile.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -71,6 +72,27 @@ int LeaderPool::IndexOfId(int id) const {
   if (!profiles.empty()) m << ", ids " << profiles.front().id << " … " << profiles.back().id;
   m << ")";
   throw std::invalid_argument(m.str());
+}
+
+LeaderProfile StitchProfiles(const std::vector<LeaderProfile>& parts, double blend_s, int id) {
+  if (parts.empty()) throw std::invalid_argument("StitchProfiles: no profiles");
+  const double tau = parts.front().tau;
+  std::vector<double> v = parts.front().speed;
+  std::string source = "stitched:" + parts.front().source;
+  for (std::size_t j = 1; j < parts.size(); ++j) {
+    const LeaderProfile& p = parts[j];
+    if (std::abs(p.tau - tau) > 1e-12) throw std::invalid_argument("StitchProfiles: profiles differ in tau");
+    if (p.speed.empty()) continue;
+    const double offset = v.back() - p.speed.front();
+    for (std::size_t i = 1; i < p.speed.size(); ++i) {
+      const double t = tau * static_cast<double>(i);
+      const double fade = blend_s > 0.0 ? std::max(0.0, 1.0 - t / blend_s) : 0.0;
+      v.push_back(std::max(0.0, p.speed[i] + offset * fade));
+    }
+  }
+  std::ostringstream ids;
+  for (std::size_t j = 0; j < parts.size(); ++j) ids << (j ? "+" : "") << parts[j].id;
+  return LeaderProfile::FromSpeeds(id, source + "[" + ids.str() + "]", tau, std::move(v));
 }
 
 }  // namespace ecodrive

@@ -37,6 +37,12 @@ std::vector<double> ResampleLinear(const std::vector<double>& times, const std::
 /// the window starts beyond the profile.
 LeaderProfile WindowProfile(const LeaderProfile& profile, double start, double length);
 
+/// Concatenates profiles into one (id `id`): the speeds of part j+1 get the offset
+/// (v_end(j) − v_start(j+1))·max(0, 1 − t/blend_s) over its first blend_s seconds (t from
+/// the part's start), so the speed is continuous at each junction and unchanged after
+/// the blend; speeds are clamped at 0. The first sample of part j+1 replaces the last of j.
+LeaderProfile StitchProfiles(const std::vector<LeaderProfile>& parts, double blend_s, int id);
+
 /// An immutable pool of profiles, shared between all envs of a world.
 struct LeaderPool {
   std::vector<LeaderProfile> profiles;

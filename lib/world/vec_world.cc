@@ -209,7 +209,9 @@ void VecWorld::Step(const double* u_applied, StepBatch* out) {
     const VehicleState c0{s_c_[e], v_c_[e]};
     // The HDV's leader: the CAV, or the PV in scenario A.
     const VehicleState lead0 = has_cav ? c0 : p0;
-    info.x_before = model_.State(p0.s, p0.v, lead0.s, lead0.v);
+    // The PV's follower, whose car-following state x is reported: the CAV, or the HDV in A.
+    const VehicleState follower0 = has_cav ? c0 : h0;
+    info.x_before = model_.State(p0.s, p0.v, follower0.s, follower0.v);
     abs_T_err_[e] += std::abs(est_[e].estimate - T_[e]);
 
     // Random draws, always in this order.
@@ -257,9 +259,9 @@ void VecWorld::Step(const double* u_applied, StepBatch* out) {
     s_p_[e] = p1.s; v_p_[e] = p1.v;
     s_h_[e] = h1.s; v_h_[e] = h1.v;
     if (has_cav) { s_c_[e] = c1.s; v_c_[e] = c1.v; }
-    const VehicleState lead1 = has_cav ? c1 : p1;
-    info.x_after = model_.State(p1.s, p1.v, lead1.s, lead1.v);
-    info.gap_pc = p1.s - lead1.s;
+    const VehicleState follower1 = has_cav ? c1 : h1;
+    info.x_after = model_.State(p1.s, p1.v, follower1.s, follower1.v);
+    info.gap_pc = p1.s - follower1.s;
     info.gap_ch = has_cav ? c1.s - h1.s : kNaN;
     info.collision = info.gap_pc <= collision_gap;
     info.collision_ch = has_cav && info.gap_ch <= collision_gap;

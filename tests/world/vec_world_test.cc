@@ -206,6 +206,13 @@ TEST(VecWorld, ScenariosObservationLayoutAndRewards) {
       }
       if (std::string(sc) == "A") {
         EXPECT_EQ(b.info[0].reward, 0.0);
+        // No CAV: the reported gap and x are the PV-HDV ones (from positions, by hand).
+        const PhysicalState after = w.State(0);
+        if (b.finished.empty()) {
+          EXPECT_DOUBLE_EQ(b.info[0].gap_pc, after.s_p - after.s_h);
+          EXPECT_GT(b.info[0].gap_pc, 0.0);
+          EXPECT_FALSE(b.info[0].collision);
+        }
       }
     }
     ASSERT_EQ(b.finished.size(), 1u);
