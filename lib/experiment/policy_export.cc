@@ -57,7 +57,7 @@ std::filesystem::path ExportPolicyFromRun(const std::filesystem::path& source, c
     }
     if (used == source) throw std::runtime_error("no valid checkpoint in " + run.checkpoints_dir().string());
   }
-  if (checkpoint.config_hash != RunConfigHash(config)) {
+  if (checkpoint.config_hash != run.ConfigFileHash()) {
     throw std::runtime_error("checkpoint " + used.string() + " does not belong to " + run.config_path().string());
   }
   const int obs_dim = config.world.scenario == "C" ? 5 : 3;

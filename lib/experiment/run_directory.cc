@@ -39,6 +39,8 @@ RunDirectory RunDirectory::Open(const fs::path& root) {
 
 ExperimentConfig RunDirectory::LoadConfig() const { return LoadExperimentConfig(config_path().string()); }
 
+std::uint64_t RunDirectory::ConfigFileHash() const { return Fnv1a64(ReadFileBytes(config_path())); }
+
 std::uint64_t RunConfigHash(const ExperimentConfig& config) {
   ExperimentConfig c = config;
   c.data_dir.clear();

@@ -29,6 +29,11 @@ class RunDirectory {
   /// The run's config, read back from config.yaml (the same values Create wrote).
   ExperimentConfig LoadConfig() const;
 
+  /// Fnv1a64 of config.yaml as written at creation: what checkpoints are bound to. The file
+  /// never changes, so a run stays resumable when later builds add config keys (with
+  /// defaults) to the structs.
+  std::uint64_t ConfigFileHash() const;
+
   const std::filesystem::path& root() const { return root_; }
   std::filesystem::path config_path() const { return root_ / "config.yaml"; }
   std::filesystem::path metrics_path() const { return root_ / "metrics.csv"; }

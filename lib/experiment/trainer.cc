@@ -315,11 +315,11 @@ Trainer::Trainer(const ExperimentConfig& config, const TrainerOptions& options)
   } else {
     s.config = config;
   }
-  s.config_hash = RunConfigHash(s.config);
   // Everything that can fail on bad input (data files, sets of the MPC) is built before the
   // run directory is touched, so a bad config leaves no half-created run behind.
   s.Build();
   if (!options.resume) s.run = RunDirectory::Create(options.run_dir, s.config);
+  s.config_hash = s.run->ConfigFileHash();
   s.store = std::make_unique<CheckpointStore>(s.run->checkpoints_dir(), s.config.train.checkpoint.keep);
   s.metrics = std::make_unique<MetricsLog>(s.run->metrics_path(), EpisodeRecord::Columns());
   s.events = std::make_unique<MetricsLog>(

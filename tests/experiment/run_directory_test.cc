@@ -9,6 +9,7 @@
 
 #include "lib/config/config_loader.h"
 #include "lib/experiment/atomic_file.h"
+#include "lib/experiment/checksum.h"
 #include "lib/experiment/metrics_log.h"
 #include "lib/experiment/progress_reporter.h"
 #include "lib/experiment/run_directory.h"
@@ -47,6 +48,7 @@ TEST(RunDirectory, CreatesResolvedConfigAndRefusesToOverwrite) {
   EXPECT_EQ(back.mpc.horizon, 12);
   EXPECT_EQ(ToYaml(back), ToYaml(config));
   EXPECT_EQ(RunConfigHash(back), RunConfigHash(config));
+  EXPECT_EQ(run.ConfigFileHash(), Fnv1a64(ToYaml(config)));
   // Non-empty: refused, with a hint to resume.
   try {
     RunDirectory::Create(root, config);
