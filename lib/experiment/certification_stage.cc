@@ -63,7 +63,10 @@ void CertificationStage::Certify(const VecWorld& world, const double* u_rl, cons
 
 bool CertificationStage::Monitor(int env, const StepInfo& info) {
   Impl& m = *impl_;
-  return !m.monitors.at(env).Record(info.x_before, info.u_applied, m.ap0[env], info.x_after).inside;
+  // The guarantee is about the CERTIFIED input: w is measured against u_s, so a world-side
+  // change of the input (the stop clamp: a stopped CAV cannot brake further) counts as
+  // model error, and a constraint violation it causes is flagged as a broken assumption.
+  return !m.monitors.at(env).Record(info.x_before, m.results.at(env).u_safe, m.ap0[env], info.x_after).inside;
 }
 
 void CertificationStage::ResetEnv(int env) {

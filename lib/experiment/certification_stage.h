@@ -38,7 +38,8 @@ class CertificationStage {
   void Certify(const VecWorld& world, const double* u_rl, const std::uint8_t* active, CertifiedAction* out);
 
   /// After the world stepped: lets the tube monitor check the realised transition of env e
-  /// (x_before, applied u, x_after). Returns true if it flagged the step.
+  /// (x_before, the certified u_s of the last Certify, x_after). Returns true if it flagged
+  /// the step (realised w ∉ W).
   bool Monitor(int env, const StepInfo& info);
 
   /// A new episode started in env `env`: forget its plan and warm start.
