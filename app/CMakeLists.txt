@@ -10,6 +10,5 @@ add_executable(ecodrive
   cmd_export.cc
 )
 target_include_directories(ecodrive PRIVATE ${ECODRIVE_ROOT})
-target_link_libraries(ecodrive PRIVATE ecodrive_config CLI11::CLI11 ${CMAKE_DL_LIBS} ecodrive_warnings)
-target_link_libraries(ecodrive PRIVATE ecodrive_safety)
-target_link_libraries(ecodrive PRIVATE ecodrive_experiment)
+target_link_libraries(ecodrive PRIVATE
+  ecodrive_experiment ecodrive_safety ecodrive_rl ecodrive_config CLI11::CLI11 ecodrive_warnings)

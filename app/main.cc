@@ -1,27 +1,17 @@
 // ecodrive: safe RL eco-driving of a CAV between a human leader and a human follower.
-#include <dlfcn.h>
-
 #include <CLI/CLI.hpp>
 
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 
 #include "app/commands.h"
-
-namespace {
-
-// LibTorch links OpenBLAS; its own worker threads only spin against ours (we
-// parallelise ourselves), so limit them unless the user chose otherwise.
-void LimitOpenBlasThreads() {
-  if (std::getenv("OPENBLAS_NUM_THREADS") != nullptr) return;
-  using SetThreads = void (*)(int);
-  if (auto* f = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(1);
-}
-
-}  // namespace
+#include "lib/rl/math_threads.h"
 
 int main(int argc, char** argv) {
-  LimitOpenBlasThreads();
+  // We parallelise ourselves (certifier pool, evaluation threads); BLAS/torch threads would
+  // only spin against ours. OPENBLAS_NUM_THREADS, when set, is the user's choice.
+  if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr) ecodrive::LimitMathThreads(1);
   CLI::App app{"ecodrive: RMPC-certified TD3 eco-driving of a CAV in mixed traffic"};
   app.require_subcommand(1);
   ecodrive::app::RegisterConfigCommand(app);

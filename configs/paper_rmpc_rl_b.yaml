@@ -34,7 +34,7 @@ td3:
 train:
   algorithm: rmpc_rl
   episodes: 5000
-  num_envs: 8
+  num_envs: 1   # the paper's act -> certify -> store -> update loop, as paper_rmpc_rl.yaml
   stored_action: u_L
   checkpoint:
     every_episodes: 100
