@@ -34,11 +34,13 @@ try:
 except ImportError:  # config.yaml is only used for labels
     yaml = None
 
-COLORS = {"idm": "tab:gray", "rmpc": "tab:blue", "rmpc_rl": "tab:green", "rl": "tab:red"}
+COLORS = {"idm": "tab:gray", "idm_c": "tab:orange", "rmpc": "tab:blue", "rmpc_rl": "tab:green",
+          "rl": "tab:red", "rmpc_rl_B": "tab:olive", "rmpc_rl_C": "tab:green"}
+SPARE_COLORS = ["tab:purple", "tab:brown", "tab:pink", "tab:cyan"]  # none of the above
 
 
 def color(label, i=0):
-    return COLORS.get(label, "C%d" % (i % 10))
+    return COLORS.get(label, SPARE_COLORS[i % len(SPARE_COLORS)])
 
 
 def read_csv(path):
