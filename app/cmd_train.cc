@@ -60,9 +60,14 @@ int RunTrain(const TrainOptions& o) {
   std::cerr << "ecodrive train: " << result.episodes_done << " episodes, " << result.transitions << " transitions, "
             << result.updates << " updates; this session " << result.session_transitions << " transitions in "
             << ProgressReporter::FormatDuration(t.total) << " (act " << t.act << " s, certify " << t.certify
-            << " s, world " << t.world << " s, learn " << t.learn << " s, checkpoints " << t.checkpoint << " s)\n";
+            << " s, world " << t.world << " s, learn " << t.learn << " s, validation " << t.validate
+            << " s, checkpoints " << t.checkpoint << " s)\n";
   if (result.outcome == TrainResult::Outcome::kFinished) {
     std::cerr << "ecodrive train: done; policy " << (options.run_dir / "policy.pt").string() << "\n";
+    if (result.best_episode >= 0) {
+      std::cerr << "ecodrive train: best validated policy (after " << result.best_episode << " episodes, score "
+                << result.best_score << ") " << (options.run_dir / "best_policy.pt").string() << "\n";
+    }
   } else {
     std::cerr << "ecodrive train: stopped; continue with: ecodrive train --resume " << options.run_dir.string()
               << "\n";

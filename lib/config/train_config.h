@@ -1,6 +1,7 @@
 #pragma once
 /// @file Config of a training run: algorithm, length, vectorisation, checkpoints.
 
+#include <cstdint>
 #include <string>
 
 #include "lib/config/bounds.h"
@@ -18,6 +19,33 @@ struct CheckpointConfig {
   }
 };
 
+/// Periodic validation of the deterministic policy during training, to keep the best one.
+/// TD3's policy keeps moving after it has converged (the r_t cliff at TG = 2.5 s can push a
+/// late policy off a good optimum), so the run also exports the policy that scored best on
+/// a fixed validation set drawn from the training distribution (never the evaluation cases).
+struct ValidationConfig {
+  int every_episodes = 0;  ///< validate each time this many episodes completed (0: never)
+  /// Validation episodes: `cases` drivers with T evenly spaced over world.drivers'
+  /// [time_headway_min, time_headway_max] (0: world.drivers.count, the training population),
+  /// the training leader and initial state, no exploration noise, certified as in training.
+  int cases = 0;
+  /// What "best" means: the mean episode return (the quantity TD3 maximises) or the mean
+  /// holistic consumption (lower is better).
+  std::string metric = "return";
+  /// Seed of the validation world; every validation replays the same disturbances.
+  std::int64_t seed = 424242;
+
+  bool enabled() const { return every_episodes > 0; }
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("every_episodes", every_episodes, AtLeast(0));
+    v.Field("cases", cases, AtLeast(0));
+    v.Choice("metric", metric, {"return", "holistic_kj_per_km"});
+    v.Field("seed", seed);
+  }
+};
+
 struct TrainConfig {
   /// "rmpc_rl": every action certified by the tube MPC; "rl": unfiltered baseline
   /// (collision: reward_collision and episode end).
@@ -28,6 +56,7 @@ struct TrainConfig {
   /// part of the environment) or "u_s" (the applied, certified action).
   std::string stored_action = "u_L";
   CheckpointConfig checkpoint;
+  ValidationConfig validation;
 
   template <class V>
   void Visit(V& v) {
@@ -36,6 +65,7 @@ struct TrainConfig {
     v.Field("num_envs", num_envs, AtLeast(1));
     v.Choice("stored_action", stored_action, {"u_L", "u_s"});
     v.Field("checkpoint", checkpoint);
+    v.Field("validation", validation);
   }
 };
 

@@ -13,6 +13,8 @@ add_library(ecodrive_experiment
   episode_record.cc
   certification_stage.cc
   policy_export.cc
+  policy_validation.cc
+  validation_tracker.cc
   trainer.cc
   policy_controller.cc
   # controllers, episode runner, trajectories (world engineer)

@@ -21,6 +21,7 @@
 #include "lib/experiment/progress_reporter.h"
 #include "lib/experiment/run_directory.h"
 #include "lib/experiment/stop_signal.h"
+#include "lib/experiment/validation_tracker.h"
 #include "lib/rl/math_threads.h"
 #include "lib/rl/td3_agent.h"
 #include "lib/world/leader_loaders.h"
@@ -74,6 +75,7 @@ struct Trainer::State {
   std::unique_ptr<VecWorld> world;
   std::unique_ptr<Td3Agent> agent;
   std::unique_ptr<CertificationStage> certifier;
+  std::unique_ptr<ValidationTracker> validation;  // train.validation (nullptr: off)
   std::mt19937_64 rng;  // exploration noise
 
   int E = 1, obs_dim = 5;
@@ -169,6 +171,7 @@ void Trainer::State::StartFresh() {
   for (int e = 0; e < E; ++e) StartEpisode(e);
   metrics->Start();
   events->Start();
+  if (validation) validation->Start();
 }
 
 void Trainer::State::FinishEpisode(int env, const EpisodeSummary& s) {
@@ -264,6 +267,7 @@ Checkpoint Trainer::State::Snapshot() const {
     c.Put("certifier", cert_bytes.str());
   }
   c.Put("trainer", TrainerBytes());
+  if (validation) c.Put("validation", validation->Bytes());
   c.Put("metrics", metrics->text());
   c.Put("fallbacks", events->text());
   return c;
@@ -283,6 +287,7 @@ void Trainer::State::Restore(const Checkpoint& c) {
     certifier->Load(in);
   }
   LoadTrainerBytes(c.Get("trainer"));
+  if (validation) validation->LoadBytes(c.Get("validation"), *agent);
   metrics->Restore(c.Get("metrics"));
   events->Restore(c.Get("fallbacks"));
   if (metrics->rows() != episodes_done) {
@@ -326,6 +331,9 @@ Trainer::Trainer(const ExperimentConfig& config, const TrainerOptions& options)
       s.run->root() / "fallbacks.csv",
       std::vector<std::string>{"exploration_index", "env", "k", "status", "qp", "plan_age", "x1", "x2", "u_rl",
                                "u_safe", "x1_next", "x2_next", "violation", "tube_flag"});
+  if (s.config.train.validation.enabled()) {
+    s.validation = std::make_unique<ValidationTracker>(s.config, s.pool, s.run->root());
+  }
   if (!options.resume) {
     s.StartFresh();
     return;
@@ -379,6 +387,10 @@ TrainResult Trainer::Run() {
     result.transitions = s.transitions;
     result.updates = s.updates;
     result.time.total = Seconds(s.session_start, Clock::now());
+    if (s.validation && s.validation->has_best()) {
+      result.best_episode = s.validation->best_episode();
+      result.best_score = s.validation->best_score();
+    }
     if (progress && outcome != TrainResult::Outcome::kAborted) progress->Finish(s.episodes_done, s.transitions, summary);
     return result;
   };
@@ -508,12 +520,24 @@ TrainResult Trainer::Run() {
       if (s.certifier) s.certifier->ResetEnv(e);
       s.StartEpisode(e);
     }
-    // 6. Periodic checkpoint.
+    // 6. Validation of the deterministic policy (its own world and certifier: the training
+    // state is untouched, so a run with validation trains exactly as one without).
+    const auto t5 = Clock::now();
+    if (s.validation && s.validation->Due(s.episodes_done)) {
+      const ValidationResult v = s.validation->Validate(*s.agent, s.episodes_done, s.WallTime());
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "  | validation %.1f (best %.1f at %lld)", v.score, s.validation->best_score(),
+                    static_cast<long long>(s.validation->best_episode()));
+      summary += buf;
+    }
+    const auto t6 = Clock::now();
+    result.time.validate += Seconds(t5, t6);
+    // 7. Periodic checkpoint.
     const int every = s.config.train.checkpoint.every_episodes;
     if (s.episodes_done / every > s.last_checkpoint_episodes / every && s.episodes_done < total) {
       result.last_checkpoint = s.WriteCheckpoint(nullptr);  // timed just below
     }
-    result.time.checkpoint += Seconds(t4, Clock::now());
+    result.time.checkpoint += Seconds(t4, t5) + Seconds(t6, Clock::now());
     if (progress) progress->Update(s.episodes_done, s.transitions, summary);
   }
 

@@ -40,6 +40,7 @@ struct TrainTimeSplit {
   double world = 0.0;      ///< world step + predictions + transition bookkeeping
   double learn = 0.0;      ///< replay insertion + TD3 updates
   double checkpoint = 0.0; ///< checkpoints + metrics
+  double validate = 0.0;   ///< train.validation episodes
   double total = 0.0;      ///< whole Run
 };
 
@@ -54,6 +55,9 @@ struct TrainResult {
   std::int64_t session_transitions = 0;  ///< stored transitions of this session
   TrainTimeSplit time;
   std::string last_checkpoint;    ///< path, empty if none was written
+  /// train.validation: the best validated policy so far (episode −1: none).
+  std::int64_t best_episode = -1;
+  double best_score = 0.0;
   /// 0 when finished; 128 + signal after a signal stop (130 SIGINT, 143 SIGTERM).
   int ExitCode() const;
 };
@@ -77,7 +81,11 @@ struct TrainResult {
 ///  5. Finished episodes become metrics rows; the env starts the next episode of the run or
 ///     becomes idle once `train.episodes` have been started (idle envs step with u = 0 and
 ///     are not certified, stored or reported).
-///  6. Checkpoint when the finished-episode count reaches a multiple of
+///  6. With train.validation: when the finished-episode count reaches a multiple of
+///     validation.every_episodes, validate the deterministic policy on its own world and
+///     certifier (ValidationTracker: validation.csv, best_policy.pt); training state is not
+///     touched, so the run trains exactly as without validation.
+///  7. Checkpoint when the finished-episode count reaches a multiple of
 ///     checkpoint.every_episodes; on SIGINT/SIGTERM (see stop_signal.h) checkpoint and return.
 /// Everything random is seeded from config.seed, so a run is a pure function of its config;
 /// a checkpoint holds every mutable piece, so stop + resume continues bitwise identically.
@@ -94,7 +102,7 @@ class Trainer {
   Trainer& operator=(const Trainer&) = delete;
 
   /// Trains until train.episodes are finished (or a stop). Writes the final checkpoint and,
-  /// when finished, policy.pt.
+  /// when finished, policy.pt (the final actor; best_policy.pt is the best validated one).
   TrainResult Run();
 
   const ExperimentConfig& config() const;

@@ -297,4 +297,10 @@ void Td3Agent::Load(std::istream& is) {
   update_count_ = count;
 }
 
+std::vector<float> Td3Agent::ActorParameters() const {
+  const torch::Tensor& flat = actor_flat_->flat();
+  const float* p = flat.data_ptr<float>();
+  return std::vector<float>(p, p + flat.numel());
+}
+
 }  // namespace ecodrive

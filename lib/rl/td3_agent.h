@@ -101,6 +101,9 @@ class Td3Agent {
   const FlatAdam& critic_optimizer() const { return critic_adam_; }
   const ReplayBuffer& replay() const { return replay_; }
   ReplayBuffer& mutable_replay() { return replay_; }
+  /// A copy of the online actor's parameters, flat float32 in parameters() order (e.g. the
+  /// best validated policy of a run).
+  std::vector<float> ActorParameters() const;
   /// Number of Update calls so far (critic steps); actor steps = update_count / policy_delay.
   int64_t update_count() const { return update_count_; }
 

@@ -4,6 +4,7 @@ ecodrive_add_test(experiment_tests
     checkpoint_test.cc
     run_directory_test.cc
     trainer_test.cc
+    validation_test.cc
   LIBS ecodrive_experiment)
 # The real `ecodrive train` process killed and resumed (needs the binary).
 ecodrive_add_test(train_process_tests SOURCES train_process_test.cc LIBS ecodrive_experiment)

@@ -1,0 +1,105 @@
+#include "lib/experiment/policy_validation.h"
+
+#include <stdexcept>
+
+#include "lib/experiment/certification_stage.h"
+#include "lib/experiment/constraint_check.h"
+#include "lib/world/vec_world.h"
+
+namespace ecodrive {
+
+struct PolicyValidator::Impl {
+  ExperimentConfig config;
+  LeaderPoolPtr pool;
+  std::vector<double> T;
+  bool certify = true;
+  std::unique_ptr<CertificationStage> certifier;  // built once: the tube sets are offline data
+};
+
+PolicyValidator::PolicyValidator(const ExperimentConfig& config, LeaderPoolPtr pool) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.config = config;
+  m.pool = std::move(pool);
+  if (!m.pool || m.pool->size() == 0) throw std::invalid_argument("PolicyValidator: empty leader pool");
+  // The training population's spacing (VecWorld), or its one fixed driver.
+  const auto& d = config.world.drivers;
+  const int cases = config.train.validation.cases;
+  const int n = cases > 0 ? cases : (d.sample ? d.count : 1);
+  for (int i = 0; i < n; ++i) {
+    if (!d.sample) {
+      m.T.push_back(config.world.idm.time_headway);
+    } else {
+      m.T.push_back(n == 1 ? d.time_headway_min
+                           : d.time_headway_min + (d.time_headway_max - d.time_headway_min) * i / (n - 1));
+    }
+  }
+  m.certify = config.train.algorithm == "rmpc_rl";
+  if (m.certify) m.certifier = std::make_unique<CertificationStage>(config, n);
+}
+
+PolicyValidator::~PolicyValidator() = default;
+
+int PolicyValidator::episodes() const { return static_cast<int>(impl_->T.size()); }
+const std::vector<double>& PolicyValidator::time_headways() const { return impl_->T; }
+
+ValidationResult PolicyValidator::Run(const PolicyFunction& policy) {
+  Impl& m = *impl_;
+  const int n = episodes();
+  WorldOptions wo;
+  wo.num_envs = n;
+  wo.seed = static_cast<std::uint64_t>(m.config.train.validation.seed);
+  wo.terminate_on_collision = !m.certify;
+  wo.auto_reset = false;
+  VecWorld world(m.config.world, m.pool, wo);
+  for (int e = 0; e < n; ++e) {
+    EnvResetOptions r;
+    r.profile_index = e % m.pool->size();
+    r.time_headway = m.T[static_cast<std::size_t>(e)];
+    world.ResetEnv(e, r);
+    if (m.certifier) m.certifier->ResetEnv(e);
+  }
+  const int dim = world.observation_dim();
+  std::vector<float> obs(static_cast<std::size_t>(n) * dim);
+  std::vector<float> actions(n);
+  std::vector<double> u_rl(n), u(n);
+  std::vector<std::uint8_t> running(n, 1);
+  std::vector<CertifiedAction> certified(n);
+  StepBatch batch;
+  ValidationResult result;
+  result.episodes = n;
+  int remaining = n;
+  while (remaining > 0) {
+    world.Observations(obs.data());
+    policy(obs.data(), n, actions.data());
+    for (int e = 0; e < n; ++e) u_rl[e] = running[e] ? static_cast<double>(actions[e]) : 0.0;
+    if (m.certifier) {
+      m.certifier->Certify(world, u_rl.data(), running.data(), certified.data());
+      for (int e = 0; e < n; ++e) u[e] = running[e] ? certified[e].u_safe : 0.0;
+    } else {
+      u = u_rl;
+    }
+    world.Step(u.data(), &batch);
+    for (int e = 0; e < n; ++e) {
+      if (!running[e]) continue;
+      const StepInfo& info = batch.info[e];
+      if (!InStateSet(m.config.mpc, info.x_after) || !InInputSet(m.config.mpc, info.u_applied)) {
+        ++result.constraint_violations;
+      }
+      if (m.certifier && certified[e].fallback) ++result.fallbacks;
+    }
+    for (const EpisodeSummary& s : batch.finished) {
+      if (!running[s.env]) continue;  // an env past its end (no auto reset) reports again
+      running[s.env] = 0;
+      --remaining;
+      result.mean_return += s.return_total / n;
+      result.mean_holistic_kj_per_km += s.holistic_kj_per_km / n;
+      result.mean_cav_kj_per_km += s.kj_per_km_c / n;
+      result.mean_hdv_kj_per_km += s.kj_per_km_h / n;
+      result.collisions += s.collisions;
+    }
+  }
+  result.score = m.config.train.validation.metric == "return" ? result.mean_return : -result.mean_holistic_kj_per_km;
+  return result;
+}
+
+}  // namespace ecodrive

@@ -1,0 +1,104 @@
+#include "lib/experiment/validation_tracker.h"
+
+#include <chrono>
+#include <stdexcept>
+
+#include "lib/experiment/byte_io.h"
+#include "lib/experiment/policy_export.h"
+#include "lib/rl/td3_agent.h"
+
+namespace ecodrive {
+
+ValidationTracker::ValidationTracker(const ExperimentConfig& config, LeaderPoolPtr pool,
+                                     const std::filesystem::path& run_root)
+    : config_(config),
+      run_root_(run_root),
+      validator_(config, std::move(pool)),
+      log_(run_root / "validation.csv",
+           {"episode", "mean_return", "mean_holistic_kj_per_km", "mean_cav_kj_per_km", "mean_hdv_kj_per_km",
+            "collisions", "constraint_violations", "fallbacks", "score", "best", "validation_time_s",
+            "wall_time_s"}) {}
+
+void ValidationTracker::Start() { log_.Start(); }
+
+bool ValidationTracker::Due(std::int64_t episodes_done) const {
+  const int every = config_.train.validation.every_episodes;
+  return every > 0 && episodes_done / every > last_validated_episodes_ / every;
+}
+
+ValidationResult ValidationTracker::Validate(Td3Agent& agent, std::int64_t episodes_done, double wall_time_s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const ValidationResult r =
+      validator_.Run([&agent](const float* obs, int count, float* actions) { agent.Act(obs, count, actions); });
+  last_validated_episodes_ = episodes_done;
+  const bool best = !has_best() || r.score > best_.score;
+  if (best) {
+    best_.score = r.score;
+    best_.episode = episodes_done;
+    best_.actor = agent.ActorParameters();
+    ExportBest(agent, best_policy_path());
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  log_.Append({static_cast<double>(episodes_done), r.mean_return, r.mean_holistic_kj_per_km, r.mean_cav_kj_per_km,
+               r.mean_hdv_kj_per_km, static_cast<double>(r.collisions), static_cast<double>(r.constraint_violations),
+               static_cast<double>(r.fallbacks), r.score, best ? 1.0 : 0.0, seconds, wall_time_s + seconds});
+  return r;
+}
+
+void ValidationTracker::ExportBest(const Td3Agent& agent, const std::filesystem::path& path) const {
+  if (!has_best()) throw std::runtime_error("no validated policy yet (train.validation.every_episodes)");
+  ExportTrainedPolicy(agent, best_.actor, config_, path);
+}
+
+namespace {
+
+void PutBest(ByteWriter& w, const BestValidatedPolicy& best) {
+  w.Put<std::int64_t>(best.episode);
+  w.Put<double>(best.score);
+  w.PutVector(best.actor);
+}
+
+BestValidatedPolicy GetBest(ByteReader& r) {
+  BestValidatedPolicy best;
+  best.episode = r.Get<std::int64_t>();
+  best.score = r.Get<double>();
+  best.actor = r.GetVector<float>();
+  if (best.episode >= 0 && best.actor.empty()) {
+    throw std::runtime_error("checkpoint section 'validation' is inconsistent");
+  }
+  return best;
+}
+
+constexpr const char* kSection = "checkpoint section 'validation'";
+
+}  // namespace
+
+BestValidatedPolicy ReadBestValidatedPolicy(const std::string& validation_section) {
+  ByteReader r(validation_section, kSection);
+  return GetBest(r);
+}
+
+std::string ValidationTracker::Bytes() const {
+  ByteWriter w;
+  PutBest(w, best_);
+  w.Put<std::int64_t>(last_validated_episodes_);
+  w.PutString(log_.text());
+  return w.Take();
+}
+
+void ValidationTracker::LoadBytes(const std::string& bytes, const Td3Agent& agent) {
+  ByteReader r(bytes, kSection);
+  best_ = GetBest(r);
+  last_validated_episodes_ = r.Get<std::int64_t>();
+  log_.Restore(r.GetString());
+  if (!r.AtEnd()) throw std::runtime_error(std::string(kSection) + " is inconsistent");
+  // best_policy.pt may be newer than the checkpoint (written after it); make it match again.
+  if (has_best()) {
+    ExportBest(agent, best_policy_path());
+  } else {
+    std::error_code ec;
+    std::filesystem::remove(best_policy_path(), ec);
+  }
+}
+
+}  // namespace ecodrive

@@ -1,0 +1,212 @@
+// train.validation: the validation episodes against a one-env-at-a-time reference, the
+// certification invariant, and inside training: no effect on training, exact resume, the
+// exported best policy scores what validation.csv says it scored.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "lib/config/config_loader.h"
+#include "lib/experiment/atomic_file.h"
+#include "lib/experiment/constraint_check.h"
+#include "lib/experiment/policy_export.h"
+#include "lib/experiment/policy_validation.h"
+#include "lib/experiment/trainer.h"
+#include "lib/experiment/validation_tracker.h"
+#include "lib/rl/torchscript_policy.h"
+#include "lib/world/leader_loaders.h"
+#include "lib/world/vec_world.h"
+#include "tests/experiment/test_paths.h"
+
+namespace ecodrive {
+namespace {
+namespace fs = std::filesystem;
+
+/// 6 episodes x 20 steps, 2 envs, validation every 2 episodes on 7 drivers (N = 8).
+ExperimentConfig SmallConfig(const std::string& algorithm) {
+  ExperimentConfig c = LoadExperimentConfig("", {});
+  c.seed = 5;
+  c.world.episode_steps = 20;
+  c.world.leader.pool_size = 2;
+  c.world.leader.synthetic.duration = 40.0;
+  c.mpc.horizon = 8;
+  c.mpc.threads = 1;
+  c.td3.replay_capacity = 150;
+  c.td3.hidden = {16, 8};
+  c.td3.warmup_transitions = 16;
+  c.train.algorithm = algorithm;
+  c.train.episodes = 6;
+  c.train.num_envs = 2;
+  c.train.checkpoint.every_episodes = 2;
+  c.train.checkpoint.keep = 2;
+  c.train.validation.every_episodes = 2;
+  c.train.validation.cases = 7;
+  return c;
+}
+
+LeaderPoolPtr Pool(const ExperimentConfig& c) {
+  return std::make_shared<const LeaderPool>(
+      LoadLeaderPool(c.world.leader, ResolveDataDir(c), c.world.dynamics.tau, static_cast<std::uint64_t>(c.seed)));
+}
+
+/// A fixed smooth policy of the observation (no network): u = clip(0.1 (s_pc − 20) − 0.5 Δv).
+void LinearPolicy(const float* obs, int count, float* actions, int dim) {
+  for (int i = 0; i < count; ++i) {
+    const float* o = obs + static_cast<std::ptrdiff_t>(i) * dim;
+    const float dv = dim == 5 ? o[2] : o[1];
+    actions[i] = std::clamp(0.1f * (o[0] - 20.0f) + 0.5f * dv, -3.0f, 3.0f);
+  }
+}
+
+std::string CsvWithoutLastColumns(const fs::path& file, int k) {
+  std::istringstream in(ReadFileBytes(file));
+  std::string out;
+  for (std::string line; std::getline(in, line);) {
+    for (int i = 0; i < k; ++i) line = line.substr(0, line.rfind(','));
+    out += line + "\n";
+  }
+  return out;
+}
+
+TEST(PolicyValidator, DriversAreTheTrainingPopulationsSpacing) {
+  ExperimentConfig c = SmallConfig("rl");
+  c.train.validation.cases = 0;
+  c.world.drivers.count = 11;
+  const PolicyValidator all(c, Pool(c));
+  ASSERT_EQ(all.episodes(), 11);
+  for (int i = 0; i < 11; ++i) EXPECT_NEAR(all.time_headways()[i], 0.5 + 0.25 * i, 1e-12);
+  c.world.drivers.sample = false;
+  c.world.idm.time_headway = 1.7;
+  const PolicyValidator fixed(c, Pool(c));
+  ASSERT_EQ(fixed.episodes(), 1);
+  EXPECT_EQ(fixed.time_headways()[0], 1.7);
+}
+
+TEST(PolicyValidator, EqualsEachEpisodeRunAlone) {
+  const ExperimentConfig c = SmallConfig("rl");
+  const LeaderPoolPtr pool = Pool(c);
+  PolicyValidator validator(c, pool);
+  const int dim = 5;
+  const ValidationResult got =
+      validator.Run([&](const float* o, int n, float* a) { LinearPolicy(o, n, a, dim); });
+
+  // Reference: episode i alone in a one-env world on the same stream, summed by hand.
+  double ret = 0, holistic = 0, cav = 0;
+  int collisions = 0;
+  const int n = validator.episodes();
+  for (int i = 0; i < n; ++i) {
+    WorldOptions wo;
+    wo.seed = static_cast<std::uint64_t>(c.train.validation.seed);
+    wo.first_env_index = i;
+    wo.terminate_on_collision = true;
+    VecWorld world(c.world, pool, wo);
+    EnvResetOptions r;
+    r.profile_index = i % pool->size();
+    r.time_headway = validator.time_headways()[i];
+    world.ResetEnv(0, r);
+    StepBatch batch;
+    for (;;) {
+      std::vector<float> obs(dim);
+      world.Observations(obs.data());
+      float a = 0;
+      LinearPolicy(obs.data(), 1, &a, dim);
+      const double u = a;
+      world.Step(&u, &batch);
+      if (!batch.finished.empty()) break;
+    }
+    const EpisodeSummary& s = batch.finished[0];
+    ret += s.return_total;
+    holistic += s.holistic_kj_per_km;
+    cav += s.kj_per_km_c;
+    collisions += s.collisions;
+  }
+  EXPECT_NEAR(got.mean_return, ret / n, 1e-9 * std::abs(ret));
+  EXPECT_NEAR(got.mean_holistic_kj_per_km, holistic / n, 1e-9 * holistic);
+  EXPECT_NEAR(got.mean_cav_kj_per_km, cav / n, 1e-9 * cav);
+  EXPECT_EQ(got.collisions, collisions);
+  EXPECT_EQ(got.score, got.mean_return);
+
+  // Every call replays the same episodes.
+  const ValidationResult again =
+      validator.Run([&](const float* o, int m, float* a) { LinearPolicy(o, m, a, dim); });
+  EXPECT_EQ(again.mean_return, got.mean_return);
+}
+
+TEST(PolicyValidator, CertifiedEpisodesNeverLeaveTheConstraintSet) {
+  ExperimentConfig c = SmallConfig("rmpc_rl");
+  c.world.episode_steps = 120;
+  c.train.validation.metric = "holistic_kj_per_km";
+  PolicyValidator validator(c, Pool(c));
+  // Full throttle: every step needs the certifier to hold the gap.
+  const ValidationResult r = validator.Run([](const float*, int n, float* a) { std::fill(a, a + n, 3.0f); });
+  EXPECT_EQ(r.constraint_violations, 0);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_EQ(r.score, -r.mean_holistic_kj_per_km);
+}
+
+TrainerOptions Options(const fs::path& dir, bool resume = false) {
+  TrainerOptions o;
+  o.run_dir = dir;
+  o.resume = resume;
+  o.export_policy = false;
+  return o;
+}
+
+TEST(TrainingValidation, LeavesTrainingUnchangedAndResumesExactly) {
+  const ExperimentConfig with = SmallConfig("rmpc_rl");
+  ExperimentConfig without = with;
+  without.train.validation.every_episodes = 0;
+  const fs::path a = testing_support::ScratchPath("val_without"), b = testing_support::ScratchPath("val_with"),
+                 k = testing_support::ScratchPath("val_killed");
+  std::string actor_without, actor_with;
+  {
+    Trainer t(without, Options(a));
+    t.Run();
+    actor_without = t.ActorParameterBytes();
+  }
+  TrainResult full;
+  {
+    Trainer t(with, Options(b));
+    full = t.Run();
+    actor_with = t.ActorParameterBytes();
+  }
+  EXPECT_TRUE(actor_with == actor_without);
+  EXPECT_EQ(testing_support::MetricsWithoutTimings(b), testing_support::MetricsWithoutTimings(a));
+  EXPECT_FALSE(fs::exists(a / "validation.csv"));
+  const std::string log = CsvWithoutLastColumns(b / "validation.csv", ValidationTracker::kTimingColumns);
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1 + 3);  // header + episodes 2, 4, 6
+  ASSERT_GE(full.best_episode, 2);
+
+  // Killed after the second checkpoint, mid-episode, then resumed: same log, same best.
+  {
+    TrainerOptions o = Options(k);
+    o.abort_after_steps = 47;
+    Trainer(with, o).Run();
+  }
+  {
+    Trainer t(ExperimentConfig{}, Options(k, true));
+    const TrainResult r = t.Run();
+    EXPECT_TRUE(t.ActorParameterBytes() == actor_with);
+    EXPECT_EQ(r.best_episode, full.best_episode);
+    EXPECT_EQ(r.best_score, full.best_score);
+  }
+  EXPECT_EQ(CsvWithoutLastColumns(k / "validation.csv", ValidationTracker::kTimingColumns), log);
+
+  // best_policy.pt, validated again, scores what the log recorded for its episode, and
+  // `export --best` writes the same policy from the last checkpoint.
+  const fs::path exported = k / "exported_best.pt";
+  ExportPolicyFromRun(k, exported, /*best=*/true);
+  PolicyValidator validator(with, Pool(with));
+  for (const fs::path& p : {b / "best_policy.pt", k / "best_policy.pt", exported}) {
+    TorchScriptPolicy policy(p.string());
+    const ValidationResult r =
+        validator.Run([&](const float* o, int n, float* act) { policy.Act(o, n, act); });
+    EXPECT_NEAR(r.score, full.best_score, 1e-6 * std::abs(full.best_score)) << p;
+  }
+  EXPECT_THROW(ExportPolicyFromRun(a, a / "none.pt", /*best=*/true), std::runtime_error);
+  for (const fs::path& d : {a, b, k}) fs::remove_all(d);
+}
+
+}  // namespace
+}  // namespace ecodrive
