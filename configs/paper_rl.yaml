@@ -41,10 +41,14 @@ train:
     every_episodes: 100
     keep: 3
   # Validate the deterministic policy every 50 episodes on the 100 training drivers (training
-  # leader and start, fixed disturbances; ~0.5 s each) and keep the best by mean return as
-  # RUN_DIR/best_policy.pt: TD3 keeps drifting after convergence (the r_t cliff at TG = 2.5 s),
-  # so the final actor can be a worse one than an earlier policy. Never uses evaluation cases.
+  # leader and start, fixed disturbances; ~0.5 s each) and keep the one with the best mean
+  # return as RUN_DIR/best_policy.pt: TD3 keeps drifting after convergence (the r_t cliff at
+  # TG = 2.5 s), so the final actor can be worse than an earlier one. Only the second half of
+  # training competes (exploration std < 0.14 m/s^2): before it, policies still explore, and
+  # some score well on the time-gap term alone. Never uses evaluation cases.
   validation:
     every_episodes: 50
     cases: 0
     metric: return
+    start_episode: 2500
+    keep_policies: true   # every validated policy in RUN_DIR/validated/ (runs/ is not committed)

@@ -30,10 +30,17 @@ struct ValidationConfig {
   /// the training leader and initial state, no exploration noise, certified as in training.
   int cases = 0;
   /// What "best" means: the mean episode return (the quantity TD3 maximises) or the mean
-  /// holistic consumption (lower is better).
+  /// holistic consumption (lower is better). A validation with a collision or a constraint
+  /// violation is never the best.
   std::string metric = "return";
+  /// Validations before this many finished episodes are logged but never chosen as the best
+  /// (early, still exploring policies can score well on one term of the reward).
+  int start_episode = 0;
   /// Seed of the validation world; every validation replays the same disturbances.
   std::int64_t seed = 424242;
+  /// Also write every validated policy to RUN_DIR/validated/ep-<episodes>.pt (~140 kB each),
+  /// e.g. to study a different selection rule afterwards without training again.
+  bool keep_policies = false;
 
   bool enabled() const { return every_episodes > 0; }
 
@@ -42,7 +49,9 @@ struct ValidationConfig {
     v.Field("every_episodes", every_episodes, AtLeast(0));
     v.Field("cases", cases, AtLeast(0));
     v.Choice("metric", metric, {"return", "holistic_kj_per_km"});
+    v.Field("start_episode", start_episode, AtLeast(0));
     v.Field("seed", seed);
+    v.Field("keep_policies", keep_policies);
   }
 };
 

@@ -1,6 +1,7 @@
 #include "lib/experiment/validation_tracker.h"
 
 #include <chrono>
+#include <cstdio>
 #include <stdexcept>
 
 #include "lib/experiment/byte_io.h"
@@ -31,12 +32,20 @@ ValidationResult ValidationTracker::Validate(Td3Agent& agent, std::int64_t episo
   const ValidationResult r =
       validator_.Run([&agent](const float* obs, int count, float* actions) { agent.Act(obs, count, actions); });
   last_validated_episodes_ = episodes_done;
-  const bool best = !has_best() || r.score > best_.score;
+  const bool eligible = episodes_done >= config_.train.validation.start_episode && r.collisions == 0 &&
+                        r.constraint_violations == 0;
+  const bool best = eligible && (!has_best() || r.score > best_.score);
   if (best) {
     best_.score = r.score;
     best_.episode = episodes_done;
     best_.actor = agent.ActorParameters();
     ExportBest(agent, best_policy_path());
+  }
+  if (config_.train.validation.keep_policies) {
+    char name[40];
+    std::snprintf(name, sizeof name, "ep-%08lld.pt", static_cast<long long>(episodes_done));
+    std::filesystem::create_directories(run_root_ / "validated");
+    ExportTrainedPolicy(agent, config_, run_root_ / "validated" / name);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   log_.Append({static_cast<double>(episodes_done), r.mean_return, r.mean_holistic_kj_per_km, r.mean_cav_kj_per_km,

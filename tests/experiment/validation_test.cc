@@ -154,7 +154,9 @@ TrainerOptions Options(const fs::path& dir, bool resume = false) {
 }
 
 TEST(TrainingValidation, LeavesTrainingUnchangedAndResumesExactly) {
-  const ExperimentConfig with = SmallConfig("rmpc_rl");
+  ExperimentConfig with = SmallConfig("rmpc_rl");
+  with.train.validation.start_episode = 4;  // episode 2 is validated but cannot be the best
+  with.train.validation.keep_policies = true;
   ExperimentConfig without = with;
   without.train.validation.every_episodes = 0;
   const fs::path a = testing_support::ScratchPath("val_without"), b = testing_support::ScratchPath("val_with"),
@@ -176,7 +178,12 @@ TEST(TrainingValidation, LeavesTrainingUnchangedAndResumesExactly) {
   EXPECT_FALSE(fs::exists(a / "validation.csv"));
   const std::string log = CsvWithoutLastColumns(b / "validation.csv", ValidationTracker::kTimingColumns);
   EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1 + 3);  // header + episodes 2, 4, 6
-  ASSERT_GE(full.best_episode, 2);
+  EXPECT_NE(log.find("\n2,"), std::string::npos);
+  EXPECT_NE(log.find(",0\n4,"), std::string::npos) << "episode 2 is before start_episode: never the best\n" << log;
+  ASSERT_GE(full.best_episode, 4);
+  for (const char* name : {"ep-00000002.pt", "ep-00000004.pt", "ep-00000006.pt"}) {
+    EXPECT_TRUE(fs::exists(b / "validated" / name)) << name;
+  }
 
   // Killed after the second checkpoint, mid-episode, then resumed: same log, same best.
   {
