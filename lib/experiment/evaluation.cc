@@ -364,7 +364,8 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
   std::unique_ptr<ProgressReporter> progress;
   if (options.progress)
     progress = std::make_unique<ProgressReporter>(static_cast<std::int64_t>(jobs.size()), *options.progress,
-                                                  options.live_progress, 10.0);
+                                                  options.live_progress, 10.0,
+                                                  ProgressUnits{"evaluation", "episodes", "steps"});
   std::mutex mutex;  // progress, first error
   std::atomic<std::size_t> next{0};
   std::atomic<std::int64_t> done{0}, steps{0};

@@ -5,12 +5,13 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <utility>
 
 namespace ecodrive {
 
 ProgressReporter::ProgressReporter(std::int64_t total_episodes, std::ostream& out, bool live,
-                                   double plain_interval_s)
-    : total_(total_episodes), out_(out), live_(live), interval_s_(plain_interval_s) {}
+                                   double plain_interval_s, ProgressUnits units)
+    : total_(total_episodes), out_(out), live_(live), interval_s_(plain_interval_s), units_(std::move(units)) {}
 
 bool ProgressReporter::StderrIsTerminal() { return ::isatty(STDERR_FILENO) == 1; }
 
@@ -40,8 +41,8 @@ std::string ProgressReporter::Line(std::int64_t done, std::int64_t transitions, 
   }
   char pct[16];
   std::snprintf(pct, sizeof pct, "%5.1f%%", 100.0 * frac);
-  s << done << '/' << total_ << " episodes " << pct << "  " << static_cast<long long>(tr_rate)
-    << " transitions/s  elapsed " << FormatDuration(elapsed) << "  ETA " << FormatDuration(eta);
+  s << done << '/' << total_ << ' ' << units_.items << ' ' << pct << "  " << static_cast<long long>(tr_rate) << ' '
+    << units_.work << "/s  elapsed " << FormatDuration(elapsed) << "  ETA " << FormatDuration(eta);
   if (!summary.empty()) s << "  " << summary;
   return s.str();
 }
@@ -53,7 +54,7 @@ void ProgressReporter::Update(std::int64_t done, std::int64_t transitions, const
     start_ = last_ = now;
     first_episodes_ = done;
     first_transitions_ = transitions;
-    if (!live_) out_ << "training: " << Line(done, transitions, summary) << std::endl;
+    if (!live_) out_ << units_.task << ": " << Line(done, transitions, summary) << std::endl;
     return;
   }
   const double since = std::chrono::duration<double>(now - last_).count();
@@ -62,7 +63,7 @@ void ProgressReporter::Update(std::int64_t done, std::int64_t transitions, const
   if (live_) {
     out_ << '\r' << Line(done, transitions, summary) << "\x1b[K" << std::flush;
   } else {
-    out_ << "training: " << Line(done, transitions, summary) << std::endl;
+    out_ << units_.task << ": " << Line(done, transitions, summary) << std::endl;
   }
 }
 
@@ -71,7 +72,7 @@ void ProgressReporter::Finish(std::int64_t done, std::int64_t transitions, const
   if (live_) {
     out_ << '\r' << Line(done, transitions, summary) << "\x1b[K\n" << std::flush;
   } else {
-    out_ << "training: " << Line(done, transitions, summary) << std::endl;
+    out_ << units_.task << ": " << Line(done, transitions, summary) << std::endl;
   }
 }
 

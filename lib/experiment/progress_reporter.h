@@ -1,6 +1,6 @@
 #pragma once
-/// @file Training progress on stderr: a live bar with rate and ETA on a terminal, plain
-/// periodic lines otherwise (log files, CI).
+/// @file Progress of long work (training, evaluation) on stderr: a live bar with rate and
+/// ETA on a terminal, plain periodic lines otherwise (log files, CI).
 
 #include <chrono>
 #include <cstdint>
@@ -9,13 +9,21 @@
 
 namespace ecodrive {
 
+/// What is being counted: "training: 10/5000 episodes … 2000 transitions/s".
+struct ProgressUnits {
+  std::string task = "training";      ///< prefix of plain lines
+  std::string items = "episodes";     ///< what `done` counts (the ETA is in these)
+  std::string work = "transitions";   ///< what the rate counts
+};
+
 class ProgressReporter {
  public:
   /// @param total_episodes  episodes of the whole run
   /// @param out             where to write (stderr in the app)
   /// @param live            true: redraw one line in place (`\r`), at most 5 times/s;
   ///                        false: one full line every `plain_interval_s` seconds
-  ProgressReporter(std::int64_t total_episodes, std::ostream& out, bool live, double plain_interval_s = 30.0);
+  ProgressReporter(std::int64_t total_episodes, std::ostream& out, bool live, double plain_interval_s = 30.0,
+                   ProgressUnits units = ProgressUnits());
 
   /// `live` when stderr is a terminal (isatty(STDERR_FILENO)).
   static bool StderrIsTerminal();
@@ -38,6 +46,7 @@ class ProgressReporter {
   std::ostream& out_;
   bool live_;
   double interval_s_;
+  ProgressUnits units_;
   Clock::time_point start_;
   Clock::time_point last_;
   bool started_ = false;

@@ -2,6 +2,7 @@
 ecodrive_add_test(experiment_tests
   SOURCES
     checkpoint_test.cc
+    progress_reporter_test.cc
     run_directory_test.cc
     trainer_test.cc
     validation_test.cc
