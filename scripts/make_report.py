@@ -3,11 +3,12 @@
 
     /usr/bin/python3 scripts/make_report.py --eval results/eval_paper \
         [--scenarios results/eval_scenarios] [--runs runs/paper_rmpc_rl_s1 runs/paper_rl_s1 ...] \
-        --out results/report
+        [--seeds results/eval_paper_s1 results/eval_paper_s2 ...] --out results/report
 
 Figures (PNG, in OUT/figures): tube trajectory in (x1, x2) with the constraint lines, the
 tightened set and the nominal plan; PV/CAV/HDV speeds per controller; RL action vs
-certified action; training reward curves (mean and spread over seeds); holistic energy
+certified action; training reward curves (mean and spread over seeds); validation curves
+(train.validation) with the chosen policy; holistic energy
 distributions per controller; HDV energy distributions for scenarios A/B/C; calibrated T
 distribution; T-hat over time against the true T. OUT/report.md embeds them next to the
 evaluation's summary table(s). Every figure whose inputs are missing is skipped with a note.
@@ -245,6 +246,86 @@ def fig_training(runs, out_dir, made, notes):
     savefig(fig, out_dir, "training_rewards.png", made)
 
 
+def run_label(run):
+    cfg = load_yaml(os.path.join(run, "config.yaml"))
+    algo = (cfg.get("train") or {}).get("algorithm") or re.sub(r"_s\d+$", "", os.path.basename(run.rstrip("/")))
+    scen = (cfg.get("world") or {}).get("scenario", "")
+    return "%s%s" % (algo, "" if scen in ("", "C") else " (%s)" % scen), cfg
+
+
+def fig_validation(runs, out_dir, made, notes):
+    """Validation holistic consumption over training per run (train.validation), the chosen
+    best policy marked."""
+    logs = [(run, read_csv(os.path.join(run, "validation.csv"))) for run in runs
+            if os.path.exists(os.path.join(run, "validation.csv"))]
+    logs = [(run, rows) for run, rows in logs if rows]
+    if not logs:
+        notes.append("validation curves: no run has a validation.csv")
+        return
+    fig, ax = plt.subplots(figsize=(7.5, 4))
+    styles = ["-", "--", ":", "-."]
+    seen = {}
+    for run, rows in logs:
+        label, cfg = run_label(run)
+        k = seen.setdefault(label, [0])
+        ep, hol = col(rows, "episode"), col(rows, "mean_holistic_kj_per_km")
+        c = color(label.split(" ")[0], 0)
+        ax.plot(ep, hol, styles[k[0] % len(styles)], color=c, lw=1,
+                label="%s seed %s" % (label, cfg.get("seed", "?")))
+        best = [r for r in rows if r["best"] == 1.0]
+        if best:
+            b = best[-1]
+            ax.plot([b["episode"]], [b["mean_holistic_kj_per_km"]], "o", color=c, ms=6)
+        k[0] += 1
+    first_cfg = run_label(logs[0][0])[1]
+    start = ((first_cfg.get("train") or {}).get("validation") or {}).get("start_episode")
+    if start:
+        ax.axvline(start, color="k", lw=0.8, alpha=0.5)
+    lo = np.nanpercentile(np.concatenate([col(r, "mean_holistic_kj_per_km") for _, r in logs]), 2)
+    ax.set_ylim(lo - 10, lo + 120)
+    ax.set_xlabel("episode")
+    ax.set_ylabel("validation mean holistic kJ/km")
+    ax.set_title("Validation of the deterministic policy (dot: best_policy.pt; line: start_episode)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    savefig(fig, out_dir, "validation_curves.png", made)
+
+
+def seed_table(evs):
+    """Mean holistic kJ/km per paper-protocol evaluation directory (one per seed) and the
+    margins the issue asks for, with the mean over the seeds."""
+    if len(evs) < 1:
+        return []
+    ctrls = [c for c in evs[0].controllers if c not in ("idm", "idm_c")]
+    if "rmpc" not in ctrls:
+        return []
+    lines = ["## Paper protocol over seeds (mean holistic kJ/km)", "",
+             "One evaluation directory per training seed; `rmpc` does not learn, so it is the same in "
+             "every directory. \"below RMPC\" = (RMPC − x) / RMPC; \"vs RL\" = (x − RL) / RL with x "
+             "the certified policy.", ""]
+    learned = [c for c in ctrls if c != "rmpc"]
+    header = "| seed dir | d0 (m) | " + " | ".join(ctrls) + " | " + " | ".join(
+        "%s below RMPC" % c for c in learned) + " | rmpc_rl vs rl |"
+    lines += [header, "|" + "---|" * (2 + len(ctrls) + len(learned) + 1)]
+    for d0 in evs[0].d0s:
+        means = []
+        for ev in evs:
+            m = {c: float(np.mean(col(ev.rows(c, d0), "holistic_kj_per_km"))) for c in ctrls if ev.rows(c, d0)}
+            means.append(m)
+            lines.append(row_text(os.path.basename(ev.path.rstrip("/")), d0, ctrls, learned, m))
+        if len(evs) > 1:
+            avg = {c: float(np.mean([m[c] for m in means if c in m])) for c in ctrls}
+            lines.append(row_text("**mean of %d seeds**" % len(evs), d0, ctrls, learned, avg))
+    return lines + [""]
+
+
+def row_text(name, d0, ctrls, learned, m):
+    cells = ["%.2f" % m[c] if c in m else "–" for c in ctrls]
+    below = ["%.2f %%" % (100 * (m["rmpc"] - m[c]) / m["rmpc"]) if c in m else "–" for c in learned]
+    vs = "%+.2f %%" % (100 * (m["rmpc_rl"] - m["rl"]) / m["rl"]) if "rmpc_rl" in m and "rl" in m else "–"
+    return "| %s | %g | %s | %s | %s |" % (name, d0, " | ".join(cells), " | ".join(below), vs)
+
+
 def fig_energy(ev, out_dir, made, notes):
     """Holistic consumption per CAV controller (scenario A has no CAV: its holistic figure is
     the HDV's alone, so it is left out). Controllers far off the others' scale (median more
@@ -342,7 +423,8 @@ def fig_T_hat(ev, out_dir, made, notes):
 
 def training_table(runs):
     """Markdown rows per training run: episodes, collisions (the RL baseline's count of
-    paper §V-B), constraint violations, fallbacks, final mean return and holistic kJ/km."""
+    paper §V-B), constraint violations, fallbacks, final mean return and holistic kJ/km, and
+    the best validated policy (train.validation)."""
     lines = []
     for run in runs:
         path = os.path.join(run, "metrics.csv")
@@ -355,17 +437,26 @@ def training_table(runs):
         algo = (cfg.get("train") or {}).get("algorithm", "?")
         scen = (cfg.get("world") or {}).get("scenario", "?")
         tail = rows[-max(1, len(rows) // 10):]
-        lines.append("| %s | %s | %s | %s | %d | %d | %d | %d | %.2f | %.1f |" % (
+        best = "–"
+        vpath = os.path.join(run, "validation.csv")
+        if os.path.exists(vpath):
+            vrows = read_csv(vpath)
+            chosen = [r for r in vrows if r["best"] == 1.0]
+            if chosen and vrows:
+                b, last = chosen[-1], vrows[-1]
+                best = "episode %d: %.1f (final %.1f)" % (b["episode"], b["mean_holistic_kj_per_km"],
+                                                          last["mean_holistic_kj_per_km"])
+        lines.append("| %s | %s | %s | %s | %d | %d | %d | %d | %.2f | %.1f | %s |" % (
             os.path.basename(run.rstrip("/")), algo, scen, cfg.get("seed", "?"), len(rows),
             int(col(rows, "collisions").sum()), int(col(rows, "constraint_violations").sum()),
             int(col(rows, "fallbacks").sum()), np.mean(col(tail, "return")),
-            np.nanmean(col(tail, "holistic_kj_per_km"))))
+            np.nanmean(col(tail, "holistic_kj_per_km")), best))
     if not lines:
         return []
     return ["## Training runs", "",
             "| run | algorithm | scenario | seed | episodes | collisions | constraint violations | fallbacks | "
-            "mean return (last 10 %) | holistic kJ/km (last 10 %) |",
-            "|---|---|---|---|---|---|---|---|---|---|"] + lines + [""]
+            "mean return (last 10 %) | holistic kJ/km (last 10 %) | best validated policy, validation kJ/km |",
+            "|---|---|---|---|---|---|---|---|---|---|---|"] + lines + [""]
 
 
 def main():
@@ -373,6 +464,8 @@ def main():
     ap.add_argument("--eval", nargs="+", required=True, help="evaluate output directories (first: main one)")
     ap.add_argument("--scenarios", nargs="*", default=[], help="evaluation directories of scenarios A/B/C")
     ap.add_argument("--runs", nargs="*", default=[], help="training run directories (metrics.csv)")
+    ap.add_argument("--seeds", nargs="*", default=[],
+                    help="paper-protocol evaluation directories, one per training seed (seed table)")
     ap.add_argument("--out", required=True, help="report directory")
     a = ap.parse_args()
 
@@ -386,6 +479,7 @@ def main():
     fig_velocity(main_ev, fig_dir, made, notes)
     fig_actions(main_ev, fig_dir, made, notes)
     fig_training(a.runs, fig_dir, made, notes)
+    fig_validation(a.runs, fig_dir, made, notes)
     fig_energy(main_ev, fig_dir, made, notes)
     fig_hdv_scenarios(scen + [main_ev], fig_dir, made, notes)
     fig_T_distribution(main_ev, fig_dir, made, notes)
@@ -397,12 +491,15 @@ def main():
         "velocity_profiles.png": "PV / CAV / HDV speeds per controller (named case).",
         "rl_vs_certified_action.png": "RL action u_L against the applied, certified action u_s.",
         "training_rewards.png": "Training reward curves, mean and spread over seeds.",
+        "validation_curves.png": "Validation (100 training drivers, fixed disturbances) of the deterministic "
+        "policy during training; the dot is the policy kept as best_policy.pt.",
         "holistic_energy_distribution.png": "Holistic (CAV + HDV) consumption over the cases, per controller.",
         "hdv_energy_scenarios.png": "HDV consumption in scenarios A / B / C.",
         "T_distribution.png": "Calibrated driver time headways T.",
         "T_hat.png": "Online estimate T̂ over time against the true T.",
     }
     lines = ["# ecodrive report", ""]
+    lines += seed_table([EvalDir(p) for p in a.seeds])
     for ev in evs + scen:
         p = os.path.join(ev.path, "summary.md")
         if os.path.exists(p):
