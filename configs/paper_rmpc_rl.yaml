@@ -45,14 +45,16 @@ train:
     every_episodes: 100
     keep: 3
   # Validate the deterministic policy every 50 episodes on the 100 training drivers (training
-  # leader and start, fixed disturbances; ~0.5 s each) and keep the one with the best mean
-  # return as RUN_DIR/best_policy.pt: TD3 keeps drifting after convergence (the r_t cliff at
-  # TG = 2.5 s), so the final actor can be worse than an earlier one. Only the second half of
-  # training competes (exploration std < 0.14 m/s^2): before it, policies still explore, and
-  # some score well on the time-gap term alone. Never uses evaluation cases.
+  # leader and start, fixed disturbances; ~0.5 s each) and keep the most economical one (mean
+  # holistic kJ/km) as RUN_DIR/best_policy.pt: TD3 keeps drifting after convergence (the r_t
+  # cliff at TG = 2.5 s), so the final actor can be worse than an earlier one. Not the return:
+  # its r_t term ranks close, energy-hungry following first (seed 3's final policy had the best
+  # validation return at 1129 kJ/km, against ~1085 before). Only the second half of training
+  # competes (exploration std < 0.14 m/s^2; earlier policies still explore and some save energy
+  # by lagging). A validation with a collision or violation never wins. No evaluation case is used.
   validation:
     every_episodes: 50
     cases: 0
-    metric: return
+    metric: holistic_kj_per_km
     start_episode: 2500
     keep_policies: true   # every validated policy in RUN_DIR/validated/ (runs/ is not committed)
