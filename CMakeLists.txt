@@ -22,6 +22,7 @@ target_compile_options(ecodrive_warnings INTERFACE -Wall -Wextra -Wpedantic)
 # Every library includes from the repository root: #include "lib/world/idm.h".
 set(ECODRIVE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
+add_subdirectory(lib/core)
 add_subdirectory(lib/config)
 add_subdirectory(lib/world)
 add_subdirectory(lib/geometry)

@@ -19,6 +19,7 @@ endfunction()
 # The real data beside the project (../shared/data), configurable.
 set(ECODRIVE_SHARED_DATA "${ECODRIVE_ROOT}/../shared/data" CACHE PATH "Directory of the real driving data")
 
+add_subdirectory(core)
 add_subdirectory(config)
 add_subdirectory(world)
 add_subdirectory(geometry)

@@ -4,9 +4,9 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "lib/core/binary_io.h"
 #include "lib/safety/certifier.h"
 #include "lib/safety/tube_monitor.h"
-#include "lib/world/binary_io.h"
 
 namespace ecodrive {
 
@@ -81,8 +81,7 @@ void CertificationStage::Save(std::ostream& out) const {
 
 void CertificationStage::Load(std::istream& in) {
   impl_->certifier.Load(in);
-  std::vector<double> ap0;
-  binary_io::ReadVector(in, &ap0);
+  const auto ap0 = binary_io::ReadVector<double>(in, "certifier state");
   if (ap0.size() != impl_->ap0.size()) throw std::runtime_error("certifier state: corrupt");
   impl_->ap0 = ap0;
 }

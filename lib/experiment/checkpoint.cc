@@ -1,8 +1,9 @@
 #include "lib/experiment/checkpoint.h"
 
+#include <sstream>
 #include <stdexcept>
 
-#include "lib/experiment/byte_io.h"
+#include "lib/core/binary_io.h"
 #include "lib/experiment/checksum.h"
 
 namespace ecodrive {
@@ -33,23 +34,24 @@ std::string ToString(CheckpointStatus status) {
 }
 
 std::string SerializeCheckpoint(const Checkpoint& checkpoint) {
-  ByteWriter payload;
+  namespace io = binary_io;
+  std::ostringstream payload;
   for (const auto& [name, bytes] : checkpoint.sections) {
-    payload.PutString(name);
-    payload.PutString(bytes);
+    io::WriteString(payload, name);
+    io::WriteString(payload, bytes);
   }
-  std::string head(kMagic);
-  ByteWriter h;
-  h.Put<std::uint32_t>(kCheckpointVersion);
-  h.Put<std::uint32_t>(static_cast<std::uint32_t>(checkpoint.sections.size()));
-  h.Put<std::uint64_t>(checkpoint.config_hash);
-  h.Put<std::int64_t>(checkpoint.episode);
-  h.Put<std::uint64_t>(payload.bytes().size());
-  std::string file = head + h.bytes() + payload.bytes();
-  ByteWriter sum;
-  sum.Put<std::uint64_t>(Fnv1a64(file));
-  file += sum.bytes();
-  return file;
+  const std::string payload_bytes = payload.str();
+  std::ostringstream file;
+  file.write(kMagic.data(), static_cast<std::streamsize>(kMagic.size()));
+  io::Write<std::uint32_t>(file, kCheckpointVersion);
+  io::Write<std::uint32_t>(file, static_cast<std::uint32_t>(checkpoint.sections.size()));
+  io::Write<std::uint64_t>(file, checkpoint.config_hash);
+  io::Write<std::int64_t>(file, checkpoint.episode);
+  io::Write<std::uint64_t>(file, payload_bytes.size());
+  file.write(payload_bytes.data(), static_cast<std::streamsize>(payload_bytes.size()));
+  std::string bytes = file.str();
+  io::Write<std::uint64_t>(file, Fnv1a64(bytes));
+  return file.str();
 }
 
 ParsedCheckpoint ParseCheckpoint(std::string_view bytes) {
@@ -64,12 +66,14 @@ ParsedCheckpoint ParseCheckpoint(std::string_view bytes) {
     result.status = CheckpointStatus::kTruncated;
     return result;
   }
-  ByteReader header(bytes.substr(kMagic.size(), kHeaderSize - kMagic.size()), "checkpoint header");
-  const auto version = header.Get<std::uint32_t>();
-  const auto count = header.Get<std::uint32_t>();
-  const auto hash = header.Get<std::uint64_t>();
-  const auto episode = header.Get<std::int64_t>();
-  const auto payload_size = header.Get<std::uint64_t>();
+  namespace io = binary_io;
+  std::istringstream header(std::string(bytes.substr(kMagic.size(), kHeaderSize - kMagic.size())));
+  constexpr const char* kHeader = "checkpoint header";
+  const auto version = io::Read<std::uint32_t>(header, kHeader);
+  const auto count = io::Read<std::uint32_t>(header, kHeader);
+  const auto hash = io::Read<std::uint64_t>(header, kHeader);
+  const auto episode = io::Read<std::int64_t>(header, kHeader);
+  const auto payload_size = io::Read<std::uint64_t>(header, kHeader);
   if (version != kCheckpointVersion) {
     result.status = CheckpointStatus::kBadVersion;
     return result;
@@ -84,18 +88,19 @@ ParsedCheckpoint ParseCheckpoint(std::string_view bytes) {
     result.status = CheckpointStatus::kChecksumMismatch;
     return result;
   }
-  ByteReader tail(bytes.substr(body, 8), "checkpoint checksum");
-  if (tail.Get<std::uint64_t>() != Fnv1a64(bytes.substr(0, body))) {
+  std::istringstream tail(std::string(bytes.substr(body, 8)));
+  if (io::Read<std::uint64_t>(tail, "checkpoint checksum") != Fnv1a64(bytes.substr(0, body))) {
     result.status = CheckpointStatus::kChecksumMismatch;
     return result;
   }
   try {
-    ByteReader payload(bytes.substr(kHeaderSize, payload_size), "checkpoint payload");
+    std::istringstream payload(std::string(bytes.substr(kHeaderSize, payload_size)));
+    constexpr const char* kPayload = "checkpoint payload";
     for (std::uint32_t i = 0; i < count; ++i) {
-      std::string name = payload.GetString();
-      result.checkpoint.sections[std::move(name)] = payload.GetString();
+      std::string name = io::ReadString(payload, kPayload, payload_size);
+      result.checkpoint.sections[std::move(name)] = io::ReadString(payload, kPayload, payload_size);
     }
-    if (!payload.AtEnd() || result.checkpoint.sections.size() != count) {
+    if (!io::AtEnd(payload) || result.checkpoint.sections.size() != count) {
       result.status = CheckpointStatus::kMalformed;
       return result;
     }

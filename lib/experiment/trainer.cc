@@ -11,7 +11,7 @@
 
 #include "lib/config/config_error.h"
 #include "lib/config/config_loader.h"
-#include "lib/experiment/byte_io.h"
+#include "lib/core/binary_io.h"
 #include "lib/experiment/certification_stage.h"
 #include "lib/experiment/checkpoint_store.h"
 #include "lib/experiment/constraint_check.h"
@@ -48,12 +48,6 @@ struct EnvAccumulator {
   double critic_sum0 = 0, actor_sum0 = 0, q_sum0 = 0;
   std::int64_t critic_n0 = 0, actor_n0 = 0;
 };
-
-std::string Serialize(const std::mt19937_64& rng) {
-  std::ostringstream s;
-  s << rng;
-  return s.str();
-}
 
 }  // namespace
 
@@ -216,38 +210,41 @@ void Trainer::State::FinishEpisode(int env, const EpisodeSummary& s) {
 }
 
 std::string Trainer::State::TrainerBytes() const {
-  ByteWriter w;
-  w.PutString(Serialize(rng));
+  namespace io = binary_io;
+  std::ostringstream w;
+  io::WriteEngine(w, rng);
   for (std::int64_t v : {episodes_started, episodes_done, transitions, updates, vec_steps, last_checkpoint_episodes,
                          critic_n, actor_n}) {
-    w.Put<std::int64_t>(v);
+    io::Write<std::int64_t>(w, v);
   }
-  for (double v : {critic_sum, actor_sum, q_sum}) w.Put<double>(v);
-  w.Put<double>(WallTime());
-  w.Put<std::int32_t>(E);
-  w.PutVector(active);
-  w.PutVector(exploration_index);
-  w.PutVector(acc);
-  return w.Take();
+  for (double v : {critic_sum, actor_sum, q_sum}) io::Write<double>(w, v);
+  io::Write<double>(w, WallTime());
+  io::Write<std::int32_t>(w, E);
+  io::WriteVector(w, active);
+  io::WriteVector(w, exploration_index);
+  io::WriteVector(w, acc);
+  return w.str();
 }
 
 void Trainer::State::LoadTrainerBytes(const std::string& bytes) {
-  ByteReader r(bytes, "checkpoint section 'trainer'");
-  std::istringstream rs(r.GetString());
-  rs >> rng;
-  if (!rs) throw std::runtime_error("checkpoint section 'trainer': corrupt RNG state");
+  namespace io = binary_io;
+  constexpr const char* kSection = "checkpoint section 'trainer'";
+  std::istringstream r(bytes);
+  io::ReadEngine(r, &rng, kSection);
   for (std::int64_t* v : {&episodes_started, &episodes_done, &transitions, &updates, &vec_steps,
                           &last_checkpoint_episodes, &critic_n, &actor_n}) {
-    *v = r.Get<std::int64_t>();
+    *v = io::Read<std::int64_t>(r, kSection);
   }
-  for (double* v : {&critic_sum, &actor_sum, &q_sum}) *v = r.Get<double>();
-  wall_offset = r.Get<double>();
-  if (r.Get<std::int32_t>() != E) throw std::runtime_error("checkpoint was written with a different train.num_envs");
-  active = r.GetVector<std::uint8_t>();
-  exploration_index = r.GetVector<std::int64_t>();
-  acc = r.GetVector<EnvAccumulator>();
+  for (double* v : {&critic_sum, &actor_sum, &q_sum}) *v = io::Read<double>(r, kSection);
+  wall_offset = io::Read<double>(r, kSection);
+  if (io::Read<std::int32_t>(r, kSection) != E) {
+    throw std::runtime_error("checkpoint was written with a different train.num_envs");
+  }
+  io::ReadVector(r, &active, kSection);
+  io::ReadVector(r, &exploration_index, kSection);
+  io::ReadVector(r, &acc, kSection);
   if (active.size() != static_cast<std::size_t>(E) || exploration_index.size() != active.size() ||
-      acc.size() != active.size() || !r.AtEnd()) {
+      acc.size() != active.size() || !io::AtEnd(r)) {
     throw std::runtime_error("checkpoint section 'trainer' is inconsistent");
   }
 }

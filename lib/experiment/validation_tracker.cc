@@ -2,9 +2,12 @@
 
 #include <chrono>
 #include <cstdio>
+#include <istream>
+#include <ostream>
+#include <sstream>
 #include <stdexcept>
 
-#include "lib/experiment/byte_io.h"
+#include "lib/core/binary_io.h"
 #include "lib/experiment/policy_export.h"
 #include "lib/rl/td3_agent.h"
 
@@ -61,46 +64,46 @@ void ValidationTracker::ExportBest(const Td3Agent& agent, const std::filesystem:
 
 namespace {
 
-void PutBest(ByteWriter& w, const BestValidatedPolicy& best) {
-  w.Put<std::int64_t>(best.episode);
-  w.Put<double>(best.score);
-  w.PutVector(best.actor);
+constexpr const char* kSection = "checkpoint section 'validation'";
+
+void PutBest(std::ostream& w, const BestValidatedPolicy& best) {
+  binary_io::Write<std::int64_t>(w, best.episode);
+  binary_io::Write<double>(w, best.score);
+  binary_io::WriteVector(w, best.actor);
 }
 
-BestValidatedPolicy GetBest(ByteReader& r) {
+BestValidatedPolicy GetBest(std::istream& r) {
   BestValidatedPolicy best;
-  best.episode = r.Get<std::int64_t>();
-  best.score = r.Get<double>();
-  best.actor = r.GetVector<float>();
+  best.episode = binary_io::Read<std::int64_t>(r, kSection);
+  best.score = binary_io::Read<double>(r, kSection);
+  best.actor = binary_io::ReadVector<float>(r, kSection);
   if (best.episode >= 0 && best.actor.empty()) {
-    throw std::runtime_error("checkpoint section 'validation' is inconsistent");
+    throw std::runtime_error(std::string(kSection) + " is inconsistent");
   }
   return best;
 }
 
-constexpr const char* kSection = "checkpoint section 'validation'";
-
 }  // namespace
 
 BestValidatedPolicy ReadBestValidatedPolicy(const std::string& validation_section) {
-  ByteReader r(validation_section, kSection);
+  std::istringstream r(validation_section);
   return GetBest(r);
 }
 
 std::string ValidationTracker::Bytes() const {
-  ByteWriter w;
+  std::ostringstream w;
   PutBest(w, best_);
-  w.Put<std::int64_t>(last_validated_episodes_);
-  w.PutString(log_.text());
-  return w.Take();
+  binary_io::Write<std::int64_t>(w, last_validated_episodes_);
+  binary_io::WriteString(w, log_.text());
+  return w.str();
 }
 
 void ValidationTracker::LoadBytes(const std::string& bytes, const Td3Agent& agent) {
-  ByteReader r(bytes, kSection);
+  std::istringstream r(bytes);
   best_ = GetBest(r);
-  last_validated_episodes_ = r.Get<std::int64_t>();
-  log_.Restore(r.GetString());
-  if (!r.AtEnd()) throw std::runtime_error(std::string(kSection) + " is inconsistent");
+  last_validated_episodes_ = binary_io::Read<std::int64_t>(r, kSection);
+  log_.Restore(binary_io::ReadString(r, kSection));
+  if (!binary_io::AtEnd(r)) throw std::runtime_error(std::string(kSection) + " is inconsistent");
   // best_policy.pt may be newer than the checkpoint (written after it); make it match again.
   if (has_best()) {
     ExportBest(agent, best_policy_path());

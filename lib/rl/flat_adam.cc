@@ -48,14 +48,14 @@ void FlatAdam::Step(const torch::Tensor& param_flat, const torch::Tensor& grad_f
 
 void FlatAdam::Save(std::ostream& os) const {
   binary_io::WriteTag(os, "adam");
-  binary_io::WriteU64(os, static_cast<std::uint64_t>(step_));
+  binary_io::Write<std::uint64_t>(os, static_cast<std::uint64_t>(step_));
   binary_io::WriteTensor(os, exp_avg_);
   binary_io::WriteTensor(os, exp_avg_sq_);
 }
 
 void FlatAdam::Load(std::istream& is) {
   binary_io::ExpectTag(is, "adam");
-  const auto step = static_cast<int64_t>(binary_io::ReadU64(is, "adam step"));
+  const auto step = static_cast<int64_t>(binary_io::Read<std::uint64_t>(is, "adam step"));
   binary_io::ReadTensorInto(is, exp_avg_, "adam exp_avg");
   binary_io::ReadTensorInto(is, exp_avg_sq_, "adam exp_avg_sq");
   step_ = step;

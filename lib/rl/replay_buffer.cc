@@ -62,37 +62,37 @@ ReplayBatch ReplayBuffer::Sample(int count, std::mt19937_64& rng) const {
 
 void ReplayBuffer::Save(std::ostream& os) const {
   binary_io::WriteTag(os, "replay");
-  binary_io::WriteU64(os, static_cast<std::uint64_t>(capacity_));
-  binary_io::WriteU64(os, static_cast<std::uint64_t>(obs_dim_));
-  binary_io::WriteU64(os, static_cast<std::uint64_t>(size_));
-  binary_io::WriteU64(os, static_cast<std::uint64_t>(next_));
-  binary_io::WriteU64(os, static_cast<std::uint64_t>(total_added_));
+  binary_io::Write<std::uint64_t>(os, static_cast<std::uint64_t>(capacity_));
+  binary_io::Write<std::uint64_t>(os, static_cast<std::uint64_t>(obs_dim_));
+  binary_io::Write<std::uint64_t>(os, static_cast<std::uint64_t>(size_));
+  binary_io::Write<std::uint64_t>(os, static_cast<std::uint64_t>(next_));
+  binary_io::Write<std::uint64_t>(os, static_cast<std::uint64_t>(total_added_));
   const auto n = static_cast<std::uint64_t>(size_);
-  binary_io::WriteFloats(os, obs_.data(), n * obs_dim_);
-  binary_io::WriteFloats(os, next_obs_.data(), n * obs_dim_);
-  binary_io::WriteFloats(os, action_.data(), n);
-  binary_io::WriteFloats(os, reward_.data(), n);
-  binary_io::WriteFloats(os, done_.data(), n);
+  binary_io::WriteArray(os, obs_.data(), n * obs_dim_);
+  binary_io::WriteArray(os, next_obs_.data(), n * obs_dim_);
+  binary_io::WriteArray(os, action_.data(), n);
+  binary_io::WriteArray(os, reward_.data(), n);
+  binary_io::WriteArray(os, done_.data(), n);
 }
 
 void ReplayBuffer::Load(std::istream& is) {
   binary_io::ExpectTag(is, "replay");
-  const auto capacity = binary_io::ReadU64(is, "replay capacity");
-  const auto obs_dim = binary_io::ReadU64(is, "replay obs_dim");
+  const auto capacity = binary_io::Read<std::uint64_t>(is, "replay capacity");
+  const auto obs_dim = binary_io::Read<std::uint64_t>(is, "replay obs_dim");
   if (capacity != static_cast<std::uint64_t>(capacity_) || obs_dim != static_cast<std::uint64_t>(obs_dim_)) {
     throw CheckpointError("checkpoint mismatch: replay buffer capacity/obs_dim " + std::to_string(capacity) + "/" +
                           std::to_string(obs_dim) + ", this buffer " + std::to_string(capacity_) + "/" +
                           std::to_string(obs_dim_));
   }
-  const auto size = binary_io::ReadU64(is, "replay size");
-  const auto next = binary_io::ReadU64(is, "replay cursor");
-  const auto total = binary_io::ReadU64(is, "replay total");
+  const auto size = binary_io::Read<std::uint64_t>(is, "replay size");
+  const auto next = binary_io::Read<std::uint64_t>(is, "replay cursor");
+  const auto total = binary_io::Read<std::uint64_t>(is, "replay total");
   if (size > capacity || next >= capacity || total < size) throw CheckpointError("checkpoint corrupt: replay counters");
-  binary_io::ReadFloats(is, obs_.data(), size * obs_dim, "replay obs");
-  binary_io::ReadFloats(is, next_obs_.data(), size * obs_dim, "replay next_obs");
-  binary_io::ReadFloats(is, action_.data(), size, "replay action");
-  binary_io::ReadFloats(is, reward_.data(), size, "replay reward");
-  binary_io::ReadFloats(is, done_.data(), size, "replay done");
+  binary_io::ReadArray(is, obs_.data(), size * obs_dim, "replay obs");
+  binary_io::ReadArray(is, next_obs_.data(), size * obs_dim, "replay next_obs");
+  binary_io::ReadArray(is, action_.data(), size, "replay action");
+  binary_io::ReadArray(is, reward_.data(), size, "replay reward");
+  binary_io::ReadArray(is, done_.data(), size, "replay done");
   size_ = static_cast<int>(size);
   next_ = static_cast<int>(next);
   total_added_ = static_cast<int64_t>(total);

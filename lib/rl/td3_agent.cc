@@ -248,20 +248,20 @@ std::vector<MetricRecord> Td3Agent::UpdateFromWorkspace(int b) {
 void Td3Agent::Save(std::ostream& os) const {
   namespace io = binary_io;
   io::WriteTag(os, "ecodrive_td3_agent");
-  io::WriteU64(os, kFormatVersion);
-  io::WriteU64(os, static_cast<std::uint64_t>(obs_dim()));
-  io::WriteU64(os, config_.hidden.size());
-  for (int h : config_.hidden) io::WriteU64(os, static_cast<std::uint64_t>(h));
-  io::WriteU64(os, static_cast<std::uint64_t>(update_count_));
+  io::Write<std::uint64_t>(os, kFormatVersion);
+  io::Write<std::uint64_t>(os, static_cast<std::uint64_t>(obs_dim()));
+  io::Write<std::uint64_t>(os, config_.hidden.size());
+  for (int h : config_.hidden) io::Write<std::uint64_t>(os, static_cast<std::uint64_t>(h));
+  io::Write<std::uint64_t>(os, static_cast<std::uint64_t>(update_count_));
   io::WriteTensor(os, actor_flat_->flat());
   io::WriteTensor(os, critic_flat_->flat());
   io::WriteTensor(os, actor_target_flat_->flat());
   io::WriteTensor(os, critic_target_flat_->flat());
   actor_adam_.Save(os);
   critic_adam_.Save(os);
-  io::WriteRng(os, exploration_rng_);
-  io::WriteRng(os, target_noise_rng_);
-  io::WriteRng(os, replay_rng_);
+  io::WriteEngine(os, exploration_rng_);
+  io::WriteEngine(os, target_noise_rng_);
+  io::WriteEngine(os, replay_rng_);
   replay_.Save(os);
   io::WriteTag(os, "end_td3_agent");
 }
@@ -269,18 +269,20 @@ void Td3Agent::Save(std::ostream& os) const {
 void Td3Agent::Load(std::istream& is) {
   namespace io = binary_io;
   io::ExpectTag(is, "ecodrive_td3_agent");
-  if (io::ReadU64(is, "format version") != kFormatVersion) throw CheckpointError("agent checkpoint: unknown version");
-  if (io::ReadU64(is, "obs_dim") != static_cast<std::uint64_t>(obs_dim())) {
+  if (io::Read<std::uint64_t>(is, "format version") != kFormatVersion) {
+    throw CheckpointError("agent checkpoint: unknown version");
+  }
+  if (io::Read<std::uint64_t>(is, "obs_dim") != static_cast<std::uint64_t>(obs_dim())) {
     throw CheckpointError("agent checkpoint: observation dimension differs from this agent's");
   }
-  const std::uint64_t layers = io::ReadU64(is, "hidden layer count");
+  const std::uint64_t layers = io::Read<std::uint64_t>(is, "hidden layer count");
   if (layers != config_.hidden.size()) throw CheckpointError("agent checkpoint: hidden layers differ");
   for (int h : config_.hidden) {
-    if (io::ReadU64(is, "hidden size") != static_cast<std::uint64_t>(h)) {
+    if (io::Read<std::uint64_t>(is, "hidden size") != static_cast<std::uint64_t>(h)) {
       throw CheckpointError("agent checkpoint: hidden sizes differ");
     }
   }
-  const auto count = static_cast<int64_t>(io::ReadU64(is, "update count"));
+  const auto count = static_cast<int64_t>(io::Read<std::uint64_t>(is, "update count"));
   torch::Tensor af = actor_flat_->flat(), cf = critic_flat_->flat();
   torch::Tensor atf = actor_target_flat_->flat(), ctf = critic_target_flat_->flat();
   io::ReadTensorInto(is, af, "actor");
@@ -289,9 +291,9 @@ void Td3Agent::Load(std::istream& is) {
   io::ReadTensorInto(is, ctf, "critic target");
   actor_adam_.Load(is);
   critic_adam_.Load(is);
-  io::ReadRng(is, exploration_rng_, "exploration");
-  io::ReadRng(is, target_noise_rng_, "target noise");
-  io::ReadRng(is, replay_rng_, "replay sampling");
+  io::ReadEngine(is, &exploration_rng_, "exploration");
+  io::ReadEngine(is, &target_noise_rng_, "target noise");
+  io::ReadEngine(is, &replay_rng_, "replay sampling");
   replay_.Load(is);
   io::ExpectTag(is, "end_td3_agent");
   update_count_ = count;

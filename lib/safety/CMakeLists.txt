@@ -16,6 +16,6 @@ add_library(ecodrive_safety
 )
 target_include_directories(ecodrive_safety PUBLIC ${ECODRIVE_ROOT})
 target_link_libraries(ecodrive_safety PUBLIC ecodrive_geometry ecodrive_config Eigen3::Eigen
-  PRIVATE PkgConfig::IPOPT ecodrive_warnings)
+  PRIVATE PkgConfig::IPOPT ecodrive_core ecodrive_warnings)
 find_package(Threads REQUIRED)
 target_link_libraries(ecodrive_safety PUBLIC Threads::Threads)

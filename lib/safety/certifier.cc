@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "lib/core/binary_io.h"
+
 namespace ecodrive {
 
 void CertifierStats::Add(const CertifyResult& r) {
@@ -59,36 +61,28 @@ constexpr std::uint64_t kCertifierMagic = 0x45434f4345525431ULL;  // "ECOCERT1"
 }
 
 void Certifier::Save(std::ostream& os) const {
-  auto put = [&](auto v) { os.write(reinterpret_cast<const char*>(&v), sizeof(v)); };
-  put(kCertifierMagic);
-  put(static_cast<std::int32_t>(num_envs()));
+  namespace io = binary_io;
+  io::Write(os, kCertifierMagic);
+  io::Write<std::int32_t>(os, num_envs());
   for (long v : {stats_.calls, stats_.certified, stats_.fallback_shifted, stats_.fallback_linear,
                  stats_.infeasible, stats_.invalid, stats_.fast_path, stats_.ipopt})
-    put(static_cast<std::int64_t>(v));
+    io::Write<std::int64_t>(os, v);
   for (const auto& s : states_) s.Save(os);
 }
 
 void Certifier::Load(std::istream& is) {
-  auto get = [&](auto& v) {
-    is.read(reinterpret_cast<char*>(&v), sizeof(v));
-    if (!is) throw std::runtime_error("Certifier::Load: truncated stream");
-  };
-  std::uint64_t magic = 0;
-  get(magic);
-  if (magic != kCertifierMagic) throw std::runtime_error("Certifier::Load: bad magic");
-  std::int32_t e = 0;
-  get(e);
+  namespace io = binary_io;
+  constexpr const char* kWhat = "Certifier::Load";
+  if (io::Read<std::uint64_t>(is, kWhat) != kCertifierMagic) throw std::runtime_error("Certifier::Load: bad magic");
+  const auto e = io::Read<std::int32_t>(is, kWhat);
   if (e != num_envs()) {
     throw std::runtime_error("Certifier::Load: saved with " + std::to_string(e) + " envs, have " +
                              std::to_string(num_envs()));
   }
   CertifierStats st;
   for (long* v : {&st.calls, &st.certified, &st.fallback_shifted, &st.fallback_linear, &st.infeasible,
-                  &st.invalid, &st.fast_path, &st.ipopt}) {
-    std::int64_t x = 0;
-    get(x);
-    *v = x;
-  }
+                  &st.invalid, &st.fast_path, &st.ipopt})
+    *v = io::Read<std::int64_t>(is, kWhat);
   std::vector<TubeMpcState> states(num_envs());
   for (auto& s : states) s.Load(is);
   states_.swap(states);

@@ -8,6 +8,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "lib/core/binary_io.h"
 #include "lib/safety/ipopt_qp_solver.h"
 
 namespace ecodrive {
@@ -53,51 +54,43 @@ namespace {
 
 constexpr std::uint64_t kStateMagic = 0x45434f5354415431ULL;  // "ECOSTAT1"
 
-template <class T>
-void Put(std::ostream& os, const T& v) {
-  os.write(reinterpret_cast<const char*>(&v), sizeof(T));
-}
-template <class T>
-T Get(std::istream& is) {
-  T v;
-  is.read(reinterpret_cast<char*>(&v), sizeof(T));
-  if (!is) throw std::runtime_error("TubeMpcState::Load: truncated stream");
-  return v;
-}
+constexpr const char* kStateWhat = "TubeMpcState::Load";  // names the state in read errors
 
 }  // namespace
 
 void TubeMpcState::Save(std::ostream& os) const {
-  Put(os, kStateMagic);
-  Put<std::uint8_t>(os, has_plan_ ? 1 : 0);
-  Put<std::int32_t>(os, plan_age_);
-  Put<std::int32_t>(os, static_cast<std::int32_t>(plan_.ubar.size()));
+  namespace io = binary_io;
+  io::Write(os, kStateMagic);
+  io::Write<std::uint8_t>(os, has_plan_ ? 1 : 0);
+  io::Write<std::int32_t>(os, plan_age_);
+  io::Write<std::int32_t>(os, static_cast<std::int32_t>(plan_.ubar.size()));
   for (int i = 0; i < plan_.xbar.rows(); ++i) {
-    Put(os, plan_.xbar(i, 0));
-    Put(os, plan_.xbar(i, 1));
+    io::Write(os, plan_.xbar(i, 0));
+    io::Write(os, plan_.xbar(i, 1));
   }
-  for (int i = 0; i < plan_.ubar.size(); ++i) Put(os, plan_.ubar(i));
-  Put<std::int32_t>(os, static_cast<std::int32_t>(active_.size()));
-  for (int r : active_) Put<std::int32_t>(os, r);
+  for (int i = 0; i < plan_.ubar.size(); ++i) io::Write(os, plan_.ubar(i));
+  io::Write<std::int32_t>(os, static_cast<std::int32_t>(active_.size()));
+  for (int r : active_) io::Write<std::int32_t>(os, r);
 }
 
 void TubeMpcState::Load(std::istream& is) {
-  if (Get<std::uint64_t>(is) != kStateMagic) throw std::runtime_error("TubeMpcState::Load: bad magic");
+  namespace io = binary_io;
+  if (io::Read<std::uint64_t>(is, kStateWhat) != kStateMagic) throw std::runtime_error("TubeMpcState::Load: bad magic");
   TubeMpcState s;
-  s.has_plan_ = Get<std::uint8_t>(is) != 0;
-  s.plan_age_ = Get<std::int32_t>(is);
-  const int N = Get<std::int32_t>(is);
+  s.has_plan_ = io::Read<std::uint8_t>(is, kStateWhat) != 0;
+  s.plan_age_ = io::Read<std::int32_t>(is, kStateWhat);
+  const int N = io::Read<std::int32_t>(is, kStateWhat);
   if (N < 0 || N > 100000) throw std::runtime_error("TubeMpcState::Load: bad horizon");
   s.plan_.xbar.resize(N == 0 ? 0 : N + 1, 2);
   s.plan_.ubar.resize(N);
   for (int i = 0; i < s.plan_.xbar.rows(); ++i) {
-    s.plan_.xbar(i, 0) = Get<double>(is);
-    s.plan_.xbar(i, 1) = Get<double>(is);
+    s.plan_.xbar(i, 0) = io::Read<double>(is, kStateWhat);
+    s.plan_.xbar(i, 1) = io::Read<double>(is, kStateWhat);
   }
-  for (int i = 0; i < N; ++i) s.plan_.ubar(i) = Get<double>(is);
-  const int na = Get<std::int32_t>(is);
+  for (int i = 0; i < N; ++i) s.plan_.ubar(i) = io::Read<double>(is, kStateWhat);
+  const int na = io::Read<std::int32_t>(is, kStateWhat);
   if (na < 0 || na > 1000000) throw std::runtime_error("TubeMpcState::Load: bad active set");
-  for (int i = 0; i < na; ++i) s.active_.push_back(Get<std::int32_t>(is));
+  for (int i = 0; i < na; ++i) s.active_.push_back(io::Read<std::int32_t>(is, kStateWhat));
   *this = std::move(s);
 }
 

@@ -1,4 +1,4 @@
-# ecodrive_world: the simulated PV → CAV → HDV world (SPEC §1–§7). Depends on config + Eigen only.
+# ecodrive_world: the simulated PV → CAV → HDV world (SPEC §1–§7). Depends on core + config + Eigen only.
 add_library(ecodrive_world
   car_following.cc
   csv_table.cc
@@ -14,4 +14,4 @@ add_library(ecodrive_world
 )
 target_include_directories(ecodrive_world PUBLIC ${ECODRIVE_ROOT})
 find_package(Threads REQUIRED)
-target_link_libraries(ecodrive_world PUBLIC ecodrive_config Eigen3::Eigen Threads::Threads PRIVATE ecodrive_warnings)
+target_link_libraries(ecodrive_world PUBLIC ecodrive_config Eigen3::Eigen Threads::Threads PRIVATE ecodrive_core ecodrive_warnings)

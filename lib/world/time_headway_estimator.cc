@@ -4,9 +4,12 @@
 #include <istream>
 #include <ostream>
 
-#include "lib/world/binary_io.h"
+#include "lib/core/binary_io.h"
 
 namespace ecodrive {
+namespace {
+constexpr const char* kState = "world state: time-headway estimator";
+}  // namespace
 
 void TimeHeadwayEstimatorState::Save(std::ostream& out) const {
   for (double c : q) binary_io::Write(out, c);
@@ -17,11 +20,11 @@ void TimeHeadwayEstimatorState::Save(std::ostream& out) const {
 }
 
 void TimeHeadwayEstimatorState::Load(std::istream& in) {
-  for (double& c : q) c = binary_io::Read<double>(in);
-  count = binary_io::Read<int>(in);
-  head = binary_io::Read<int>(in);
-  binary_io::ReadVector(in, &ring);
-  estimate = binary_io::Read<double>(in);
+  for (double& c : q) c = binary_io::Read<double>(in, kState);
+  count = binary_io::Read<int>(in, kState);
+  head = binary_io::Read<int>(in, kState);
+  binary_io::ReadVector(in, &ring, kState);
+  estimate = binary_io::Read<double>(in, kState);
 }
 
 TimeHeadwayEstimator::TimeHeadwayEstimator(const EstimatorConfig& e, const IdmConfig& idm,

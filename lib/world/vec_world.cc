@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "lib/world/binary_io.h"
+#include "lib/core/binary_io.h"
 #include "lib/world/disturbance.h"
 #include "lib/world/random.h"
 #include "lib/world/vehicle.h"
@@ -17,6 +17,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::uint64_t kMagic = 0x45434f574f524c44ULL;  // "ECOWORLD"
 constexpr std::uint32_t kVersion = 1;
+constexpr const char* kState = "world state";  // names the saved state in read errors
 
 }  // namespace
 
@@ -343,18 +344,17 @@ void VecWorld::Save(std::ostream& out) const {
     io::WriteEngine(out, rng_[e]);
     est_[e].Save(out);
   }
-  if (!out) throw std::runtime_error("VecWorld::Save: write failed");
 }
 
 void VecWorld::Load(std::istream& in) {
   namespace io = binary_io;
-  if (io::Read<std::uint64_t>(in) != kMagic) throw std::runtime_error("VecWorld::Load: not a world state");
-  if (io::Read<std::uint32_t>(in) != kVersion) throw std::runtime_error("VecWorld::Load: unsupported version");
-  const auto n = io::Read<std::int32_t>(in);
-  const auto pool_size = io::Read<std::int32_t>(in);
-  const auto scenario = io::Read<char>(in);
-  const auto seed = io::Read<std::uint64_t>(in);
-  const auto first = io::Read<std::int32_t>(in);
+  if (io::Read<std::uint64_t>(in, kState) != kMagic) throw std::runtime_error("VecWorld::Load: not a world state");
+  if (io::Read<std::uint32_t>(in, kState) != kVersion) throw std::runtime_error("VecWorld::Load: unsupported version");
+  const auto n = io::Read<std::int32_t>(in, kState);
+  const auto pool_size = io::Read<std::int32_t>(in, kState);
+  const auto scenario = io::Read<char>(in, kState);
+  const auto seed = io::Read<std::uint64_t>(in, kState);
+  const auto first = io::Read<std::int32_t>(in, kState);
   if (n != num_envs_ || pool_size != pool_->size() || scenario != scenario_ || seed != options_.seed ||
       first != options_.first_env_index) {
     std::ostringstream m;
@@ -364,17 +364,17 @@ void VecWorld::Load(std::istream& in) {
   }
   for (auto* v : {&s_p_, &v_p_, &s_c_, &v_c_, &s_h_, &v_h_, &T_, &return_, &min_gap_pc_, &min_gap_ch_,
                   &abs_T_err_})
-    io::ReadVector(in, v);
-  io::ReadVector(in, &k_);
-  io::ReadVector(in, &profile_);
-  io::ReadVector(in, &episode_);
-  io::ReadVector(in, &collisions_);
-  io::ReadVector(in, &collisions_ch_);
-  io::ReadVector(in, &ended_by_collision_);
-  io::ReadVector(in, &acc_c_);
-  io::ReadVector(in, &acc_h_);
+    io::ReadVector(in, v, kState);
+  io::ReadVector(in, &k_, kState);
+  io::ReadVector(in, &profile_, kState);
+  io::ReadVector(in, &episode_, kState);
+  io::ReadVector(in, &collisions_, kState);
+  io::ReadVector(in, &collisions_ch_, kState);
+  io::ReadVector(in, &ended_by_collision_, kState);
+  io::ReadVector(in, &acc_c_, kState);
+  io::ReadVector(in, &acc_h_, kState);
   for (std::size_t e = 0; e < rng_.size(); ++e) {
-    io::ReadEngine(in, &rng_[e]);
+    io::ReadEngine(in, &rng_[e], kState);
     est_[e].Load(in);
   }
   const std::size_t count = rng_.size();
