@@ -20,3 +20,7 @@ train:
   checkpoint:
     every_episodes: 2
     keep: 2
+  validation:   # best_policy.pt from 5 training drivers every 4 episodes (as the paper configs)
+    every_episodes: 4
+    cases: 5
+    metric: holistic_kj_per_km

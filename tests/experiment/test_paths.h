@@ -20,16 +20,21 @@ inline std::filesystem::path ScratchPath(const std::string& name) {
   return p;
 }
 
-/// RUN/metrics.csv without its timing columns (the last EpisodeRecord::kTimingColumns), which
-/// are the only ones allowed to differ between equal runs.
-inline std::string MetricsWithoutTimings(const std::filesystem::path& run) {
-  std::istringstream in(ReadFileBytes(run / "metrics.csv"));
+/// A CSV file without its last `k` columns.
+inline std::string CsvWithoutLastColumns(const std::filesystem::path& file, int k) {
+  std::istringstream in(ReadFileBytes(file));
   std::string out;
   for (std::string line; std::getline(in, line);) {
-    for (int i = 0; i < EpisodeRecord::kTimingColumns; ++i) line = line.substr(0, line.rfind(','));
+    for (int i = 0; i < k; ++i) line = line.substr(0, line.rfind(','));
     out += line + "\n";
   }
   return out;
+}
+
+/// RUN/metrics.csv without its timing columns (the last EpisodeRecord::kTimingColumns), which
+/// are the only ones allowed to differ between equal runs.
+inline std::string MetricsWithoutTimings(const std::filesystem::path& run) {
+  return CsvWithoutLastColumns(run / "metrics.csv", EpisodeRecord::kTimingColumns);
 }
 
 }  // namespace ecodrive::testing_support

@@ -17,6 +17,7 @@
 #include "lib/experiment/atomic_file.h"
 #include "lib/experiment/checkpoint.h"
 #include "lib/experiment/episode_record.h"
+#include "lib/experiment/validation_tracker.h"
 #include "tests/experiment/test_paths.h"
 
 namespace ecodrive {
@@ -69,6 +70,10 @@ bool WaitForFile(pid_t pid, const fs::path& file) {
   return false;
 }
 
+std::string CsvWithoutTimings(const fs::path& file) {
+  return testing_support::CsvWithoutLastColumns(file, ValidationTracker::kTimingColumns);
+}
+
 Checkpoint Final(const fs::path& run) {
   char name[64];
   std::snprintf(name, sizeof name, "ckpt-%08d.bin", kEpisodes);
@@ -85,6 +90,10 @@ void ExpectSameRun(const fs::path& ref, const fs::path& got) {
     EXPECT_TRUE(a.Get(section) == b.Get(section)) << "section " << section << " differs";
   }
   EXPECT_TRUE(fs::exists(got / "policy.pt"));
+  // train.validation of the quick config: the same log (timings aside) and the same best policy.
+  EXPECT_TRUE(fs::exists(got / "best_policy.pt"));
+  EXPECT_EQ(ReadBestValidatedPolicy(a.Get("validation")).actor, ReadBestValidatedPolicy(b.Get("validation")).actor);
+  EXPECT_EQ(CsvWithoutTimings(got / "validation.csv"), CsvWithoutTimings(ref / "validation.csv"));
 }
 
 class TrainProcess : public ::testing::Test {

@@ -59,16 +59,6 @@ void LinearPolicy(const float* obs, int count, float* actions, int dim) {
   }
 }
 
-std::string CsvWithoutLastColumns(const fs::path& file, int k) {
-  std::istringstream in(ReadFileBytes(file));
-  std::string out;
-  for (std::string line; std::getline(in, line);) {
-    for (int i = 0; i < k; ++i) line = line.substr(0, line.rfind(','));
-    out += line + "\n";
-  }
-  return out;
-}
-
 TEST(PolicyValidator, DriversAreTheTrainingPopulationsSpacing) {
   ExperimentConfig c = SmallConfig("rl");
   c.train.validation.cases = 0;
@@ -176,7 +166,7 @@ TEST(TrainingValidation, LeavesTrainingUnchangedAndResumesExactly) {
   EXPECT_TRUE(actor_with == actor_without);
   EXPECT_EQ(testing_support::MetricsWithoutTimings(b), testing_support::MetricsWithoutTimings(a));
   EXPECT_FALSE(fs::exists(a / "validation.csv"));
-  const std::string log = CsvWithoutLastColumns(b / "validation.csv", ValidationTracker::kTimingColumns);
+  const std::string log = testing_support::CsvWithoutLastColumns(b / "validation.csv", ValidationTracker::kTimingColumns);
   EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1 + 3);  // header + episodes 2, 4, 6
   EXPECT_NE(log.find("\n2,"), std::string::npos);
   EXPECT_NE(log.find(",0\n4,"), std::string::npos) << "episode 2 is before start_episode: never the best\n" << log;
@@ -198,7 +188,7 @@ TEST(TrainingValidation, LeavesTrainingUnchangedAndResumesExactly) {
     EXPECT_EQ(r.best_episode, full.best_episode);
     EXPECT_EQ(r.best_score, full.best_score);
   }
-  EXPECT_EQ(CsvWithoutLastColumns(k / "validation.csv", ValidationTracker::kTimingColumns), log);
+  EXPECT_EQ(testing_support::CsvWithoutLastColumns(k / "validation.csv", ValidationTracker::kTimingColumns), log);
 
   // best_policy.pt, validated again, scores what the log recorded for its episode, and
   // `export --best` writes the same policy from the last checkpoint.
