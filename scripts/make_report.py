@@ -269,7 +269,7 @@ def fig_validation(runs, out_dir, made, notes):
         label, cfg = run_label(run)
         k = seen.setdefault(label, [0])
         ep, hol = col(rows, "episode"), col(rows, "mean_holistic_kj_per_km")
-        c = color(label.split(" ")[0], 0)
+        c = color(label.replace(" (", "_").rstrip(")"), 0)  # "rmpc_rl (B)" -> rmpc_rl_B
         ax.plot(ep, hol, styles[k[0] % len(styles)], color=c, lw=1,
                 label="%s seed %s" % (label, cfg.get("seed", "?")))
         best = [r for r in rows if r["best"] == 1.0]
