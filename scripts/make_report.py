@@ -218,10 +218,7 @@ def fig_training(runs, out_dir, made, notes):
         if not os.path.exists(path):
             notes.append("training curves: %s has no metrics.csv" % run)
             continue
-        cfg = load_yaml(os.path.join(run, "config.yaml"))
-        algo = (cfg.get("train") or {}).get("algorithm") or re.sub(r"_s\d+$", "", os.path.basename(run.rstrip("/")))
-        scen = (cfg.get("world") or {}).get("scenario", "")
-        label = "%s%s" % (algo, "" if scen in ("", "C") else " (%s)" % scen)
+        label, _ = run_label(run)
         rows = read_csv(path)
         if rows:
             groups.setdefault(label, []).append(col(rows, "return"))

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include "lib/config/config_loader.h"
 #include "lib/experiment/atomic_file.h"
 #include "lib/experiment/episode_record.h"
 
@@ -18,6 +19,27 @@ inline std::filesystem::path ScratchPath(const std::string& name) {
       std::filesystem::temp_directory_path() / ("ecodrive_exp_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(p);
   return p;
+}
+
+/// A training run of seconds: 6 episodes x 20 steps, 2 envs, N = 8, synthetic leaders.
+inline ExperimentConfig SmallTrainingConfig(const std::string& algorithm, const std::string& scenario = "C") {
+  ExperimentConfig c = LoadExperimentConfig("", {});
+  c.seed = 11;
+  c.world.scenario = scenario;
+  c.world.episode_steps = 20;
+  c.world.leader.pool_size = 2;
+  c.world.leader.synthetic.duration = 40.0;
+  c.mpc.horizon = 8;
+  c.mpc.threads = 2;
+  c.td3.replay_capacity = 150;  // smaller than the run: the ring wraps
+  c.td3.hidden = {16, 8};
+  c.td3.warmup_transitions = 16;
+  c.train.algorithm = algorithm;
+  c.train.episodes = 6;
+  c.train.num_envs = 2;
+  c.train.checkpoint.every_episodes = 2;
+  c.train.checkpoint.keep = 2;
+  return c;
 }
 
 /// A CSV file without its last `k` columns.

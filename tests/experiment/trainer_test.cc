@@ -25,25 +25,8 @@ namespace fs = std::filesystem;
 
 fs::path TempRun(const std::string& name) { return testing_support::ScratchPath("trainer_" + name); }
 
-/// 6 episodes x 20 steps, 2 envs, N = 8: a few seconds.
 ExperimentConfig SmallConfig(const std::string& algorithm, const std::string& scenario = "C") {
-  ExperimentConfig c = LoadExperimentConfig("", {});
-  c.seed = 11;
-  c.world.scenario = scenario;
-  c.world.episode_steps = 20;
-  c.world.leader.pool_size = 2;
-  c.world.leader.synthetic.duration = 40.0;
-  c.mpc.horizon = 8;
-  c.mpc.threads = 2;
-  c.td3.replay_capacity = 150;  // smaller than the run: the ring wraps
-  c.td3.hidden = {16, 8};
-  c.td3.warmup_transitions = 16;
-  c.train.algorithm = algorithm;
-  c.train.episodes = 6;
-  c.train.num_envs = 2;
-  c.train.checkpoint.every_episodes = 2;
-  c.train.checkpoint.keep = 2;
-  return c;
+  return testing_support::SmallTrainingConfig(algorithm, scenario);
 }
 
 TrainerOptions Options(const fs::path& dir, bool resume = false) {

@@ -23,23 +23,9 @@ namespace ecodrive {
 namespace {
 namespace fs = std::filesystem;
 
-/// 6 episodes x 20 steps, 2 envs, validation every 2 episodes on 7 drivers (N = 8).
+/// The trainer tests' small run, validated every 2 episodes on 7 drivers.
 ExperimentConfig SmallConfig(const std::string& algorithm) {
-  ExperimentConfig c = LoadExperimentConfig("", {});
-  c.seed = 5;
-  c.world.episode_steps = 20;
-  c.world.leader.pool_size = 2;
-  c.world.leader.synthetic.duration = 40.0;
-  c.mpc.horizon = 8;
-  c.mpc.threads = 1;
-  c.td3.replay_capacity = 150;
-  c.td3.hidden = {16, 8};
-  c.td3.warmup_transitions = 16;
-  c.train.algorithm = algorithm;
-  c.train.episodes = 6;
-  c.train.num_envs = 2;
-  c.train.checkpoint.every_episodes = 2;
-  c.train.checkpoint.keep = 2;
+  ExperimentConfig c = testing_support::SmallTrainingConfig(algorithm);
   c.train.validation.every_episodes = 2;
   c.train.validation.cases = 7;
   return c;
@@ -112,8 +98,8 @@ TEST(PolicyValidator, EqualsEachEpisodeRunAlone) {
     collisions += s.collisions;
   }
   EXPECT_NEAR(got.mean_return, ret / n, 1e-9 * std::abs(ret));
-  EXPECT_NEAR(got.mean_holistic_kj_per_km, holistic / n, 1e-9 * holistic);
-  EXPECT_NEAR(got.mean_cav_kj_per_km, cav / n, 1e-9 * cav);
+  EXPECT_NEAR(got.mean_holistic_kj_per_km, holistic / n, 1e-9 * std::abs(holistic));
+  EXPECT_NEAR(got.mean_cav_kj_per_km, cav / n, 1e-9 * std::abs(cav));
   EXPECT_EQ(got.collisions, collisions);
   EXPECT_EQ(got.score, got.mean_return);
 
