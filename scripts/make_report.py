@@ -226,21 +226,34 @@ def fig_training(runs, out_dir, made, notes):
         notes.append("training curves: no run directories given")
         return
     fig, ax = plt.subplots(figsize=(7.5, 4))
+    late = []  # the curves after the first 10 % of training set the y range (collision penalties
+    # of the unfiltered baseline's first episodes would flatten everything else)
     for i, (label, curves) in enumerate(sorted(groups.items())):
         n = min(len(c) for c in curves)
         w = max(1, n // 50)
         Y = np.array([smooth(c[:n], w) for c in curves])
         x = np.arange(Y.shape[1]) + w
         m = Y.mean(axis=0)
-        ax.plot(x, m, color=color(label, i), label="%s (%d seed%s)" % (label, len(curves), "s" * (len(curves) > 1)))
+        c = color(color_key(label), i)
+        ax.plot(x, m, color=c, label="%s (%d seed%s)" % (label, len(curves), "s" * (len(curves) > 1)))
         if len(curves) > 1:
-            ax.fill_between(x, Y.min(axis=0), Y.max(axis=0), color=color(label, i), alpha=0.2)
+            ax.fill_between(x, Y.min(axis=0), Y.max(axis=0), color=c, alpha=0.2)
+        late.append(Y[:, Y.shape[1] // 10:])
+    lo = min(float(np.min(y)) for y in late if y.size)
+    hi = max(float(np.max(y)) for y in late if y.size)
+    if hi > lo:
+        ax.set_ylim(lo - 0.1 * (hi - lo), hi + 0.1 * (hi - lo))
     ax.set_xlabel("episode")
     ax.set_ylabel("episode return (moving mean)")
     ax.set_title("Training reward (band: min–max over seeds)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     savefig(fig, out_dir, "training_rewards.png", made)
+
+
+def color_key(label):
+    """The COLORS key of a run label: "rmpc_rl (B)" -> "rmpc_rl_B"."""
+    return label.replace(" (", "_").rstrip(")")
 
 
 def run_label(run):
@@ -266,7 +279,7 @@ def fig_validation(runs, out_dir, made, notes):
         label, cfg = run_label(run)
         k = seen.setdefault(label, [0])
         ep, hol = col(rows, "episode"), col(rows, "mean_holistic_kj_per_km")
-        c = color(label.replace(" (", "_").rstrip(")"), 0)  # "rmpc_rl (B)" -> rmpc_rl_B
+        c = color(color_key(label), 0)
         ax.plot(ep, hol, styles[k[0] % len(styles)], color=c, lw=1,
                 label="%s seed %s" % (label, cfg.get("seed", "?")))
         best = [r for r in rows if r["best"] == 1.0]
