@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "lib/config/config_error.h"
 #include "lib/config/config_loader.h"
@@ -354,12 +355,8 @@ const ExperimentConfig& Trainer::config() const { return s_->config; }
 std::int64_t Trainer::episodes_done() const { return s_->episodes_done; }
 
 std::string Trainer::ActorParameterBytes() const {
-  std::string out;
-  for (const auto& p : s_->agent->actor()->parameters()) {
-    const torch::Tensor t = p.detach().contiguous().to(torch::kCPU);
-    out.append(static_cast<const char*>(t.data_ptr()), static_cast<std::size_t>(t.numel()) * t.element_size());
-  }
-  return out;
+  const std::vector<float> p = s_->agent->ActorParameters();
+  return std::string(reinterpret_cast<const char*>(p.data()), p.size() * sizeof(float));
 }
 
 void Trainer::ExportPolicy(const std::filesystem::path& path) const {

@@ -10,6 +10,7 @@
 #include "lib/config/config_loader.h"
 #include "lib/experiment/atomic_file.h"
 #include "lib/experiment/episode_record.h"
+#include "lib/experiment/trainer.h"
 
 namespace ecodrive::testing_support {
 
@@ -40,6 +41,15 @@ inline ExperimentConfig SmallTrainingConfig(const std::string& algorithm, const 
   c.train.checkpoint.every_episodes = 2;
   c.train.checkpoint.keep = 2;
   return c;
+}
+
+/// Trainer options for a test run in `dir`: no progress output, no policy export.
+inline TrainerOptions QuietTrainerOptions(const std::filesystem::path& dir, bool resume = false) {
+  TrainerOptions o;
+  o.run_dir = dir;
+  o.resume = resume;
+  o.export_policy = false;
+  return o;
 }
 
 /// A CSV file without its last `k` columns.

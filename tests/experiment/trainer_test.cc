@@ -30,11 +30,7 @@ ExperimentConfig SmallConfig(const std::string& algorithm, const std::string& sc
 }
 
 TrainerOptions Options(const fs::path& dir, bool resume = false) {
-  TrainerOptions o;
-  o.run_dir = dir;
-  o.resume = resume;
-  o.export_policy = false;
-  return o;
+  return testing_support::QuietTrainerOptions(dir, resume);
 }
 
 std::string MetricsWithoutWallTime(const fs::path& run) { return testing_support::MetricsWithoutTimings(run); }

@@ -122,11 +122,7 @@ TEST(PolicyValidator, CertifiedEpisodesNeverLeaveTheConstraintSet) {
 }
 
 TrainerOptions Options(const fs::path& dir, bool resume = false) {
-  TrainerOptions o;
-  o.run_dir = dir;
-  o.resume = resume;
-  o.export_policy = false;
-  return o;
+  return testing_support::QuietTrainerOptions(dir, resume);
 }
 
 TEST(TrainingValidation, LeavesTrainingUnchangedAndResumesExactly) {
