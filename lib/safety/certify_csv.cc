@@ -116,7 +116,7 @@ CertifyCsvSummary CertifyCsv(const TubeMpc& mpc, std::istream& in, const std::st
       if (std::isfinite(v)) s << std::setprecision(12) << v;
       return s.str();
     };
-    out << row - 1 << "," << num(req.x(0)) << "," << num(req.x(1)) << "," << num(req.u_rl) << "," << num(r.u_safe)
+    out << row - 1 << "," << num(req.x(0)) << "," << num(req.x(1)) << "," << num(r.u_rl) << "," << num(r.u_safe)
         << "," << ToString(r.status) << "," << ToString(r.qp) << "," << num(r.xbar0(0)) << "," << num(r.xbar0(1))
         << "," << num(r.ubar0) << "," << num(r.cost) << "," << r.iterations << "," << (r.fast_path ? 1 : 0) << ","
         << num(r.solve_time_us) << "\n";

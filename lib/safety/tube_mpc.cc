@@ -136,8 +136,9 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
   const auto t0 = std::chrono::steady_clock::now();
   const int N = config_.horizon;
   CertifyResult res;
-  res.u_rl = request.u_rl;
-  const bool with_rl = !std::isnan(request.u_rl);
+  const bool with_rl = request.u_rl.has_value();
+  res.u_rl = with_rl ? *request.u_rl : std::numeric_limits<double>::quiet_NaN();
+  const double u_pull = with_rl && std::isfinite(*request.u_rl) ? ClipU(*request.u_rl) : 0.0;
   const CondensedQp& qp = this->qp(with_rl);
   auto finish = [&](CertifyResult& r) {
     r.solve_time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
@@ -146,7 +147,7 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
 
   // Inputs.
   const bool x_ok = request.x.allFinite();
-  bool ok = x_ok && (!with_rl || std::isfinite(request.u_rl)) && request.predicted_ap.allFinite() &&
+  bool ok = x_ok && (!with_rl || std::isfinite(*request.u_rl)) && request.predicted_ap.allFinite() &&
             request.predicted_ap.size() <= N;
   if (!ok) {
     res.status = CertificationStatus::kInvalidInput;
@@ -157,7 +158,7 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
   }
   Eigen::VectorXd ap = Eigen::VectorXd::Zero(N);
   ap.head(request.predicted_ap.size()) = request.predicted_ap;
-  MakeQpInstance(qp, request.x, ap, with_rl ? request.u_rl : 0.0, &ws.inst_);
+  MakeQpInstance(qp, request.x, ap, u_pull, &ws.inst_);
   const QpInstance& inst = ws.inst_;
 
   bool solved = false;
@@ -195,7 +196,7 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
       if (!ws.ipopt_) ws.ipopt_ = std::make_unique<IpoptQpSolver>(config_.ipopt);
       const SparseTubeQp& sq = sparse_;
       ws.f_sparse_ = Eigen::VectorXd::Zero(sq.n);
-      if (with_rl) ws.f_sparse_(2 * (N + 1)) = -2.0 * config_.r_l * request.u_rl;
+      if (with_rl) ws.f_sparse_(2 * (N + 1)) = -2.0 * config_.r_l * u_pull;
       ws.g_upper_ = sq.g_upper0;
       ws.g_lower_ = Eigen::VectorXd::Constant(sq.m, -std::numeric_limits<double>::infinity());
       for (int i = 0; i < N; ++i) {

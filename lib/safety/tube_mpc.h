@@ -17,6 +17,7 @@
 #include <iosfwd>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,8 +48,10 @@ std::string ToString(QpOutcome outcome);
 /// One certification request.
 struct CertifyRequest {
   Eigen::Vector2d x = Eigen::Vector2d::Zero();  ///< measured [x1 (m), x2 (m/s)]
-  /// RL action u_L (m/s²); NaN: pure RMPC (no R_l term).
-  double u_rl = std::numeric_limits<double>::quiet_NaN();
+  /// RL action u_L (m/s²); empty: pure RMPC (no R_l term), asked for explicitly. A
+  /// non-finite value is invalid input (never read as "pure RMPC"); a finite one is clipped
+  /// to U before the QP (the pull term only needs its position inside U).
+  std::optional<double> u_rl;
   /// ā_p(0..|k) (m/s²); missing entries (beyond its size, up to N) are 0.
   Eigen::VectorXd predicted_ap;
 };
@@ -64,7 +67,7 @@ struct CertifyResult {
   CertificationStatus status = CertificationStatus::kInvalidInput;
   QpOutcome qp = QpOutcome::kNotSolved;
   double u_safe = 0.0;    ///< the acceleration to apply, m/s² (always in U)
-  double u_rl = std::numeric_limits<double>::quiet_NaN();
+  double u_rl = std::numeric_limits<double>::quiet_NaN();  ///< the request's u_L (NaN: pure RMPC)
   Eigen::Vector2d xbar0 = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
   double ubar0 = std::numeric_limits<double>::quiet_NaN();
   NominalPlan plan;       ///< this step's optimal plan (certified) — empty otherwise

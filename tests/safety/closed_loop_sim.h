@@ -96,7 +96,7 @@ inline RunStats RunLoop(const TubeMpc& mpc, const DynamicsConfig& dyn, const std
     v_p += tau * a_true + w(1);
     CertifyRequest req;
     req.x = x;
-    req.u_rl = rl ? UL(rng) : std::nan("");
+    if (rl) req.u_rl = UL(rng); else req.u_rl.reset();
     req.predicted_ap.resize(N);
     for (int i = 0; i < N; ++i) req.predicted_ap(i) = k + i < static_cast<int>(ap.size()) ? ap[k + i] : 0.0;
     req.predicted_ap(0) = a_true;

@@ -131,15 +131,15 @@ TEST_F(TubeMpcTest, KktConditionsHoldWithActiveConstraints) {
   for (int trial = 0; trial < 60; ++trial) {
     CertifyRequest req;
     req.x = Eigen::Vector2d(X1(rng), X2(rng));
-    req.u_rl = trial % 3 == 0 ? std::nan("") : UL(rng);
+    if (trial % 3 == 0) req.u_rl.reset(); else req.u_rl = UL(rng);
     req.predicted_ap = Eigen::VectorXd::Constant(N, AP(rng));
     TubeMpcState st;
     const CertifyResult r = mpc_->Certify(req, st, ws);
     if (r.status != CertificationStatus::kCertified) continue;
     ++certified;
-    const CondensedQp& qp = mpc_->qp(!std::isnan(req.u_rl));
+    const CondensedQp& qp = mpc_->qp(req.u_rl.has_value());
     QpInstance inst;
-    MakeQpInstance(qp, req.x, req.predicted_ap, std::isnan(req.u_rl) ? 0.0 : req.u_rl, &inst);
+    MakeQpInstance(qp, req.x, req.predicted_ap, req.u_rl.value_or(0.0), &inst);
     Eigen::VectorXd z(qp.n);
     z << r.xbar0, r.plan.ubar;
     const Eigen::VectorXd slack = inst.h - qp.G * z;
@@ -175,6 +175,31 @@ TEST_F(TubeMpcTest, StateOutsideXIsInfeasibleAndNeverCrashes) {
   EXPECT_TRUE(std::isfinite(r.u_safe));
 }
 
+TEST_F(TubeMpcTest, NonFiniteRlActionIsInvalidNotPureRmpc) {
+  TubeMpcState st;
+  TubeMpcWorkspace ws;
+  CertifyRequest req;
+  req.x = Eigen::Vector2d(1.0, 0.5);
+  for (double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
+    req.u_rl = bad;
+    EXPECT_EQ(mpc_->Certify(req, st, ws).status, CertificationStatus::kInvalidInput);
+  }
+  req.u_rl.reset();  // pure RMPC, asked for explicitly
+  EXPECT_EQ(mpc_->Certify(req, st, ws).status, CertificationStatus::kCertified);
+}
+
+TEST_F(TubeMpcTest, HugeRlActionCertifiesLikeTheBoundOfU) {
+  CertifyRequest at_bound, huge;
+  at_bound.x = huge.x = Eigen::Vector2d(1.0, 0.5);
+  at_bound.u_rl = 3.0;
+  huge.u_rl = 1e100;
+  TubeMpcState s1, s2;
+  TubeMpcWorkspace ws;
+  const CertifyResult a = mpc_->Certify(at_bound, s1, ws), b = mpc_->Certify(huge, s2, ws);
+  ASSERT_EQ(b.status, CertificationStatus::kCertified);
+  EXPECT_EQ(a.u_safe, b.u_safe);
+}
+
 TEST_F(TubeMpcTest, FallbackFollowsTheShiftedPlanThenLinearFeedback) {
   const int N = mpc_->horizon();
   TubeMpcState st;
@@ -193,7 +218,7 @@ TEST_F(TubeMpcTest, FallbackFollowsTheShiftedPlanThenLinearFeedback) {
     EXPECT_EQ(r.plan_age, j);
     const double expect = first.plan.ubar(j) + mpc_->K() * (bad.x - first.plan.xbar.row(j).transpose());
     EXPECT_NEAR(r.u_safe, std::clamp(expect, -3.0, 3.0), 1e-12);
-    EXPECT_NE(r.u_safe, bad.u_rl);
+    EXPECT_NE(r.u_safe, *bad.u_rl);
   }
   const CertifyResult last = mpc_->Certify(bad, st, ws);
   EXPECT_EQ(last.status, CertificationStatus::kFallbackLinearFeedback);
