@@ -23,6 +23,7 @@ target_compile_options(ecodrive_warnings INTERFACE -Wall -Wextra -Wpedantic)
 set(ECODRIVE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_subdirectory(lib/core)
+add_subdirectory(lib/distributed)
 add_subdirectory(lib/config)
 add_subdirectory(lib/world)
 add_subdirectory(lib/geometry)

@@ -57,3 +57,17 @@ if(ECODRIVE_BUILD_BENCHMARKS)
     ecodrive_missing("Google Benchmark" libbenchmark-dev)
   endif()
 endif()
+
+# MPI (OpenMPI from openmpi-bin + libopenmpi-dev) runs sharded evaluations and sweeps over
+# ranks. Optional: without it every command runs as one process.
+option(ECODRIVE_WITH_MPI "Build with MPI (sharded evaluation, sweeps over ranks)" ON)
+if(ECODRIVE_WITH_MPI)
+  # The C API through the CXX component (the project enables no C compiler); no C++ bindings.
+  set(MPI_CXX_SKIP_MPICXX ON)
+  find_package(MPI QUIET COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    message(STATUS "ecodrive: MPI ${MPI_CXX_VERSION} found (${MPIEXEC_EXECUTABLE})")
+  else()
+    message(WARNING "ecodrive: MPI not found (install openmpi-bin libopenmpi-dev); building without it")
+  endif()
+endif()

@@ -1,5 +1,6 @@
 // `ecodrive evaluate CONFIG [--policy LABEL=policy.pt ...] --out DIR`: every evaluation case
-// (config `eval`) for every listed controller; writes cases.csv, summary.csv, summary.md.
+// (config `eval`) for every listed controller; writes cases.csv, summary.csv, summary.md,
+// timing.csv. `mpirun -n K ecodrive evaluate ...` shards the cases over K ranks (same files).
 #include <iostream>
 #include <memory>
 #include <string>
@@ -7,6 +8,7 @@
 
 #include "app/commands.h"
 #include "app/config_options.h"
+#include "lib/distributed/mpi_session.h"
 #include "lib/experiment/evaluation.h"
 #include "lib/experiment/evaluation_summary.h"
 #include "lib/experiment/progress_reporter.h"
@@ -35,17 +37,24 @@ void RunEvaluate(const EvaluateOptions& o) {
     eo.progress = &std::cerr;
     eo.live_progress = ProgressReporter::StderrIsTerminal();
   }
+  // Under mpirun/srun the cases are sharded over the ranks; rank 0 writes every file.
+  eo.communicator = &distributed::ProcessCommunicator();
   const EvaluationResult result = RunEvaluation(config, eo);
-  const auto summary = SummariseCases(result.rows, result.controllers, result.standstill_distances);
-  WriteSummaryCsv(summary, o.out + "/summary.csv");
-  WriteSummaryMarkdown(result, summary, config, o.out + "/summary.md");
+  if (!eo.communicator->is_root()) return;
+  const auto summary = WriteEvaluationSummaries(result, config, o.out);
   std::cout << "evaluate: " << result.rows.size() << " episodes (" << result.cases.cases.size() << " cases) in "
-            << result.wall_time_s << " s on " << result.threads << " threads\n";
+            << result.wall_time_s << " s on " << result.ranks << " rank(s) x " << result.threads << " threads";
+  if (result.ranks > 1) {
+    std::cout << " (each rank's share:";
+    for (double t : result.rank_work_s) std::cout << " " << t;
+    std::cout << " s)";
+  }
+  std::cout << "\n";
   for (const auto& s : summary)
     std::cout << "  " << s.controller << " (d0 " << s.d0 << " m): holistic kJ/km least " << s.least << ", most "
               << s.most << ", mean " << s.mean << "; collisions " << s.collision_steps << ", violations "
               << s.constraint_violations << ", fallbacks " << s.fallbacks << "\n";
-  std::cout << "results: " << o.out << "/cases.csv, " << o.out << "/summary.md\n";
+  std::cout << "results: " << o.out << "/cases.csv, " << o.out << "/summary.md, " << o.out << "/timing.csv\n";
 }
 
 }  // namespace

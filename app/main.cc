@@ -6,9 +6,12 @@
 #include <iostream>
 
 #include "app/commands.h"
+#include "lib/distributed/mpi_session.h"
 #include "lib/rl/math_threads.h"
 
 int main(int argc, char** argv) {
+  // MPI only when mpirun/srun started us (sharded evaluate, sweep); else one process.
+  ecodrive::distributed::MpiSession mpi(&argc, &argv);
   // We parallelise ourselves (certifier pool, evaluation threads); BLAS/torch threads would
   // only spin against ours. OPENBLAS_NUM_THREADS, when set, is the user's choice.
   if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr) ecodrive::LimitMathThreads(1);
@@ -28,6 +31,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const std::exception& e) {
     std::cerr << "ecodrive: error: " << e.what() << "\n";
+    // The other ranks may wait in a collective for this one: end them all.
+    auto& comm = ecodrive::distributed::ProcessCommunicator();
+    if (comm.size() > 1) comm.Abort(2);
     return 2;
   }
   return 0;

@@ -25,7 +25,7 @@ add_library(ecodrive_experiment
 )
 target_include_directories(ecodrive_experiment PUBLIC ${ECODRIVE_ROOT})
 target_link_libraries(ecodrive_experiment
-  PUBLIC ecodrive_config ecodrive_world ecodrive_safety ecodrive_rl ecodrive_torch ${CMAKE_DL_LIBS}
+  PUBLIC ecodrive_config ecodrive_distributed ecodrive_world ecodrive_safety ecodrive_rl ecodrive_torch ${CMAKE_DL_LIBS}
   PRIVATE ecodrive_core ecodrive_warnings)
 # evaluation: cases, runner, Table IV summary (evaluation engineer)
-target_sources(ecodrive_experiment PRIVATE evaluation_cases.cc evaluation.cc evaluation_summary.cc)
+target_sources(ecodrive_experiment PRIVATE evaluation_cases.cc evaluation.cc evaluation_summary.cc case_result_bytes.cc)

@@ -16,7 +16,9 @@
 #include <thread>
 
 #include "lib/config/config_loader.h"
+#include "lib/distributed/communicator.h"
 #include "lib/experiment/atomic_file.h"
+#include "lib/experiment/case_result_bytes.h"
 #include "lib/experiment/constraint_check.h"
 #include "lib/experiment/controller_factory.h"
 #include "lib/experiment/progress_reporter.h"
@@ -159,8 +161,6 @@ std::vector<std::string> CaseResult::Columns() {
           "fallbacks",
           "tube_flags",
           "max_w_excess",
-          "cert_ms_mean",
-          "cert_ms_max",
           "mean_abs_rl_correction",
           "mean_abs_T_error_s",
           "final_T_hat_s"};
@@ -194,8 +194,6 @@ std::vector<std::string> CaseResult::Values() const {
           std::to_string(fallbacks),
           std::to_string(tube_flags),
           CsvNumber(max_w_excess),
-          CsvNumber(decision_ms_mean),
-          CsvNumber(decision_ms_max),
           CsvNumber(mean_abs_rl_correction),
           CsvNumber(mean_abs_T_error),
           CsvNumber(final_T_hat)};
@@ -307,16 +305,36 @@ void WriteCasesCsv(const std::vector<CaseResult>& rows, const std::string& path)
   WriteFileAtomically(path, o.str());
 }
 
+void WriteTimingCsv(const EvaluationResult& result, const std::string& path) {
+  std::ostringstream o;
+  o << "case,controller,d0_m,rank,cert_ms_mean,cert_ms_max\n";
+  for (std::size_t i = 0; i < result.rows.size(); ++i) {
+    const CaseResult& r = result.rows[i];
+    o << r.case_index << "," << r.controller << "," << CsvNumber(r.d0) << ","
+      << (i < result.row_ranks.size() ? result.row_ranks[i] : 0) << "," << CsvNumber(r.decision_ms_mean) << ","
+      << CsvNumber(r.decision_ms_max) << "\n";
+  }
+  WriteFileAtomically(path, o.str());
+}
+
 EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationOptions& options) {
   namespace fs = std::filesystem;
   if (options.out_dir.empty()) throw std::invalid_argument("evaluate: no output directory");
+  distributed::SingleProcessCommunicator single;
+  distributed::Communicator& comm = options.communicator ? *options.communicator : single;
+  const bool root = comm.is_root();
+  std::ostream* log = root ? options.log : nullptr;
   fs::create_directories(options.out_dir);
-  WriteFileAtomically(fs::path(options.out_dir) / "config.yaml", ToYaml(config));
+  if (root) WriteFileAtomically(fs::path(options.out_dir) / "config.yaml", ToYaml(config));
 
   EvaluationResult result;
+  result.ranks = comm.size();
   result.controllers = ParseControllerSpecs(config, options.policies);
   const auto t_cal = std::chrono::steady_clock::now();
-  result.cases = BuildEvaluationCases(config, options.out_dir, options.log);
+  // Rank 0 calibrates and writes the cache; the other ranks then read it (exact digits).
+  if (root) result.cases = BuildEvaluationCases(config, options.out_dir, log);
+  comm.Barrier();
+  if (!root) result.cases = BuildEvaluationCases(config, options.out_dir, nullptr);
   result.calibration_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cal).count();
   result.standstill_distances = config.eval.standstill_distances;
   if (result.standstill_distances.empty())
@@ -333,7 +351,7 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
     sets = std::make_shared<const TubeSets>(ComputeTubeSets(config.mpc, config.world.dynamics));
     std::ostringstream json;
     WriteTubeSetsJson(*sets, config.mpc.mrpi_epsilon, json);
-    WriteFileAtomically(fs::path(options.out_dir) / "tube_sets.json", json.str());
+    if (root) WriteFileAtomically(fs::path(options.out_dir) / "tube_sets.json", json.str());
   }
 
   // Cases whose trajectories are written: the nearest to each requested T.
@@ -353,17 +371,21 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
     for (int j = 0; j < static_cast<int>(specs.size()); ++j)
       for (int d = 0; d < static_cast<int>(d0s.size()); ++d) jobs.push_back({c, j, d});
   result.rows.resize(jobs.size());
+  // This rank's share: jobs i ≡ rank (mod size), which mixes cases and controllers evenly.
+  std::vector<std::size_t> mine;
+  for (std::size_t i = static_cast<std::size_t>(comm.rank()); i < jobs.size(); i += static_cast<std::size_t>(comm.size()))
+    mine.push_back(i);
 
-  const int threads = std::max(1, std::min<int>(config.eval.threads, static_cast<int>(jobs.size())));
+  const int threads = std::max(1, std::min<int>(config.eval.threads, static_cast<int>(std::max<std::size_t>(1, mine.size()))));
   result.threads = threads;
-  if (options.log)
-    *options.log << "evaluate: " << cases.size() << " cases x " << specs.size() << " controllers x " << d0s.size()
-                 << " d0 = " << jobs.size() << " episodes on " << threads << " threads (protocol "
-                 << result.cases.protocol << "; leader: " << result.cases.leader_description << ")\n";
+  if (log)
+    *log << "evaluate: " << cases.size() << " cases x " << specs.size() << " controllers x " << d0s.size()
+         << " d0 = " << jobs.size() << " episodes on " << comm.size() << " rank(s) x " << threads
+         << " threads (protocol " << result.cases.protocol << "; leader: " << result.cases.leader_description << ")\n";
 
-  std::unique_ptr<ProgressReporter> progress;
-  if (options.progress)
-    progress = std::make_unique<ProgressReporter>(static_cast<std::int64_t>(jobs.size()), *options.progress,
+  std::unique_ptr<ProgressReporter> progress;  // rank 0's share only: one bar per terminal
+  if (options.progress && root)
+    progress = std::make_unique<ProgressReporter>(static_cast<std::int64_t>(mine.size()), *options.progress,
                                                   options.live_progress, 10.0,
                                                   ProgressUnits{"evaluation", "episodes", "steps"});
   std::mutex mutex;  // progress, first error
@@ -375,8 +397,9 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
   auto worker = [&] {
     // Controllers of this thread, built on first use per (controller, d0).
     std::map<std::pair<int, int>, std::unique_ptr<Controller>> controllers;
-    for (std::size_t i; !failed && (i = next.fetch_add(1)) < jobs.size();) {
+    for (std::size_t m; !failed && (m = next.fetch_add(1)) < mine.size();) {
       try {
+        const std::size_t i = mine[m];
         const Job& job = jobs[i];
         const EvaluationCase& ec = cases[static_cast<std::size_t>(job.case_pos)];
         const ControllerSpec& spec = specs[static_cast<std::size_t>(job.controller)];
@@ -440,10 +463,33 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
   worker();
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+  if (progress) progress->Finish(done.load(), steps.load(), "done");
+
+  // Gather every rank's rows (exact bytes) into job order on every rank.
+  std::vector<std::pair<std::size_t, CaseResult>> own;
+  own.reserve(mine.size());
+  for (std::size_t i : mine) own.emplace_back(i, std::move(result.rows[i]));
+  const std::string own_bytes = CaseResultsToBytes(own);
+  const double work_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  comm.Barrier();  // ranks done early wait idle here, not spinning inside the gather
+  const std::vector<std::string> shards = comm.AllGather(own_bytes);
+  for (const std::string& t : comm.AllGather(CsvNumber(work_s))) result.rank_work_s.push_back(std::stod(t));
+  result.row_ranks.assign(jobs.size(), -1);
+  for (int r = 0; r < static_cast<int>(shards.size()); ++r)
+    for (auto& [i, row] : CaseResultsFromBytes(shards[static_cast<std::size_t>(r)])) {
+      if (i >= jobs.size() || result.row_ranks[i] != -1)
+        throw std::runtime_error("evaluate: rank " + std::to_string(r) + " sent a row that is not its own");
+      result.steps += row.steps;
+      result.rows[i] = std::move(row);
+      result.row_ranks[i] = r;
+    }
+  for (std::size_t i = 0; i < jobs.size(); ++i)
+    if (result.row_ranks[i] < 0) throw std::runtime_error("evaluate: no rank sent row " + std::to_string(i));
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  result.steps = steps.load();
-  if (progress) progress->Finish(done.load(), result.steps, "done");
-  WriteCasesCsv(result.rows, (fs::path(options.out_dir) / "cases.csv").string());
+  if (root) {
+    WriteCasesCsv(result.rows, (fs::path(options.out_dir) / "cases.csv").string());
+    WriteTimingCsv(result, (fs::path(options.out_dir) / "timing.csv").string());
+  }
   return result;
 }
 

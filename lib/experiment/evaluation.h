@@ -17,6 +17,9 @@
 namespace ecodrive {
 
 struct TubeSets;
+namespace distributed {
+class Communicator;
+}
 
 /// One controller of an evaluation, parsed from "LABEL[:FACTORY[:SCENARIO]]".
 struct ControllerSpec {
@@ -57,13 +60,15 @@ struct CaseResult {
   int fallbacks = 0;         ///< steps whose status is a fallback / infeasible / invalid input
   int tube_flags = 0;        ///< steps with w(k) ∉ W (B/C; realised u, ā_p(0|k) as predicted)
   double max_w_excess = 0.0; ///< max ‖w‖∞ − c_w, m or m/s (NaN for A)
-  double decision_ms_mean = 0.0, decision_ms_max = 0.0;  ///< controller time per step (certification), ms
+  /// Controller time per step (certification), ms: wall time, in timing.csv, not cases.csv.
+  double decision_ms_mean = 0.0, decision_ms_max = 0.0;
   double mean_abs_rl_correction = 0.0;  ///< mean |u − u_RL| over steps with an RL action (NaN: none)
   double mean_abs_T_error = 0.0;        ///< mean |T̂ − T|, s
   double final_T_hat = 0.0;             ///< s
 
   int constraint_violations() const { return state_violations + input_violations; }
-  /// Column names of cases.csv, and one row's values as text (same order).
+  /// Column names of cases.csv, and one row's values as text (same order): every
+  /// deterministic field (the wall times are in timing.csv).
   static std::vector<std::string> Columns();
   std::vector<std::string> Values() const;
 };
@@ -90,6 +95,9 @@ struct EvaluationOptions {
   std::ostream* progress = nullptr;    ///< progress bar (nullptr: none)
   bool live_progress = false;
   bool write_trajectories = true;      ///< for the cases nearest eval.trajectory_time_headways
+  /// The ranks sharing this evaluation (nullptr: this process alone). Rank r runs the jobs
+  /// i ≡ r (mod size); the rows are gathered on every rank; rank 0 writes the files.
+  distributed::Communicator* communicator = nullptr;
 };
 
 struct EvaluationResult {
@@ -100,14 +108,17 @@ struct EvaluationResult {
   std::vector<CaseResult> rows;
   double wall_time_s = 0.0;  ///< running the cases (without calibration)
   double calibration_time_s = 0.0;
-  int threads = 1;
+  int threads = 1;           ///< per rank
+  int ranks = 1;
+  std::vector<int> row_ranks;  ///< the rank that ran each row
+  std::vector<double> rank_work_s;  ///< each rank's time for its own share, s
   std::int64_t steps = 0;    ///< simulated steps in total
 };
 
 /// A number as written in the CSV files: 10 significant digits, "nan", "inf", "-inf".
 std::string CsvNumber(double v);
 
-/// Runs the evaluation `config.eval` describes and writes OUT/cases.csv,
+/// Runs the evaluation `config.eval` describes and writes OUT/cases.csv, OUT/timing.csv,
 /// OUT/trajectories/*.csv, OUT/tube_sets.json (the safety room's format), OUT/calibration.csv (cache) and
 /// OUT/config.yaml. Each (case, controller, d0) job builds its own single-env world seeded
 /// with the case seed, so results do not depend on the thread count.
@@ -115,5 +126,9 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
 
 /// Writes rows as CSV (CaseResult::Columns()).
 void WriteCasesCsv(const std::vector<CaseResult>& rows, const std::string& path);
+
+/// Writes the wall-time columns: case, controller, d0_m, rank, cert_ms_mean, cert_ms_max
+/// (one row per cases.csv row, same order). They differ between any two runs.
+void WriteTimingCsv(const EvaluationResult& result, const std::string& path);
 
 }  // namespace ecodrive

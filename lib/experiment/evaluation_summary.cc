@@ -101,15 +101,13 @@ void WriteSummaryCsv(const std::vector<ControllerSummary>& rows, const std::stri
   std::ostringstream o;
   o << "controller,scenario,d0_m,cases,least_kj_per_km,most_kj_per_km,mean_kj_per_km,std_kj_per_km,"
        "mean_steady_kj_per_km,mean_cav_kj_per_km,mean_hdv_kj_per_km,collision_steps,collision_cases,"
-       "collision_ch_steps,constraint_violations,violation_cases,fallbacks,tube_flags,min_gap_m,min_ttc_s,"
-       "cert_ms_mean,cert_ms_max\n";
+       "collision_ch_steps,constraint_violations,violation_cases,fallbacks,tube_flags,min_gap_m,min_ttc_s\n";
   for (const auto& r : rows)
     o << r.controller << "," << r.scenario << "," << CsvNumber(r.d0) << "," << r.cases << "," << CsvNumber(r.least) << ","
       << CsvNumber(r.most) << "," << CsvNumber(r.mean) << "," << CsvNumber(r.std_dev) << "," << CsvNumber(r.mean_steady) << ","
       << CsvNumber(r.mean_cav) << "," << CsvNumber(r.mean_hdv) << "," << r.collision_steps << "," << r.collision_cases << ","
       << r.collision_ch_steps << "," << r.constraint_violations << "," << r.violation_cases << "," << r.fallbacks
-      << "," << r.tube_flags << "," << CsvNumber(r.min_gap) << "," << CsvNumber(r.min_ttc) << "," << CsvNumber(r.cert_ms_mean) << ","
-      << CsvNumber(r.cert_ms_max) << "\n";
+      << "," << r.tube_flags << "," << CsvNumber(r.min_gap) << "," << CsvNumber(r.min_ttc) << "\n";
   WriteFileAtomically(path, o.str());
 }
 
@@ -131,9 +129,15 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
     << (e.episode_steps > 0 ? std::to_string(e.episode_steps) + " steps" : std::string("each leader's length"))
     << (cs.protocol == "paper" ? "" : " (never beyond the recorded leader)") << ", tau = "
     << config.world.dynamics.tau << " s, MPC horizon N = " << config.mpc.horizon << "\n";
-  o << "- Run: " << result.rows.size() << " episodes, " << result.steps << " steps on " << result.threads
+  o << "- Run: " << result.rows.size() << " episodes, " << result.steps << " steps on " << result.ranks << " rank(s) x " << result.threads
     << " threads in " << Fixed(result.wall_time_s, 1) << " s (calibration / case construction "
-    << Fixed(result.calibration_time_s, 1) << " s)\n\n";
+    << Fixed(result.calibration_time_s, 1) << " s)";
+  if (result.rank_work_s.size() > 1) {
+    o << "; each rank's share took";
+    for (double t : result.rank_work_s) o << " " << Fixed(t, 1);
+    o << " s";
+  }
+  o << "\n\n";
 
   o << "## Holistic energy consumption (paper Table IV layout), kJ/km\n\n";
   o << "| controller | scenario | d0 (m) | cases | least | most | mean | std | mean after " << e.transient_s
@@ -254,6 +258,14 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
     << " s (energy and distance both from that point), so that short events (per-event protocol: 15–50 s) are not "
        "dominated by the start. Cases not longer than that have no such value.\n";
   WriteFileAtomically(path, o.str());
+}
+
+std::vector<ControllerSummary> WriteEvaluationSummaries(const EvaluationResult& result,
+                                                        const ExperimentConfig& config, const std::string& out_dir) {
+  const auto summary = SummariseCases(result.rows, result.controllers, result.standstill_distances);
+  WriteSummaryCsv(summary, out_dir + "/summary.csv");
+  WriteSummaryMarkdown(result, summary, config, out_dir + "/summary.md");
+  return summary;
 }
 
 }  // namespace ecodrive

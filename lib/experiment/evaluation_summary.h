@@ -50,4 +50,8 @@ void WriteSummaryCsv(const std::vector<ControllerSummary>& rows, const std::stri
 void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<ControllerSummary>& rows,
                           const ExperimentConfig& config, const std::string& path);
 
+/// Summarises `result` and writes OUT_DIR/summary.csv and OUT_DIR/summary.md; returns the rows.
+std::vector<ControllerSummary> WriteEvaluationSummaries(const EvaluationResult& result,
+                                                        const ExperimentConfig& config, const std::string& out_dir);
+
 }  // namespace ecodrive
