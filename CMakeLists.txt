@@ -12,6 +12,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(ECODRIVE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ECODRIVE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(ECODRIVE_BUILD_PYTHON "Build the Python package ecodrive (pybind11) into build/python" ON)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/third_party.cmake)
 
@@ -39,4 +40,7 @@ if(ECODRIVE_BUILD_TESTS)
 endif()
 if(ECODRIVE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(ECODRIVE_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

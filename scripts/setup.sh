@@ -8,7 +8,8 @@ build=${1:-$root/build}
 
 packages=(build-essential cmake pkg-config libtorch-dev coinor-libipopt-dev libeigen3-dev
   libyaml-cpp-dev libgtest-dev libcli11-dev libbenchmark-dev libopenblas0-pthread
-  python3-matplotlib python3-torch openmpi-bin libopenmpi-dev)
+  python3-matplotlib python3-torch openmpi-bin libopenmpi-dev python3-dev python3-numpy python3-pytest
+  pybind11-dev python3-pybind11)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -23,4 +24,4 @@ fi
 
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j"$(nproc)"
-echo "ecodrive setup: built $build/bin/ecodrive"
+echo "ecodrive setup: built $build/bin/ecodrive and the Python package $build/python/ecodrive"

@@ -1,3 +1,14 @@
+# ecodrive_env: the world with the trainer's certification stage as one vectorised
+# environment. No LibTorch, position-independent: the Python extension links it too.
+add_library(ecodrive_env
+  certification_stage.cc
+  vec_env.cc
+)
+target_include_directories(ecodrive_env PUBLIC ${ECODRIVE_ROOT})
+target_link_libraries(ecodrive_env PUBLIC ecodrive_config ecodrive_world ecodrive_safety
+  PRIVATE ecodrive_core ecodrive_warnings)
+set_target_properties(ecodrive_env PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 # ecodrive_experiment: controllers, training loop, evaluation, run directories, checkpoints,
 # metrics (uses every other room). Sources are listed explicitly below.
 add_library(ecodrive_experiment
@@ -11,7 +22,6 @@ add_library(ecodrive_experiment
   progress_reporter.cc
   stop_signal.cc
   episode_record.cc
-  certification_stage.cc
   policy_export.cc
   policy_validation.cc
   validation_tracker.cc
@@ -25,7 +35,7 @@ add_library(ecodrive_experiment
 )
 target_include_directories(ecodrive_experiment PUBLIC ${ECODRIVE_ROOT})
 target_link_libraries(ecodrive_experiment
-  PUBLIC ecodrive_config ecodrive_distributed ecodrive_world ecodrive_safety ecodrive_rl ecodrive_torch ${CMAKE_DL_LIBS}
+  PUBLIC ecodrive_env ecodrive_config ecodrive_distributed ecodrive_world ecodrive_safety ecodrive_rl ecodrive_torch ${CMAKE_DL_LIBS}
   PRIVATE ecodrive_core ecodrive_warnings)
 # evaluation: cases, runner, Table IV summary (evaluation engineer)
 target_sources(ecodrive_experiment PRIVATE evaluation_cases.cc evaluation.cc evaluation_summary.cc case_result_bytes.cc)

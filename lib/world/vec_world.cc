@@ -190,7 +190,9 @@ double VecWorld::LeaderAcceleration(int env) const {
   return pool_->profiles[static_cast<std::size_t>(profile_[e])].Accel(k_[e]);
 }
 
-void VecWorld::Step(const double* u_applied, StepBatch* out) {
+void VecWorld::Step(const double* u_applied, StepBatch* out) { Step(u_applied, out, nullptr); }
+
+void VecWorld::Step(const double* u_applied, StepBatch* out, const std::uint8_t* active) {
   const auto n = static_cast<std::size_t>(num_envs_);
   out->info.resize(n);
   out->next_observation.resize(n * static_cast<std::size_t>(obs_dim_));
@@ -202,6 +204,12 @@ void VecWorld::Step(const double* u_applied, StepBatch* out) {
   const bool has_cav = scenario_ != 'A';
   for (std::size_t e = 0; e < n; ++e) {
     StepInfo& info = out->info[e];
+    if (active && !active[e]) {
+      info = StepInfo();
+      info.k = k_[e];
+      WriteObservation(e, out->next_observation.data() + e * static_cast<std::size_t>(obs_dim_));
+      continue;
+    }
     const LeaderProfile& profile = pool_->profiles[static_cast<std::size_t>(profile_[e])];
     const int k = k_[e];
     info.k = k;

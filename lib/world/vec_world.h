@@ -163,6 +163,11 @@ class VecWorld {
   /// u to U (controllers do); it only applies the stop clamp. A non-finite u throws
   /// std::invalid_argument (envs before it have already stepped). Not thread-safe.
   void Step(const double* u_applied, StepBatch* out);
+  /// Same, stepping only the envs with active[e] != 0 (nullptr: all). An inactive env is
+  /// left untouched (no state change, no random draw): its info has only k set (done =
+  /// false) and its next observation is its current one. Lets a caller hold an env for one
+  /// call, e.g. the step on which gymnasium's next-step auto-reset returns the reset state.
+  void Step(const double* u_applied, StepBatch* out, const std::uint8_t* active);
 
   /// All mutable state (vehicles, clocks, RNGs, estimators, accumulators), binary. Load
   /// requires a world built with the same config, pool and options; a loaded world then

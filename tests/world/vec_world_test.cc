@@ -89,6 +89,43 @@ TEST(VecWorld, EnvThreeOfEightEqualsTheSameEnvAlone) {
   EXPECT_GE(episodes, 3);  // resets are covered
 }
 
+// Holding env 1 for some calls leaves it exactly where it was (no state change, no random
+// draw): afterwards it continues as the same env of a world that never held it.
+TEST(VecWorld, HeldEnvIsUntouchedAndContinuesAsIfNeverHeld) {
+  const WorldConfig c = ShortEpisodes();
+  const auto pool = SyntheticPool(c);
+  WorldOptions o;
+  o.num_envs = 2;
+  o.seed = 9;
+  VecWorld held(c, pool, o), reference(c, pool, o);
+  StepBatch bh, br;
+  std::vector<double> obs_h(10), obs_r(10), u_h(2), u_r(2);
+  const std::uint8_t hold_env1[2] = {1, 0};
+  int held_calls = 0;
+  for (int step = 0; step < 260; ++step) {
+    held.Observations(obs_h.data());
+    for (int e = 0; e < 2; ++e) u_h[static_cast<std::size_t>(e)] = Policy(&obs_h[static_cast<std::size_t>(5 * e)]);
+    if (step % 7 == 3) {  // env 1 held
+      const std::vector<double> before(obs_h.begin() + 5, obs_h.end());
+      const int k_before = held.EpisodeStep(1);
+      held.Step(u_h.data(), &bh, hold_env1);
+      ++held_calls;
+      EXPECT_EQ(bh.info[1].k, k_before);
+      EXPECT_FALSE(bh.info[1].done);
+      EXPECT_EQ(held.EpisodeStep(1), k_before);
+      for (int j = 0; j < 5; ++j) EXPECT_TRUE(SameBits(bh.next_observation[static_cast<std::size_t>(5 + j)], before[static_cast<std::size_t>(j)]));
+      continue;
+    }
+    reference.Observations(obs_r.data());
+    for (int j = 0; j < 5; ++j) ASSERT_TRUE(SameBits(obs_h[static_cast<std::size_t>(5 + j)], obs_r[static_cast<std::size_t>(5 + j)]));
+    for (int e = 0; e < 2; ++e) u_r[static_cast<std::size_t>(e)] = Policy(&obs_r[static_cast<std::size_t>(5 * e)]);
+    held.Step(u_h.data(), &bh);
+    reference.Step(u_r.data(), &br);
+    ExpectSameInfo(bh.info[1], br.info[1]);
+  }
+  EXPECT_GE(held_calls, 30);
+}
+
 TEST(VecWorld, SaveLoadContinuesBitwise) {
   WorldConfig c = ShortEpisodes();
   c.estimator.window = 20;  // the ring buffer must travel too

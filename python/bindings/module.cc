@@ -1,0 +1,16 @@
+// The `ecodrive._core` extension: thin pybind11 bindings over the C++ library (the Python
+// package `ecodrive` adds the spaces, input checks and docs around it).
+#include <pybind11/stl.h>
+
+#include "lib/experiment/vec_env.h"
+#include "python/bindings/bindings.h"
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "C++ core of the ecodrive Python package (use `import ecodrive`).";
+  ecodrive::python::BindConfig(m);
+  ecodrive::python::BindVecEnv(m);
+  ecodrive::python::BindCertifier(m);
+  m.def("certification_status_names", &ecodrive::CertificationStatusNames,
+        "Names of the certification statuses in code order (as `ecodrive certify` writes them).");
+  m.def("qp_outcome_names", &ecodrive::QpOutcomeNames, "Names of the QP outcomes in code order.");
+}
