@@ -45,6 +45,7 @@ EpisodeTrace RunEpisode(VecWorld& world, int env, Controller& controller, const 
     if (out.solve_time_s <= 0.0) out.solve_time_s = elapsed;
 
     u[static_cast<std::size_t>(env)] = out.u;
+    const double T_true = world.TrueTimeHeadway(env);  // before Step: the last step auto-resets the env
     world.Step(u.data(), &batch);
     const StepInfo& info = batch.info[static_cast<std::size_t>(env)];
     TrajectoryRow row;
@@ -62,7 +63,7 @@ EpisodeTrace RunEpisode(VecWorld& world, int env, Controller& controller, const 
     row.x1 = in.x(0);
     row.x2 = in.x(1);
     row.T_hat = in.T_hat;
-    row.T_true = world.TrueTimeHeadway(env);
+    row.T_true = T_true;
     row.P_c_W = info.power_c_W;
     row.P_h_W = info.power_h_W;
     row.reward = info.reward;
