@@ -59,7 +59,7 @@ const TubeMpc& Mpc(bool fast) {
   static const TubeMpc fast_mpc(MpcConfig{}, DynamicsConfig{});
   static const TubeMpc ipopt_mpc = [] {
     MpcConfig c;
-    c.fast_path = false;
+    c.solver = "ipopt";
     return TubeMpc(c, DynamicsConfig{});
   }();
   return fast ? fast_mpc : ipopt_mpc;

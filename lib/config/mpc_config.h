@@ -13,10 +13,14 @@ struct IpoptConfig {
   int max_iter = 100;
   int print_level = 0;
   bool warm_start = true;
+  /// Ipopt's max_cpu_time (s): a solve that needs longer ends as a solver failure (the
+  /// step falls back). Ipopt 3.11 measures the CPU time of the whole process.
+  double max_cpu_time = 0.2;
 
   template <class V>
   void Visit(V& v) {
     v.Field("tol", tol, Positive());
+    v.Field("max_cpu_time", max_cpu_time, Positive());
     v.Field("max_iter", max_iter, AtLeast(1));
     v.Field("print_level", print_level, Between(0, 12));
     v.Field("warm_start", warm_start);
@@ -36,8 +40,13 @@ struct MpcConfig {
   double u_max = 3.0;
   double mrpi_epsilon = 1e-4;   ///< ε of the Raković et al. outer approximation of Z
   int terminal_max_iterations = 500;  ///< Gilbert–Tan iterations for X_f
-  /// Verify a warm-started active-set guess by its KKT conditions before calling Ipopt.
-  bool fast_path = true;
+  /// QP solver of each certification: "active_set" (the verified active-set fast path only,
+  /// bounded time; a step it cannot decide within active_set_max_iterations falls back) or
+  /// "ipopt" (the reference: Ipopt under ipopt.max_cpu_time, its point polished by the active
+  /// set; Ipopt's point itself only if it satisfies the constraints exactly).
+  std::string solver = "active_set";
+  /// Cap on the active-set changes per certification (0: 6·(N + 2)); bounds the decision time.
+  int active_set_max_iterations = 0;
   int threads = 2;              ///< certification worker threads (batch calls)
   IpoptConfig ipopt;
 
@@ -56,7 +65,8 @@ struct MpcConfig {
     v.Field("u_max", u_max, Any());
     v.Field("mrpi_epsilon", mrpi_epsilon, Positive());
     v.Field("terminal_max_iterations", terminal_max_iterations, AtLeast(1));
-    v.Field("fast_path", fast_path);
+    v.Choice("solver", solver, {"active_set", "ipopt"});
+    v.Field("active_set_max_iterations", active_set_max_iterations, NonNegative());
     v.Field("threads", threads, AtLeast(1));
     v.Field("ipopt", ipopt);
     v.Check(x2_min < x2_max, "x2_max", "x2_max > x2_min");

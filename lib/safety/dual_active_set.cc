@@ -7,8 +7,9 @@
 namespace ecodrive {
 namespace {
 
-constexpr double kSlackTol = 1e-10;  // stop when every slack ≥ −kSlackTol
-constexpr double kPivotTol = 1e-9;   // a new row is dependent if its Schur complement < this·M_jj
+constexpr double kPivotTol = 1e-9;  // a new row is dependent if its Schur complement < this·M_jj
+
+enum class AppendResult { kAppended, kDependent, kFull };
 
 // The Cholesky factor L (lower, k×k in the top-left corner of ws->L) of M_PP for the
 // working set P, kept up to date by O(k²) row appends and deletions instead of O(k³)
@@ -20,21 +21,13 @@ class WorkingFactor {
     ws_->k = 0;
   }
   int k() const { return ws_->k; }
+  int row(int a) const { return ws_->rows[a]; }
 
-  // Factorises M_PP from scratch; false if it is not (numerically) positive definite.
-  bool Reset(const std::vector<int>& P) {
-    ws_->k = 0;
-    for (int r : P) {
-      if (!Append(r, nullptr)) return false;
-    }
-    return true;
-  }
-
-  // Appends row j to the factor. If j is linearly dependent on P (Schur complement
-  // ≤ kPivotTol·M_jj) nothing changes, d = M_PP⁻¹ M_Pj is returned and the result is false.
-  bool Append(int j, Eigen::VectorXd* d) {
+  // Appends row j. If j is linearly dependent on P (Schur complement ≤ kPivotTol·M_jj)
+  // nothing changes and d = M_PP⁻¹ M_Pj is returned (if d is given).
+  AppendResult Append(int j, Eigen::VectorXd* d) {
     const int k = ws_->k;
-    if (k >= ws_->L.rows()) return false;
+    if (k >= ws_->L.rows()) return AppendResult::kFull;
     Eigen::VectorXd& l = ws_->tmp;
     l.resize(k);
     for (int a = 0; a < k; ++a) l(a) = qp_.M(ws_->rows[a], j);
@@ -43,14 +36,14 @@ class WorkingFactor {
     const double s2 = qp_.M(j, j) - l.squaredNorm();
     if (!(s2 > kPivotTol * qp_.M(j, j))) {
       if (d) *d = L.transpose().solve(l);
-      return false;
+      return AppendResult::kDependent;
     }
     ws_->L.row(k).head(k) = l.transpose();
     ws_->L(k, k) = std::sqrt(s2);
     if (static_cast<int>(ws_->rows.size()) <= k) ws_->rows.resize(k + 1);
     ws_->rows[k] = j;
     ws_->k = k + 1;
-    return true;
+    return AppendResult::kAppended;
   }
 
   // Deletes position a: drop row a, then Givens rotations on column pairs (c, c+1) restore
@@ -85,6 +78,12 @@ class WorkingFactor {
     L.transpose().solveInPlace(*mu);
   }
 
+  // Slacks h_b − G z(λ) = M_{:,P} λ − s0 of every row.
+  void Slacks(const Eigen::VectorXd& lam, Eigen::VectorXd* slack) const {
+    *slack = -ws_->s0;
+    for (int a = 0; a < ws_->k; ++a) *slack += qp_.M.col(ws_->rows[a]) * lam(a);
+  }
+
  private:
   const CondensedQp& qp_;
   DualActiveSetWorkspace* ws_;
@@ -92,120 +91,74 @@ class WorkingFactor {
 
 }  // namespace
 
-KktResiduals ComputeKkt(const CondensedQp& qp, const QpInstance& inst, const Eigen::VectorXd& z,
-                        const Eigen::VectorXd& lambda) {
+Eigen::VectorXd BackoffMargins(const CondensedQp& qp, const Eigen::VectorXd& h, double backoff) {
+  return backoff * (h.cwiseAbs() + qp.G.cwiseAbs().rowwise().sum());
+}
+
+KktResiduals ComputeKkt(const CondensedQp& qp, const QpInstance& inst, const Eigen::VectorXd& beta,
+                        const Eigen::VectorXd& z, const Eigen::VectorXd& lambda) {
   KktResiduals r;
-  const Eigen::VectorXd slack = inst.h - qp.G * z;
+  const Eigen::VectorXd slack = inst.h - qp.G * z;  // original h
   r.primal = std::max(0.0, -slack.minCoeff());
+  const Eigen::VectorXd slack_b = slack - beta;     // h_b − G z
+  r.primal_backed_off = std::max(0.0, (-slack_b - 0.5 * beta).maxCoeff());
   r.dual = std::max(0.0, -lambda.minCoeff());
   r.stationarity = (qp.H * z + inst.f + qp.G.transpose() * lambda).cwiseAbs().maxCoeff();
-  r.complementarity = (lambda.array() * slack.array()).abs().maxCoeff();
+  r.complementarity = (lambda.array() * slack_b.array()).abs().maxCoeff();
   r.lambda_max = lambda.cwiseAbs().maxCoeff();
+  r.z_max = z.cwiseAbs().maxCoeff();
   return r;
 }
 
-bool KktHolds(const KktResiduals& r, const Eigen::VectorXd& f, const KktTolerances& tol) {
+bool KktHolds(const KktResiduals& r, const Eigen::VectorXd& f, double z_bound, const KktTolerances& tol) {
   const double scale = 1.0 + std::max(f.cwiseAbs().maxCoeff(), r.lambda_max);
-  return r.primal <= tol.primal && r.dual <= tol.dual && r.stationarity <= tol.stationarity * scale &&
-         r.complementarity <= tol.complementarity * (1.0 + r.lambda_max);
+  return r.primal <= 0.0 && r.primal_backed_off <= 0.0 && r.z_max <= z_bound && r.dual <= tol.dual &&
+         r.stationarity <= tol.stationarity * scale && r.complementarity <= tol.complementarity * (1.0 + r.lambda_max);
+}
+
+bool VerifyFarkas(const Eigen::MatrixXd& G, const Eigen::VectorXd& h, const Eigen::VectorXd& delta, double R) {
+  const Eigen::Index m = G.rows(), n = G.cols();
+  if (delta.size() != m || h.size() != m || !(R > 0) || !delta.allFinite() || !h.allFinite()) return false;
+  const Eigen::VectorXd d = delta.cwiseMax(0.0);
+  if (!(d.maxCoeff() > 0)) return false;
+  const double u = 0.5 * std::numeric_limits<double>::epsilon();
+  const double k = static_cast<double>(m + n + 2);
+  const double gamma = 2.0 * k * u / (1.0 - k * u);
+  const double s = h.dot(d);
+  const double s_err = h.cwiseAbs().dot(d);
+  const Eigen::VectorXd r = G.transpose() * d;
+  const double r_err = (G.cwiseAbs().transpose() * d).sum();
+  const double bound = s + gamma * s_err + R * (r.cwiseAbs().sum() + gamma * r_err);
+  return std::isfinite(bound) && bound < 0.0;
 }
 
 void SolveDualActiveSet(const CondensedQp& qp, const QpInstance& inst, const std::vector<int>& guess,
-                        int max_iterations, DualActiveSetWorkspace* ws, DualActiveSetResult* out) {
+                        const DualActiveSetOptions& opt, DualActiveSetWorkspace* ws, DualActiveSetResult* out) {
   const int m = qp.m;
   out->solved = false;
   out->infeasible = false;
+  out->iteration_cap = false;
   out->iterations = 0;
+  ws->beta = BackoffMargins(qp, inst.h, opt.backoff);
   ws->zu = qp.H_llt.solve(-inst.f);
   ws->s0.noalias() = qp.G * ws->zu;
-  ws->s0 -= inst.h;  // s0 > 0: row violated by the unconstrained optimum
+  ws->s0 -= inst.h;
+  ws->s0 += ws->beta;  // s0 = G z_u − h_b > 0: row violated by the unconstrained optimum
+  // A row counts as satisfied when its slack against h_b is ≥ −β_r/2: it then holds against
+  // h with a margin of β_r/2, far above the rounding of G z.
+  const auto violation = [&](int r, double slack) { return slack + 0.5 * ws->beta(r); };
+  const auto budget_left = [&] { return out->iterations < opt.max_iterations; };
   WorkingFactor F(qp, ws);
   Eigen::VectorXd& lam = ws->lambda_p;  // multipliers of the working set, in F's order
-  // Warm start: λ = 0 is dual feasible for every working set; take the independent rows of
-  // the guess and shrink them until their equality-constrained multipliers are positive.
-  std::vector<int> uniq;
-  for (int r : guess) {
-    if (r >= 0 && r < m && std::find(uniq.begin(), uniq.end(), r) == uniq.end()) uniq.push_back(r);
-  }
-  for (int r : uniq) F.Append(r, nullptr);  // dependent rows are skipped
-  lam.resize(0);
-  while (F.k() > 0) {
-    F.Solve(ws->s0, &ws->mu);
-    if (ws->mu.minCoeff() > 0) {
-      lam = ws->mu;
-      break;
-    }
-    for (int a = F.k() - 1; a >= 0; --a)
-      if (ws->mu(a) <= 0) F.Remove(a);
-    ++out->iterations;
-  }
-  if (F.k() == 0) lam.resize(0);
 
-  bool ok = false;
-  Eigen::VectorXd d;
-  for (int it = 0; it < max_iterations; ++it) {
-    // Slacks of z(λ): h − G z = M λ − s0.
-    ws->slack = -ws->s0;
-    for (int a = 0; a < F.k(); ++a) ws->slack += qp.M.col(ws->rows[a]) * lam(a);
-    for (int a = 0; a < F.k(); ++a) ws->slack(ws->rows[a]) = std::numeric_limits<double>::infinity();
-    Eigen::Index jj;
-    const double worst = ws->slack.minCoeff(&jj);
-    if (worst >= -kSlackTol) {
-      ok = true;
-      break;
-    }
-    const int j = static_cast<int>(jj);
-    ++out->iterations;
-    if (!F.Append(j, &d)) {
-      // Row j is linearly dependent on the working set (in the H⁻¹ metric): λ can move along
-      // (−d, 1), d = M_PP⁻¹M_Pj, without changing z while q decreases (slope = slack_j < 0):
-      // move until a multiplier of the working set reaches 0 and swap it out
-      // (Goldfarb–Idnani's dependent step).
-      if (d.size() != F.k()) break;  // factor full
-      double t = std::numeric_limits<double>::infinity();
-      int drop = -1;
-      for (int a = 0; a < F.k(); ++a) {
-        if (d(a) > 1e-12 && lam(a) / d(a) < t) {
-          t = lam(a) / d(a);
-          drop = a;
-        }
-      }
-      if (drop < 0) {
-        // δ = (−d on P, 1 on j) ≥ 0 with M δ = 0, i.e. Gᵀδ = 0, along which q decreases
-        // without bound: if hᵀδ < 0 it is a Farkas certificate (0 = δᵀG z ≤ δᵀh < 0 for
-        // any feasible z). Verified directly on G and h before it is trusted.
-        Eigen::VectorXd Gtd = qp.G.row(j).transpose();
-        double htd = inst.h(j), norm = 1.0;
-        for (int a = 0; a < F.k(); ++a) {
-          Gtd -= d(a) * qp.G.row(ws->rows[a]).transpose();
-          htd -= d(a) * inst.h(ws->rows[a]);
-          norm += std::abs(d(a));
-        }
-        out->infeasible = htd < -1e-7 * norm && Gtd.cwiseAbs().maxCoeff() <= 1e-9 * norm;
-        break;
-      }
-      lam -= t * d;
-      F.Remove(drop);
-      for (int a = drop; a + 1 < lam.size(); ++a) lam(a) = std::max(lam(a + 1), 0.0);
-      lam.conservativeResize(F.k());
-      for (int a = 0; a < drop; ++a) lam(a) = std::max(lam(a), 0.0);
-      if (!F.Append(j, nullptr)) break;
-      lam.conservativeResize(F.k());
-      lam(F.k() - 1) = t;
-      ++out->iterations;
-    } else {
-      lam.conservativeResize(F.k());
-      lam(F.k() - 1) = 0.0;
-    }
-    // Inner loop: move λ towards the working-set minimiser, dropping rows that hit 0.
-    bool inner_ok = false;
-    for (int inner = 0; inner <= F.k() + 1; ++inner) {
-      if (F.k() == 0) break;
+  // Moves λ (dual feasible, F's order) towards the working-set minimiser μ = M_PP⁻¹ s0_P,
+  // dropping the blocking row at each step; true when λ = μ > 0 (working-set optimal).
+  const auto descend = [&]() {
+    while (F.k() > 0 && budget_left()) {
       F.Solve(ws->s0, &ws->mu);
       if (ws->mu.minCoeff() > 0) {
         lam = ws->mu;
-        inner_ok = true;
-        break;
+        return true;
       }
       double alpha = 1.0;
       int drop = -1;
@@ -218,7 +171,7 @@ void SolveDualActiveSet(const CondensedQp& qp, const QpInstance& inst, const std
           }
         }
       }
-      if (drop < 0) break;
+      if (drop < 0) return false;
       lam += alpha * (ws->mu - lam);
       // Drop the blocking row and any other that reached 0 (highest position first).
       for (int a = F.k() - 1; a >= 0; --a) {
@@ -230,19 +183,135 @@ void SolveDualActiveSet(const CondensedQp& qp, const QpInstance& inst, const std
       }
       ++out->iterations;
     }
-    if (!inner_ok) break;
+    return F.k() == 0;
+  };
+
+  // Warm start: the independent rows of the guess with their equality-constrained
+  // multipliers μ; λ₀ = max(μ, 0) on the rows with μ > 0 is dual feasible, and descend()
+  // then drops only the rows that block on the way to the working-set minimiser.
+  for (int r : guess) {
+    if (r < 0 || r >= m) continue;
+    bool dup = false;
+    for (int a = 0; a < F.k() && !dup; ++a) dup = F.row(a) == r;
+    if (!dup) F.Append(r, nullptr);  // dependent rows are skipped
   }
-  if (!ok) return;
+  lam.resize(0);
+  if (F.k() > 0) {
+    F.Solve(ws->s0, &ws->mu);
+    lam = ws->mu;
+    for (int a = F.k() - 1; a >= 0; --a) {
+      if (!(lam(a) > 0)) {
+        F.Remove(a);
+        for (int b = a; b + 1 < lam.size(); ++b) lam(b) = lam(b + 1);
+        lam.conservativeResize(lam.size() - 1);
+      }
+    }
+    if (!descend()) lam = Eigen::VectorXd::Zero(F.k());
+  }
+
+  // Dual active set. Full slacks cost O(m·k); after each step only the most violated rows
+  // of the last full pass (candidates) are re-evaluated (O(k) each), and any row still
+  // violated is added (every violated row gives a strict decrease of q). Optimality is only
+  // concluded from a full pass.
+  constexpr int kCandidates = 16;
+  bool ok = false;
+  bool full = true;
+  Eigen::VectorXd d;
+  std::vector<int>& cand = ws->order;
+  cand.clear();
+  while (budget_left()) {
+    int j = -1;
+    if (!full) {
+      double worst = 0.0;
+      for (int r : cand) {
+        bool in = false;
+        for (int a = 0; a < F.k() && !in; ++a) in = F.row(a) == r;
+        if (in) continue;
+        double sl = -ws->s0(r);
+        for (int a = 0; a < F.k(); ++a) sl += qp.M(r, F.row(a)) * lam(a);
+        const double v = violation(r, sl);
+        if (v < worst) {
+          worst = v;
+          j = r;
+        }
+      }
+      if (j < 0) {
+        full = true;
+        continue;
+      }
+    } else {
+      F.Slacks(lam, &ws->slack);
+      for (int a = 0; a < F.k(); ++a) ws->slack(F.row(a)) = std::numeric_limits<double>::infinity();
+      cand.clear();
+      for (int r = 0; r < m; ++r)
+        if (violation(r, ws->slack(r)) < 0) cand.push_back(r);
+      if (cand.empty()) {
+        ok = true;
+        break;
+      }
+      const auto by_violation = [&](int a, int b) { return violation(a, ws->slack(a)) < violation(b, ws->slack(b)); };
+      if (static_cast<int>(cand.size()) > kCandidates) {
+        std::nth_element(cand.begin(), cand.begin() + kCandidates, cand.end(), by_violation);
+        cand.resize(kCandidates);
+      }
+      j = *std::min_element(cand.begin(), cand.end(), by_violation);
+      full = false;
+    }
+    ++out->iterations;
+    d.resize(0);
+    const AppendResult app = F.Append(j, &d);
+    if (app == AppendResult::kFull) break;
+    if (app == AppendResult::kDependent) {
+      // Row j is linearly dependent on the working set (in the H⁻¹ metric): λ can move along
+      // (−d, 1), d = M_PP⁻¹M_Pj, without changing z while q decreases (slope = slack_j < 0):
+      // move until a multiplier of the working set reaches 0 and swap it out
+      // (Goldfarb–Idnani's dependent step).
+      double t = std::numeric_limits<double>::infinity();
+      int drop = -1;
+      for (int a = 0; a < F.k(); ++a) {
+        if (d(a) > 1e-12 && lam(a) / d(a) < t) {
+          t = lam(a) / d(a);
+          drop = a;
+        }
+      }
+      if (drop < 0) {
+        // δ = (−d on P, 1 on j) ≥ 0 with M δ = 0 (Gᵀδ = 0), along which q decreases without
+        // bound: a Farkas direction, trusted only once verified against the original h.
+        Eigen::VectorXd delta = Eigen::VectorXd::Zero(m);
+        delta(j) = 1.0;
+        for (int a = 0; a < F.k(); ++a) delta(F.row(a)) = -d(a);
+        out->infeasible = VerifyFarkas(qp.G, inst.h, delta, opt.z_bound);
+        break;
+      }
+      lam -= t * d;
+      F.Remove(drop);
+      for (int a = drop; a + 1 < lam.size(); ++a) lam(a) = std::max(lam(a + 1), 0.0);
+      lam.conservativeResize(F.k());
+      for (int a = 0; a < drop; ++a) lam(a) = std::max(lam(a), 0.0);
+      if (F.Append(j, nullptr) != AppendResult::kAppended) break;
+      lam.conservativeResize(F.k());
+      lam(F.k() - 1) = t;
+      ++out->iterations;
+    } else {
+      lam.conservativeResize(F.k());
+      lam(F.k() - 1) = 0.0;
+    }
+    if (!descend()) break;
+  }
+  if (!ok) {
+    out->iteration_cap = !out->infeasible && !budget_left();
+    return;
+  }
   out->z = ws->zu;
   out->lambda = Eigen::VectorXd::Zero(m);
   out->active.assign(ws->rows.begin(), ws->rows.begin() + F.k());
   for (int a = 0; a < F.k(); ++a) {
-    out->z.noalias() -= qp.HinvGt.col(ws->rows[a]) * lam(a);
-    out->lambda(ws->rows[a]) = lam(a);
+    out->z.noalias() -= qp.HinvGt.col(F.row(a)) * lam(a);
+    out->lambda(F.row(a)) = lam(a);
   }
   std::sort(out->active.begin(), out->active.end());
-  out->kkt = ComputeKkt(qp, inst, out->z, out->lambda);
-  out->solved = KktHolds(out->kkt, inst.f);
+  out->kkt = ComputeKkt(qp, inst, ws->beta, out->z, out->lambda);
+  out->solved = KktHolds(out->kkt, inst.f, opt.z_bound, opt.kkt);
 }
 
 }  // namespace ecodrive

@@ -10,8 +10,8 @@
 namespace ecodrive {
 namespace {
 
-// The sequential MUMPS that Ipopt links is not known to be re-entrant; Ipopt is only the
-// rare fallback of the certifier, so its solves are serialised process-wide.
+// The sequential MUMPS that Ipopt links is not thread-safe, so Ipopt's solves are serialised
+// process-wide. Only Ipopt takes this lock: with mpc.solver = active_set nothing waits on it.
 std::mutex& IpoptMutex() {
   static std::mutex m;
   return m;
@@ -145,6 +145,7 @@ IpoptQpSolver::IpoptQpSolver(const IpoptConfig& config) : impl_(new Impl) {
   o.SetNumericValue("constr_viol_tol", config.tol);
   o.SetNumericValue("compl_inf_tol", config.tol);
   o.SetIntegerValue("max_iter", config.max_iter);
+  o.SetNumericValue("max_cpu_time", config.max_cpu_time);
   o.SetIntegerValue("print_level", config.print_level);
   o.SetStringValue("sb", "yes");
   o.SetStringValue("hessian_constant", "yes");
@@ -175,6 +176,10 @@ IpoptQpResult IpoptQpSolver::Solve(const SparseQp& qp, const Eigen::VectorXd* y0
     case Ipopt::Infeasible_Problem_Detected:
       r.outcome = IpoptQpResult::Outcome::kInfeasible;
       r.message = "Infeasible_Problem_Detected";
+      break;
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      r.outcome = IpoptQpResult::Outcome::kFailed;
+      r.message = "Maximum_CpuTime_Exceeded";
       break;
     default:
       r.outcome = IpoptQpResult::Outcome::kFailed;

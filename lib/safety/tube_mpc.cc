@@ -13,11 +13,10 @@
 
 namespace ecodrive {
 namespace {
-// An Ipopt point that the KKT polish could not confirm is used when its plan (re-simulated
-// with the exact dynamics) violates no constraint by more than this (m, m/s, m/s²): Ipopt's
-// residual on the 2N dynamics rows accumulates to ~1e-6 over the horizon at tol = 1e-8, far
-// below the tightening margins (Z reaches ±1.2).
-constexpr double kIpoptFeasibilityTol = 1e-5;
+// Relative back-off of Ipopt's inequalities and bounds: its residual on the 2N dynamics rows
+// accumulates to ~1e-6 over the horizon at tol = 1e-8, so the re-simulated plan needs this
+// margin to satisfy the condensed rows exactly; far below the tightening margins (Z ±1.2).
+constexpr double kIpoptBackoff = 1e-7;
 }  // namespace
 
 std::string ToString(CertificationStatus s) {
@@ -114,6 +113,14 @@ TubeMpc::TubeMpc(const MpcConfig& mpc, const DynamicsConfig& dynamics)
   qp_rl_ = BuildCondensedQp(sets_, mpc.horizon, mpc.r_l);
   xbar_plus_z_ = MinkowskiSum(sets_.Xbar, sets_.Z);
   sparse_ = BuildSparseTubeQp(sets_, mpc.horizon, mpc.r_l);
+  ipopt_lb_ = sparse_.lb;
+  ipopt_ub_ = sparse_.ub;
+  for (int j = 0; j < sparse_.n; ++j) {
+    if (std::isfinite(ipopt_lb_(j))) ipopt_lb_(j) += kIpoptBackoff * (1.0 + std::abs(ipopt_lb_(j)));
+    if (std::isfinite(ipopt_ub_(j))) ipopt_ub_(j) -= kIpoptBackoff * (1.0 + std::abs(ipopt_ub_(j)));
+  }
+  ipopt_solver_ = mpc.solver == "ipopt";
+  das_options_.max_iterations = mpc.active_set_max_iterations > 0 ? mpc.active_set_max_iterations : 6 * (mpc.horizon + 2);
 }
 
 double TubeMpc::ClipU(double u) const { return std::clamp(u, sets_.U(0), sets_.U(1)); }
@@ -129,6 +136,128 @@ CertifyResult TubeMpc::Certify(const CertifyRequest& request, TubeMpcState& stat
 
 CertifyResult TubeMpc::SolveWithIpopt(const CertifyRequest& request, TubeMpcWorkspace& workspace) const {
   return Solve(request, nullptr, workspace, Mode::kIpoptOnly);
+}
+
+std::vector<int> TubeMpc::ShiftedActiveSet(const CondensedQp& qp, const TubeMpcState* state) const {
+  std::vector<int> guess;
+  if (!state) return guess;
+  for (int r : state->active_) {
+    int s = r;
+    for (int k = 0; k <= state->plan_age_ && s >= 0; ++k) s = qp.ShiftedRow(s);
+    if (s >= 0) guess.push_back(s);
+  }
+  return guess;
+}
+
+bool TubeMpc::SolveActiveSet(const CondensedQp& qp, const QpInstance& inst, const std::vector<int>& guess,
+                             TubeMpcWorkspace& ws, CertifyResult* res, Eigen::VectorXd* z) const {
+  SolveDualActiveSet(qp, inst, guess, das_options_, &ws.das_, &ws.dres_);
+  res->iterations += ws.dres_.iterations;
+  res->fast_path = ws.dres_.solved || ws.dres_.infeasible;
+  if (ws.dres_.solved) {
+    *z = ws.dres_.z;
+    res->kkt = ws.dres_.kkt;
+    res->qp = QpOutcome::kOptimal;
+    return true;
+  }
+  if (ws.dres_.infeasible) {
+    res->qp = QpOutcome::kInfeasible;
+    res->message = "infeasible (verified Farkas certificate)";
+  } else {
+    res->qp = QpOutcome::kNotSolved;
+    res->message = ws.dres_.iteration_cap ? "active set: iteration cap reached" : "active set: not verified";
+  }
+  return false;
+}
+
+bool TubeMpc::SolveIpopt(const Eigen::Vector2d& x, const Eigen::VectorXd& ap, double u_pull, bool with_rl,
+                         const CondensedQp& qp, const QpInstance& inst, const TubeMpcState* state, bool polish,
+                         TubeMpcWorkspace& ws, CertifyResult* res, Eigen::VectorXd* z) const {
+  const int N = config_.horizon;
+  const IpoptConfig& ic = config_.ipopt;
+  const IpoptConfig& wc = ws.ipopt_config_;
+  if (!ws.ipopt_ || wc.tol != ic.tol || wc.max_iter != ic.max_iter || wc.print_level != ic.print_level ||
+      wc.max_cpu_time != ic.max_cpu_time) {
+    // A workspace may serve several TubeMpc models: its Ipopt application follows this one's options.
+    ws.ipopt_.reset();
+    ws.ipopt_ = std::make_unique<IpoptQpSolver>(ic);
+    ws.ipopt_config_ = ic;
+  }
+  const SparseTubeQp& sq = sparse_;
+  ws.f_sparse_ = Eigen::VectorXd::Zero(sq.n);
+  if (with_rl) ws.f_sparse_(2 * (N + 1)) = -2.0 * config_.r_l * u_pull;
+  ws.g_upper_ = sq.g_upper0;
+  ws.g_lower_ = Eigen::VectorXd::Constant(sq.m, -std::numeric_limits<double>::infinity());
+  for (int i = 0; i < N; ++i) {
+    ws.g_upper_.segment<2>(2 * i) = sets_.dynamics.B * ap(i);
+    ws.g_lower_.segment<2>(2 * i) = sets_.dynamics.B * ap(i);
+  }
+  ws.g_upper_.segment(sq.tube_offset, sq.tube_A.rows()) -= sq.tube_A * x;
+  // Ipopt's point is feasible only to its tolerance (and its dynamics residuals add up over
+  // the horizon): the inequalities are backed off so that the re-simulated plan can satisfy
+  // the condensed rows exactly.
+  for (int r = sq.eq_rows; r < sq.m; ++r) ws.g_upper_(r) -= kIpoptBackoff * (1.0 + std::abs(ws.g_upper_(r)));
+  SparseQp spq;
+  spq.n = sq.n;
+  spq.m = sq.m;
+  spq.H_lower = with_rl ? &sq.H_rl : &sq.H_pure;
+  spq.G = &sq.G;
+  spq.f = &ws.f_sparse_;
+  spq.g_lower = &ws.g_lower_;
+  spq.g_upper = &ws.g_upper_;
+  spq.lb = &ipopt_lb_;
+  spq.ub = &ipopt_ub_;
+  const Eigen::VectorXd* y0 = nullptr;
+  if (config_.ipopt.warm_start && state && state->has_plan_) {
+    // The shifted plan (ū = 0 after its end) as the initial point.
+    const int j = std::min(state->plan_age_ + 1, N);
+    ws.y0_ = Eigen::VectorXd::Zero(sq.n);
+    for (int i = 0; i <= N; ++i) ws.y0_.segment<2>(2 * i) = state->plan_.xbar.row(std::min(i + j, N)).transpose();
+    for (int i = 0; i + j < N; ++i) ws.y0_(2 * (N + 1) + i) = state->plan_.ubar(i + j);
+    y0 = &ws.y0_;
+  }
+  const IpoptQpResult ir = ws.ipopt_->Solve(spq, y0);
+  res->ipopt_used = true;
+  res->iterations += ir.iterations;
+  res->message = ir.message;
+  if (ir.outcome != IpoptQpResult::Outcome::kSolved) {
+    // Ipopt's "infeasible" is a local statement, not a certificate; either way the step
+    // falls back.
+    res->qp = ir.outcome == IpoptQpResult::Outcome::kInfeasible ? QpOutcome::kInfeasible : QpOutcome::kSolverFailure;
+    return false;
+  }
+  Eigen::VectorXd zi(qp.n);
+  zi << ir.y.head<2>(), ir.y.tail(N);
+  const Eigen::VectorXd slack = inst.h - qp.G * zi;
+  if (polish) {
+    // Ipopt's (interior) active rows seed the verified active-set solve.
+    std::vector<int> guess;
+    for (int r = 0; r < qp.m; ++r)
+      if (slack(r) < 1e-6 * (1.0 + std::abs(inst.h(r)))) guess.push_back(r);
+    SolveDualActiveSet(qp, inst, guess, das_options_, &ws.das_, &ws.dres_);
+    res->iterations += ws.dres_.iterations;
+    if (ws.dres_.solved) {
+      *z = ws.dres_.z;
+      res->kkt = ws.dres_.kkt;
+      res->qp = QpOutcome::kOptimal;
+      return true;
+    }
+  }
+  // Ipopt's own point: only if it satisfies the constraints exactly (no tolerance).
+  if (slack.minCoeff() >= 0.0) {
+    *z = zi;
+    res->kkt = KktResiduals{};
+    res->kkt.stationarity = std::numeric_limits<double>::quiet_NaN();  // not recomputed
+    res->kkt.complementarity = std::numeric_limits<double>::quiet_NaN();
+    res->qp = QpOutcome::kOptimal;
+    ws.dres_.active.clear();
+    for (int r = 0; r < qp.m; ++r)
+      if (slack(r) < 1e-6 * (1.0 + std::abs(inst.h(r)))) ws.dres_.active.push_back(r);
+    return true;
+  }
+  res->qp = QpOutcome::kSolverFailure;
+  res->message += " (primal violation " + std::to_string(-slack.minCoeff()) + ")";
+  return false;
 }
 
 CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state, TubeMpcWorkspace& ws,
@@ -167,103 +296,11 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
     // x ∉ X̄ ⊕ Z: no x̄₀ ∈ X̄ with x ∈ x̄₀ ⊕ Z, the QP is infeasible (no solver needed).
     res.qp = QpOutcome::kInfeasible;
     res.message = "x outside X̄ ⊕ Z";
+  } else if (mode == Mode::kConfigured && !ipopt_solver_) {
+    solved = SolveActiveSet(qp, inst, ShiftedActiveSet(qp, state), ws, &res, &z);
   } else {
-    // Fast path.
-    if (mode == Mode::kConfigured && config_.fast_path) {
-      std::vector<int> guess;
-      if (state && !state->active_.empty()) {
-        for (int r : state->active_) {
-          int s = r;
-          for (int k = 0; k <= state->plan_age_ && s >= 0; ++k) s = qp.ShiftedRow(s);
-          if (s >= 0) guess.push_back(s);
-        }
-      }
-      SolveDualActiveSet(qp, inst, guess, 4 * qp.n, &ws.das_, &ws.dres_);
-      res.iterations += ws.dres_.iterations;
-      if (ws.dres_.solved) {
-        solved = true;
-        res.fast_path = true;
-        z = ws.dres_.z;
-        res.kkt = ws.dres_.kkt;
-        res.qp = QpOutcome::kOptimal;
-      } else if (ws.dres_.infeasible) {
-        res.fast_path = true;
-        res.qp = QpOutcome::kInfeasible;
-        res.message = "infeasible (verified Farkas certificate)";
-      }
-    }
-    if (!solved && res.qp != QpOutcome::kInfeasible) {
-      if (!ws.ipopt_) ws.ipopt_ = std::make_unique<IpoptQpSolver>(config_.ipopt);
-      const SparseTubeQp& sq = sparse_;
-      ws.f_sparse_ = Eigen::VectorXd::Zero(sq.n);
-      if (with_rl) ws.f_sparse_(2 * (N + 1)) = -2.0 * config_.r_l * u_pull;
-      ws.g_upper_ = sq.g_upper0;
-      ws.g_lower_ = Eigen::VectorXd::Constant(sq.m, -std::numeric_limits<double>::infinity());
-      for (int i = 0; i < N; ++i) {
-        ws.g_upper_.segment<2>(2 * i) = sets_.dynamics.B * ap(i);
-        ws.g_lower_.segment<2>(2 * i) = sets_.dynamics.B * ap(i);
-      }
-      ws.g_upper_.segment(sq.tube_offset, sq.tube_A.rows()) -= sq.tube_A * request.x;
-      SparseQp spq;
-      spq.n = sq.n;
-      spq.m = sq.m;
-      spq.H_lower = with_rl ? &sq.H_rl : &sq.H_pure;
-      spq.G = &sq.G;
-      spq.f = &ws.f_sparse_;
-      spq.g_lower = &ws.g_lower_;
-      spq.g_upper = &ws.g_upper_;
-      spq.lb = &sq.lb;
-      spq.ub = &sq.ub;
-      const Eigen::VectorXd* y0 = nullptr;
-      if (mode == Mode::kConfigured && config_.ipopt.warm_start && state && state->has_plan_) {
-        // The shifted plan (ū = 0 after its end) as the initial point.
-        const int j = std::min(state->plan_age_ + 1, N);
-        ws.y0_ = Eigen::VectorXd::Zero(sq.n);
-        for (int i = 0; i <= N; ++i) ws.y0_.segment<2>(2 * i) = state->plan_.xbar.row(std::min(i + j, N)).transpose();
-        for (int i = 0; i + j < N; ++i) ws.y0_(2 * (N + 1) + i) = state->plan_.ubar(i + j);
-        y0 = &ws.y0_;
-      }
-      const IpoptQpResult ir = ws.ipopt_->Solve(spq, y0);
-      res.ipopt_used = true;
-      res.iterations += ir.iterations;
-      res.message = ir.message;
-      if (ir.outcome == IpoptQpResult::Outcome::kSolved) {
-        Eigen::VectorXd zi(qp.n);
-        zi << ir.y.head<2>(), ir.y.tail(N);
-        // Polish: Ipopt's (interior) active rows seed the verified active-set solve, which
-        // returns the exact optimum; if that fails, Ipopt's point is used when feasible.
-        const Eigen::VectorXd slack = inst.h - qp.G * zi;
-        std::vector<int> guess;
-        for (int r = 0; r < qp.m; ++r)
-          if (slack(r) < 1e-6) guess.push_back(r);
-        if (mode == Mode::kConfigured && config_.fast_path) {
-          SolveDualActiveSet(qp, inst, guess, 4 * qp.n, &ws.das_, &ws.dres_);
-        } else {
-          ws.dres_.solved = false;
-        }
-        if (ws.dres_.solved) {
-          solved = true;
-          z = ws.dres_.z;
-          res.kkt = ws.dres_.kkt;
-          res.qp = QpOutcome::kOptimal;
-        } else if (-slack.minCoeff() <= kIpoptFeasibilityTol) {
-          solved = true;
-          z = zi;
-          res.kkt = KktResiduals{};
-          res.kkt.primal = std::max(0.0, -slack.minCoeff());
-          res.kkt.stationarity = std::numeric_limits<double>::quiet_NaN();  // not recomputed
-          res.kkt.complementarity = std::numeric_limits<double>::quiet_NaN();
-          res.qp = QpOutcome::kOptimal;
-          ws.dres_.active = guess;
-        } else {
-          res.qp = QpOutcome::kSolverFailure;
-          res.message += " (primal violation " + std::to_string(-slack.minCoeff()) + ")";
-        }
-      } else {
-        res.qp = ir.outcome == IpoptQpResult::Outcome::kInfeasible ? QpOutcome::kInfeasible
-                                                                   : QpOutcome::kSolverFailure;
-      }
-    }
+    solved = SolveIpopt(request.x, ap, u_pull, with_rl, qp, inst, mode == Mode::kConfigured ? state : nullptr,
+                        /*polish=*/mode == Mode::kConfigured, ws, &res, &z);
   }
 
   if (solved) {

@@ -123,6 +123,7 @@ class TubeMpcWorkspace {
   DualActiveSetWorkspace das_;
   DualActiveSetResult dres_;
   std::unique_ptr<IpoptQpSolver> ipopt_;  // created on first use
+  IpoptConfig ipopt_config_;              // the options ipopt_ was created with
   Eigen::VectorXd f_sparse_, g_lower_, g_upper_, y0_;
 };
 
@@ -156,12 +157,23 @@ class TubeMpc {
   CertifyResult Solve(const CertifyRequest& request, TubeMpcState* state, TubeMpcWorkspace& ws,
                       Mode mode) const;
   double ClipU(double u) const;
+  // Solver selection (mpc.solver): each returns whether z is a certified optimum and sets
+  // res->qp, message, iterations, fast_path / ipopt_used and kkt.
+  std::vector<int> ShiftedActiveSet(const CondensedQp& qp, const TubeMpcState* state) const;
+  bool SolveActiveSet(const CondensedQp& qp, const QpInstance& inst, const std::vector<int>& guess,
+                      TubeMpcWorkspace& ws, CertifyResult* res, Eigen::VectorXd* z) const;
+  bool SolveIpopt(const Eigen::Vector2d& x, const Eigen::VectorXd& ap, double u_pull, bool with_rl,
+                  const CondensedQp& qp, const QpInstance& inst, const TubeMpcState* state, bool polish,
+                  TubeMpcWorkspace& ws, CertifyResult* res, Eigen::VectorXd* z) const;
 
   MpcConfig config_;
   TubeSets sets_;
   CondensedQp qp_pure_, qp_rl_;
   Polyhedron2d xbar_plus_z_;
   SparseTubeQp sparse_;  // the uncondensed form given to Ipopt
+  Eigen::VectorXd ipopt_lb_, ipopt_ub_;  // its variable bounds, backed off
+  bool ipopt_solver_ = false;            // mpc.solver == "ipopt"
+  DualActiveSetOptions das_options_;
 };
 
 }  // namespace ecodrive
