@@ -1,15 +1,22 @@
-// Speed of one tube-MPC certification at N = 50 on one core, over the states of a real
-// closed-loop run: the CAV is certified behind an EPA drive cycle (UDDS, US06) with the
-// SPEC §3 noise (noisy PV predictions, measurement noise), an RL-like action proxy pulls
-// towards the constraints. Compared: the straightforward Ipopt solve (sparse QP, fresh),
-// the KKT-verified active-set fast path cold and warm-started from the env's previous step.
+// Decision time of one tube-MPC certification at N = 50 on one core, in thread CPU time
+// (robust on a shared machine) and wall time. Rows:
+//  * closed loop: the states of a real closed-loop run behind an EPA drive cycle (UDDS, US06)
+//    with the SPEC §3 noise (noisy PV predictions, measurement noise) and an RL-like action
+//    proxy pulling towards the constraints; warm = one env's rows in order, each warm-started
+//    from the previous step (the real use), cold = every row from an empty active set;
+//  * infeasible: closing at 3.5–4.5 m/s at x1 ∈ [−1.5, 2.5] m behind a braking preview
+//    (ā = −1…−3 m/s² for 10 steps): inside X̄ ⊕ Z, so the solver must decide, mostly
+//    infeasible (certificate) — cold;
+//  * hard: states uniform over X̄ ⊕ Z ∩ {x1 ≤ 60 m} with previews of ±3 m/s² plus noise and
+//    u_L at ±3, many active rows — cold.
+// mpc.solver = active_set unless named Ipopt; Ipopt (the reference) on every 10th row.
 //
-//   build-safety/bin/certify_benchmark --benchmark_counters_tabular=true
+//   build/bin/certify_benchmark --benchmark_counters_tabular=true
 //
-// Counters: median_us / p99_us / mean_us per certification (wall), cpu_median_us /
-// cpu_p99_us (thread CPU time, robust on a shared machine), fast = fast-path hit rate,
-// ipopt = share of calls that needed Ipopt, max_du = max |u_safe − u_safe(Ipopt)| and
-// max_dz = max |z − z(Ipopt)| over the compared states (Ipopt tol 1e-8).
+// Counters: cpu_p50_us / cpu_p99_us / cpu_max_us (thread CPU time per certification),
+// p50_us / p99_us / max_us (wall), certified / infeasible / not_solved (shares of the QP
+// outcomes), it_max (active-set changes), ipopt = share that ran Ipopt, max_du = max |u_safe −
+// u_safe(Ipopt)| over the compared rows (Ipopt tol 1e-8).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -111,26 +118,39 @@ const std::vector<CertifyRequest>& Recorded(const std::string& cycle) {
 
 struct Timing {
   std::vector<double> us, cpu_us;  // wall and thread-CPU time per certification
-  long fast = 0, ipopt = 0;
+  long fast = 0, ipopt = 0, certified = 0, infeasible = 0, not_solved = 0;
+  int it_max = 0;
+  void Add(const CertifyResult& r, double wall, double cpu) {
+    us.push_back(wall);
+    cpu_us.push_back(cpu);
+    fast += r.fast_path;
+    ipopt += r.ipopt_used;
+    certified += r.qp == QpOutcome::kOptimal;
+    infeasible += r.qp == QpOutcome::kInfeasible;
+    not_solved += r.qp == QpOutcome::kNotSolved || r.qp == QpOutcome::kSolverFailure;
+    it_max = std::max(it_max, r.iterations);
+  }
 };
 
-void Report(benchmark::State& st, Timing& t) {
-  std::sort(t.us.begin(), t.us.end());
-  const auto pct = [&](double p) { return t.us[std::min(t.us.size() - 1, static_cast<std::size_t>(p * t.us.size()))]; };
-  double sum = 0;
-  for (double v : t.us) sum += v;
-  st.counters["calls"] = static_cast<double>(t.us.size());
-  st.counters["median_us"] = pct(0.5);
-  st.counters["p99_us"] = pct(0.99);
-  st.counters["max_us"] = t.us.back();
-  st.counters["mean_us"] = sum / t.us.size();
-  std::sort(t.cpu_us.begin(), t.cpu_us.end());
-  if (!t.cpu_us.empty()) {
-    st.counters["cpu_median_us"] = t.cpu_us[t.cpu_us.size() / 2];
-    st.counters["cpu_p99_us"] = t.cpu_us[std::min(t.cpu_us.size() - 1, static_cast<std::size_t>(0.99 * t.cpu_us.size()))];
-  }
-  st.counters["fast"] = static_cast<double>(t.fast) / t.us.size();
-  st.counters["ipopt"] = static_cast<double>(t.ipopt) / t.us.size();
+double Percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * v.size()))];
+}
+
+void Report(benchmark::State& st, const Timing& t) {
+  const double n = static_cast<double>(t.us.size());
+  st.counters["calls"] = n;
+  st.counters["cpu_p50_us"] = Percentile(t.cpu_us, 0.5);
+  st.counters["cpu_p99_us"] = Percentile(t.cpu_us, 0.99);
+  st.counters["cpu_max_us"] = *std::max_element(t.cpu_us.begin(), t.cpu_us.end());
+  st.counters["p50_us"] = Percentile(t.us, 0.5);
+  st.counters["p99_us"] = Percentile(t.us, 0.99);
+  st.counters["max_us"] = *std::max_element(t.us.begin(), t.us.end());
+  st.counters["certified"] = t.certified / n;
+  st.counters["infeasible"] = t.infeasible / n;
+  st.counters["not_solved"] = t.not_solved / n;
+  st.counters["it_max"] = t.it_max;
+  st.counters["ipopt"] = t.ipopt / n;
 }
 
 double Now() { return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
@@ -139,6 +159,43 @@ double CpuNow() {
   timespec ts;
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return 1e6 * ts.tv_sec + 1e-3 * ts.tv_nsec;
+}
+
+// Certifies `r` and records its times.
+CertifyResult Timed(const TubeMpc& mpc, const CertifyRequest& r, TubeMpcState& state, TubeMpcWorkspace& ws, Timing* t) {
+  const double t0 = Now(), c0 = CpuNow();
+  const CertifyResult res = mpc.Certify(r, state, ws);
+  const double c1 = CpuNow(), t1 = Now();
+  t->Add(res, t1 - t0, c1 - c0);
+  benchmark::DoNotOptimize(res.u_safe);
+  return res;
+}
+
+// Rows that are not from a closed loop (see the file comment), fixed by the seed.
+std::vector<CertifyRequest> SyntheticRows(bool infeasible, int count) {
+  const TubeMpc& mpc = Mpc(true);
+  const int N = mpc.horizon();
+  std::mt19937_64 rng(infeasible ? 77 : 78);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  std::vector<CertifyRequest> rows;
+  while (static_cast<int>(rows.size()) < count) {
+    CertifyRequest r;
+    r.predicted_ap = Eigen::VectorXd::Zero(N);
+    if (infeasible) {
+      r.x = Eigen::Vector2d(-1.5 + 4.0 * U(rng), -3.5 - U(rng));
+      const double a = -1.0 - 2.0 * U(rng);
+      for (int i = 0; i < 10; ++i) r.predicted_ap(i) = a;
+      r.u_rl = 3.0;
+    } else {
+      r.x = Eigen::Vector2d(-2.0 + 62.0 * U(rng), -5.0 + 10.0 * U(rng));
+      const double a = (U(rng) < 0.5 ? -3.0 : 3.0) * U(rng);
+      for (int i = 0; i < N; ++i) r.predicted_ap(i) = std::clamp(a + noise(rng), -3.0, 3.0);
+      r.u_rl = U(rng) < 0.5 ? -3.0 : 3.0;
+    }
+    if (mpc.InTightenedTubeRegion(r.x)) rows.push_back(r);
+  }
+  return rows;
 }
 
 const char* kCycles[] = {"udds.csv", "us06.csv"};
@@ -154,19 +211,28 @@ void ReplayFastPath(benchmark::State& st, bool warm) {
     TubeMpcWorkspace ws;
     for (const auto& r : reqs) {
       if (!warm) state.Reset();
-      const double t0 = Now(), c0 = CpuNow();
-      const CertifyResult res = mpc.Certify(r, state, ws);
-      t.cpu_us.push_back(CpuNow() - c0);
-      t.us.push_back(Now() - t0);
-      t.fast += res.fast_path;
-      t.ipopt += res.ipopt_used;
-      benchmark::DoNotOptimize(res.u_safe);
+      Timed(mpc, r, state, ws, &t);
     }
   }
   Report(st, t);
 }
 void BM_FastPathWarm(benchmark::State& st) { ReplayFastPath(st, true); }
 void BM_FastPathCold(benchmark::State& st) { ReplayFastPath(st, false); }
+
+// Infeasible (range 0) and hard (range 1) rows, cold.
+void BM_FastPathSynthetic(benchmark::State& st) {
+  static const std::vector<CertifyRequest> rows[2] = {SyntheticRows(true, 1000), SyntheticRows(false, 2000)};
+  const TubeMpc& mpc = Mpc(true);
+  Timing t;
+  for (auto _ : st) {
+    TubeMpcWorkspace ws;
+    for (const auto& r : rows[st.range(0)]) {
+      TubeMpcState state;
+      Timed(mpc, r, state, ws, &t);
+    }
+  }
+  Report(st, t);
+}
 
 // The straightforward solve: Ipopt on the sparse QP from a fresh start, on every 10th
 // state; also the largest difference to the fast path's solution of the same state.
@@ -182,9 +248,8 @@ void BM_IpoptStraightforward(benchmark::State& st) {
     for (std::size_t k = 0; k < reqs.size(); k += 10) {
       const double t0 = Now(), c0 = CpuNow();
       const CertifyResult ri = ip.SolveWithIpopt(reqs[k], ws);
-      t.cpu_us.push_back(CpuNow() - c0);
-      t.us.push_back(Now() - t0);
-      t.ipopt += 1;
+      const double c1 = CpuNow(), t1 = Now();
+      t.Add(ri, t1 - t0, c1 - c0);
       TubeMpcState fresh;
       const CertifyResult rf = fast.Certify(reqs[k], fresh, ws2);
       if ((ri.status == CertificationStatus::kCertified) != (rf.status == CertificationStatus::kCertified)) {
@@ -228,6 +293,7 @@ void BM_CertifierBatch(benchmark::State& st) {
 BENCHMARK(BM_IpoptStraightforward)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FastPathCold)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FastPathWarm)->Arg(0)->Arg(1)->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FastPathSynthetic)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CertifierBatch)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 }  // namespace

@@ -103,7 +103,11 @@ KktResiduals ComputeKkt(const CondensedQp& qp, const QpInstance& inst, const Eig
   const Eigen::VectorXd slack_b = slack - beta;     // h_b − G z
   r.primal_backed_off = std::max(0.0, (-slack_b - 0.5 * beta).maxCoeff());
   r.dual = std::max(0.0, -lambda.minCoeff());
-  r.stationarity = (qp.H * z + inst.f + qp.G.transpose() * lambda).cwiseAbs().maxCoeff();
+  // Gᵀλ from the rows with λ ≠ 0 only (the others contribute exact zeros).
+  Eigen::VectorXd grad = qp.H * z + inst.f;
+  for (int i = 0; i < lambda.size(); ++i)
+    if (lambda(i) != 0.0) grad += qp.G.row(i).transpose() * lambda(i);
+  r.stationarity = grad.cwiseAbs().maxCoeff();
   r.complementarity = (lambda.array() * slack_b.array()).abs().maxCoeff();
   r.lambda_max = lambda.cwiseAbs().maxCoeff();
   r.z_max = z.cwiseAbs().maxCoeff();
@@ -173,9 +177,9 @@ void SolveDualActiveSet(const CondensedQp& qp, const QpInstance& inst, const std
       }
       if (drop < 0) return false;
       lam += alpha * (ws->mu - lam);
-      // Drop the blocking row and any other that reached 0 (highest position first).
+      // Drop the blocking row and any other that reached 0 or rounded below (highest position first).
       for (int a = F.k() - 1; a >= 0; --a) {
-        if (a == drop || lam(a) <= 1e-300) {
+        if (a == drop || lam(a) <= 0.0) {
           F.Remove(a);
           for (int b = a; b + 1 < lam.size(); ++b) lam(b) = lam(b + 1);
           lam.conservativeResize(lam.size() - 1);
@@ -213,7 +217,7 @@ void SolveDualActiveSet(const CondensedQp& qp, const QpInstance& inst, const std
   // of the last full pass (candidates) are re-evaluated (O(k) each), and any row still
   // violated is added (every violated row gives a strict decrease of q). Optimality is only
   // concluded from a full pass.
-  constexpr int kCandidates = 16;
+  constexpr int kCandidates = 8;
   bool ok = false;
   bool full = true;
   Eigen::VectorXd d;
@@ -228,7 +232,7 @@ void SolveDualActiveSet(const CondensedQp& qp, const QpInstance& inst, const std
         for (int a = 0; a < F.k() && !in; ++a) in = F.row(a) == r;
         if (in) continue;
         double sl = -ws->s0(r);
-        for (int a = 0; a < F.k(); ++a) sl += qp.M(r, F.row(a)) * lam(a);
+        for (int a = 0; a < F.k(); ++a) sl += qp.M(F.row(a), r) * lam(a);  // column r: contiguous
         const double v = violation(r, sl);
         if (v < worst) {
           worst = v;

@@ -23,7 +23,7 @@
 /// working-set minimiser and drop rows that reach 0; a dependent row with no blocking
 /// multiplier gives the Farkas direction δ = (−M_PP⁻¹M_Pj on P, 1 on j). Every added row is
 /// violated at the current λ, so q decreases strictly, no working set repeats and the method
-/// is finite. Full slack passes cost O(m·k); between them only the 16 most violated rows of
+/// is finite. Full slack passes cost O(m·k); between them only the 8 most violated rows of
 /// the last pass are re-evaluated. The factor of M_PP is updated in O(k²) (row appends,
 /// Givens deletions). Every active-set change counts towards max_iterations; hitting it gives
 /// "neither".
