@@ -16,7 +16,9 @@
 // Counters: cpu_p50_us / cpu_p99_us / cpu_max_us (thread CPU time per certification),
 // p50_us / p99_us / max_us (wall), certified / infeasible / not_solved (shares of the QP
 // outcomes), it_max (active-set changes), ipopt = share that ran Ipopt, max_du = max |u_safe −
-// u_safe(Ipopt)| over the compared rows (Ipopt tol 1e-8).
+// u_safe(Ipopt)| over the compared rows (Ipopt tol 1e-8), status_mismatch = rows certified by
+// one solver only, ipopt_timeout / ipopt_inexact = Ipopt over max_cpu_time / its point
+// violating G z ≤ h (not accepted).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -242,7 +244,7 @@ void BM_IpoptStraightforward(benchmark::State& st) {
   const TubeMpc& fast = Mpc(true);
   Timing t;
   double max_du = 0, max_dz = 0;
-  long compared = 0, disagree_status = 0;
+  long compared = 0, disagree_status = 0, timeouts = 0, inexact = 0;
   for (auto _ : st) {
     TubeMpcWorkspace ws, ws2;
     for (std::size_t k = 0; k < reqs.size(); k += 10) {
@@ -252,6 +254,8 @@ void BM_IpoptStraightforward(benchmark::State& st) {
       t.Add(ri, t1 - t0, c1 - c0);
       TubeMpcState fresh;
       const CertifyResult rf = fast.Certify(reqs[k], fresh, ws2);
+      timeouts += ri.message == "Maximum_CpuTime_Exceeded";
+      inexact += ri.message.find("primal violation") != std::string::npos;
       if ((ri.status == CertificationStatus::kCertified) != (rf.status == CertificationStatus::kCertified)) {
         ++disagree_status;
         continue;
@@ -268,6 +272,8 @@ void BM_IpoptStraightforward(benchmark::State& st) {
   st.counters["max_dz"] = max_dz;
   st.counters["compared"] = static_cast<double>(compared);
   st.counters["status_mismatch"] = static_cast<double>(disagree_status);
+  st.counters["ipopt_timeout"] = static_cast<double>(timeouts);  // over ipopt.max_cpu_time
+  st.counters["ipopt_inexact"] = static_cast<double>(inexact);   // G z ≤ h violated: not accepted
 }
 
 // The training call: E = 8 envs per batch on mpc.threads = 2 (each env its own stretch of

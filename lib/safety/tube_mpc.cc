@@ -13,9 +13,11 @@
 
 namespace ecodrive {
 namespace {
-// Relative back-off of Ipopt's inequalities and bounds: its residual on the 2N dynamics rows
-// accumulates to ~1e-6 over the horizon at tol = 1e-8, so the re-simulated plan needs this
-// margin to satisfy the condensed rows exactly; far below the tightening margins (Z ±1.2).
+// Relative back-off of Ipopt's inequalities and bounds, so that its plan, re-simulated with
+// the exact dynamics, can satisfy the condensed rows exactly despite Ipopt's residual on the
+// 2N dynamics rows. 1e-7 keeps the reference within ~2e-6 m/s² of the exact optimum; the
+// points it does not cover (certify_benchmark: 0 of 274 UDDS, 15 of 120 US06 rows) are
+// not accepted unpolished. 1e-6 would cover more but moves u_s by ~2e-5.
 constexpr double kIpoptBackoff = 1e-7;
 }  // namespace
 
