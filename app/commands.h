@@ -13,5 +13,12 @@ void RegisterSetsCommand(CLI::App& app);
 void RegisterCertifyCommand(CLI::App& app);
 void RegisterTrainCommand(CLI::App& app);
 void RegisterExportCommand(CLI::App& app);
+void RegisterSweepCommand(CLI::App& app);
+
+/// Thrown by a command to end the process with `code` after the normal clean-up (MPI
+/// finalised on every rank), where std::exit would skip it.
+struct CommandExit {
+  int code;
+};
 
 }  // namespace ecodrive::app

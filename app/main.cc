@@ -25,10 +25,13 @@ int main(int argc, char** argv) {
   ecodrive::app::RegisterCertifyCommand(app);
   ecodrive::app::RegisterTrainCommand(app);
   ecodrive::app::RegisterExportCommand(app);
+  ecodrive::app::RegisterSweepCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const ecodrive::app::CommandExit& e) {
+    return e.code;
   } catch (const std::exception& e) {
     std::cerr << "ecodrive: error: " << e.what() << "\n";
     // The other ranks may wait in a collective for this one: end them all.

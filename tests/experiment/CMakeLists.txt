@@ -18,3 +18,6 @@ ecodrive_add_test(evaluation_tests SOURCES evaluation_test.cc LIBS ecodrive_expe
 
 # The safety room's own car-following matrices against the world's (safety engineer).
 ecodrive_add_test(safety_world_tests SOURCES safety_world_consistency_test.cc LIBS ecodrive_safety ecodrive_world)
+
+# Sweeps: sweep files, the sequential runner, resume and the tables over seeds.
+ecodrive_add_test(sweep_tests SOURCES sweep_test.cc LIBS ecodrive_experiment)
