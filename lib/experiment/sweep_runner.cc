@@ -32,7 +32,7 @@ bool HasCheckpoint(const fs::path& run_dir) {
   const fs::path dir = run_dir / "checkpoints";
   if (!fs::is_directory(dir)) return false;
   for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().filename().string().rfind("ckpt-", 0) == 0) return true;
+    if (e.path().filename().string().rfind("ckpt-", 0) == 0 && e.path().extension() == ".bin") return true;  // not a .tmp
   return false;
 }
 
