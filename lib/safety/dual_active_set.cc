@@ -8,6 +8,7 @@ namespace ecodrive {
 namespace {
 
 constexpr double kPivotTol = 1e-9;  // a new row is dependent if its Schur complement < this·M_jj
+constexpr double kReappendPivotTol = 1e-14;  // the same after a dependent step's swap
 
 enum class AppendResult { kAppended, kDependent, kFull };
 
@@ -25,7 +26,7 @@ class WorkingFactor {
 
   // Appends row j. If j is linearly dependent on P (Schur complement ≤ kPivotTol·M_jj)
   // nothing changes and d = M_PP⁻¹ M_Pj is returned (if d is given).
-  AppendResult Append(int j, Eigen::VectorXd* d) {
+  AppendResult Append(int j, Eigen::VectorXd* d, double pivot_tol = kPivotTol) {
     const int k = ws_->k;
     if (k >= ws_->L.rows()) return AppendResult::kFull;
     Eigen::VectorXd& l = ws_->tmp;
@@ -34,7 +35,7 @@ class WorkingFactor {
     const auto L = ws_->L.topLeftCorner(k, k).triangularView<Eigen::Lower>();
     L.solveInPlace(l);
     const double s2 = qp_.M(j, j) - l.squaredNorm();
-    if (!(s2 > kPivotTol * qp_.M(j, j))) {
+    if (!(s2 > pivot_tol * qp_.M(j, j))) {
       if (d) *d = L.transpose().solve(l);
       return AppendResult::kDependent;
     }
@@ -190,9 +191,11 @@ void SolveDualActiveSet(const CondensedQp& qp, const QpInstance& inst, const std
     return F.k() == 0;
   };
 
-  // Warm start: the independent rows of the guess with their equality-constrained
-  // multipliers μ; λ₀ = max(μ, 0) on the rows with μ > 0 is dual feasible, and descend()
-  // then drops only the rows that block on the way to the working-set minimiser.
+  // Warm start: the independent rows of the guess, then the row with the most negative
+  // equality-constrained multiplier is dropped, one at a time (O(k²) each), until all are
+  // positive: λ = μ > 0 is then working-set optimal and dual feasible. Dropping every
+  // negative row at once would discard most of a nearly right guess (measured: 42 → 17 rows,
+  // then ~25 outer iterations to add them back).
   for (int r : guess) {
     if (r < 0 || r >= m) continue;
     bool dup = false;
@@ -200,18 +203,17 @@ void SolveDualActiveSet(const CondensedQp& qp, const QpInstance& inst, const std
     if (!dup) F.Append(r, nullptr);  // dependent rows are skipped
   }
   lam.resize(0);
-  if (F.k() > 0) {
+  while (F.k() > 0 && budget_left()) {
     F.Solve(ws->s0, &ws->mu);
-    lam = ws->mu;
-    for (int a = F.k() - 1; a >= 0; --a) {
-      if (!(lam(a) > 0)) {
-        F.Remove(a);
-        for (int b = a; b + 1 < lam.size(); ++b) lam(b) = lam(b + 1);
-        lam.conservativeResize(lam.size() - 1);
-      }
+    Eigen::Index worst;
+    if (ws->mu.minCoeff(&worst) > 0) {
+      lam = ws->mu;
+      break;
     }
-    if (!descend()) lam = Eigen::VectorXd::Zero(F.k());
+    F.Remove(static_cast<int>(worst));
+    ++out->iterations;
   }
+  if (lam.size() != F.k()) lam = Eigen::VectorXd::Zero(F.k());
 
   // Dual active set. Full slacks cost O(m·k); after each step only the most violated rows
   // of the last full pass (candidates) are re-evaluated (O(k) each), and any row still
@@ -292,7 +294,9 @@ void SolveDualActiveSet(const CondensedQp& qp, const QpInstance& inst, const std
       for (int a = drop; a + 1 < lam.size(); ++a) lam(a) = std::max(lam(a + 1), 0.0);
       lam.conservativeResize(F.k());
       for (int a = 0; a < drop; ++a) lam(a) = std::max(lam(a), 0.0);
-      if (F.Append(j, nullptr) != AppendResult::kAppended) break;
+      // In exact arithmetic j is independent of P once the blocking row is gone; accept any
+      // positive pivot (the result is verified anyway).
+      if (F.Append(j, nullptr, kReappendPivotTol) != AppendResult::kAppended) break;
       lam.conservativeResize(F.k());
       lam(F.k() - 1) = t;
       ++out->iterations;

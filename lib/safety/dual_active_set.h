@@ -18,8 +18,9 @@
 /// Method: a Lawson–Hanson / Goldfarb–Idnani dual active set on
 ///   min_{λ ≥ 0} q(λ) = ½ λᵀ M λ − s0ᵀ λ,   M = G H⁻¹ Gᵀ,  s0 = G z_u − h_b,  z_u = −H⁻¹ f,
 /// with z(λ) = z_u − H⁻¹Gᵀλ and ∇q(λ) = h_b − G z(λ) (the slacks). Warm start: the guess's
-/// independent rows with λ₀ = max(μ, 0) of their equality-constrained multipliers μ, moved
-/// towards the working-set minimiser. Then: add a violated row, move λ towards the new
+/// independent rows; the row with the most negative equality-constrained multiplier μ is
+/// dropped, one at a time, until μ > 0 (λ = μ is then working-set optimal and dual
+/// feasible). Then: add a violated row, move λ towards the new
 /// working-set minimiser and drop rows that reach 0; a dependent row with no blocking
 /// multiplier gives the Farkas direction δ = (−M_PP⁻¹M_Pj on P, 1 on j). Every added row is
 /// violated at the current λ, so q decreases strictly, no working set repeats and the method
