@@ -148,6 +148,16 @@ std::vector<int> TubeMpc::ShiftedActiveSet(const CondensedQp& qp, const TubeMpcS
     for (int k = 0; k <= state->plan_age_ && s >= 0; ++k) s = qp.ShiftedRow(s);
     if (s >= 0) guess.push_back(s);
   }
+  // The shift leaves the last stage without a guess: it repeats the stage before (a plan at
+  // a bound near its end tends to stay there).
+  std::vector<char> guessed(qp.m, 0);
+  for (int s : guess) guessed[s] = 1;
+  for (int r = 0; r < qp.m; ++r) {
+    if (qp.row_stage[r] != qp.N - 1 || (qp.row_kind[r] != QpRowKind::kState && qp.row_kind[r] != QpRowKind::kInput))
+      continue;
+    const int before = qp.ShiftedRow(r);
+    if (before >= 0 && guessed[before]) guess.push_back(r);
+  }
   return guess;
 }
 
