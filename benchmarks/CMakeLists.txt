@@ -11,3 +11,4 @@ ecodrive_add_benchmark(certify_benchmark SOURCES certify_benchmark.cc LIBS ecodr
 ecodrive_add_benchmark(train_pipeline_benchmark SOURCES train_pipeline_benchmark.cc LIBS ecodrive_experiment)
 ecodrive_add_benchmark(evaluation_benchmark SOURCES evaluation_benchmark.cc LIBS ecodrive_experiment)
 target_compile_definitions(evaluation_benchmark PRIVATE ECODRIVE_SOURCE_DIR="${ECODRIVE_ROOT}")
+ecodrive_add_benchmark(vec_env_benchmark SOURCES vec_env_benchmark.cc LIBS ecodrive_env)
