@@ -18,7 +18,7 @@ set_target_properties(ecodrive_config ecodrive_world ecodrive_geometry ecodrive_
   PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(ECODRIVE_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
-pybind11_add_module(ecodrive_python_core
+pybind11_add_module(ecodrive_python_core NO_EXTRAS  # no LTO: a faster link, the work is in the static libraries
   bindings/module.cc
   bindings/config_binding.cc
   bindings/vec_env_binding.cc

@@ -215,3 +215,22 @@ def test_bad_inputs_raise_clear_errors():
         ecodrive.VecEnv(ecodrive.load_config(QUICK_CONFIG, overrides=["world.scenario=A"]), 1)
     with pytest.raises(TypeError, match="config"):
         ecodrive.VecEnv(42, 1)
+
+
+def test_full_throttle_collides_uncertified_and_is_kept_safe_certified():
+    config = ecodrive.load_config(QUICK_CONFIG)
+    env = ecodrive.VecEnv(config, 1, certified=False)  # the rl baseline: a collision ends the episode
+    env.reset()
+    for _ in range(40):
+        _, reward, terminated, truncated, info = env.step(np.array([3.0]))
+        if terminated[0]:
+            break
+    assert terminated[0] and not truncated[0] and info["collision"][0]
+    assert reward[0] == config["world.reward.collision_penalty"]
+    assert env.step(np.array([0.0]))[4]["reset"][0]
+    certified = ecodrive.VecEnv(config, 1, certified=True)
+    certified.reset()
+    for _ in range(40):
+        _, _, terminated, _, info = certified.step(np.array([3.0]))
+        assert not terminated[0] and not info["collision"][0] and not info["violation"][0]
+        assert info["u_safe"][0] < 3.0
