@@ -106,15 +106,16 @@ inline RunStats RunLoop(const TubeMpc& mpc, const DynamicsConfig& dyn, const std
     if (r.status == CertificationStatus::kCertified) {
       ++st.certified;
       st.fast += r.fast_path;
-      // The plan's own constraints: KKT-verified points are feasible to 1e-8, an unpolished
-      // Ipopt point is accepted when feasible to 1e-5 (TubeMpc's documented tolerance).
+      // The plan's own constraints hold exactly (no tolerance): the solver accepts only
+      // points with G z ≤ h in floating point, backed off by a margin far above the rounding
+      // of re-evaluating them here in another order.
       for (int i = 0; i < N; ++i) {
-        EXPECT_LE(s.Xbar.MaxViolation(r.plan.xbar.row(i).transpose()), 1e-5);
-        EXPECT_LE(r.plan.ubar(i), s.Ubar(1) + 1e-5);
-        EXPECT_GE(r.plan.ubar(i), s.Ubar(0) - 1e-5);
+        EXPECT_LE(s.Xbar.MaxViolation(r.plan.xbar.row(i).transpose()), 0.0);
+        EXPECT_LE(r.plan.ubar(i), s.Ubar(1));
+        EXPECT_GE(r.plan.ubar(i), s.Ubar(0));
       }
-      EXPECT_LE(s.Xf.MaxViolation(r.plan.xbar.row(N).transpose()), 1e-5);
-      EXPECT_LE(s.Z.MaxViolation(x - r.xbar0), 1e-5);
+      EXPECT_LE(s.Xf.MaxViolation(r.plan.xbar.row(N).transpose()), 0.0);
+      EXPECT_LE(s.Z.MaxViolation(x - r.xbar0), 0.0);
       // Dynamics of the plan.
       for (int i = 0; i < N; ++i) {
         const Eigen::Vector2d nx = A * r.plan.xbar.row(i).transpose() + Bc * r.plan.ubar(i) + B * req.predicted_ap(i);
