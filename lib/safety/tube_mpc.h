@@ -6,11 +6,11 @@
 /// pure RMPC) and predictions ā_p(·|k), TubeMpc::Certify solves
 ///   min Σ_{i<N} x̄ᵢᵀQx̄ᵢ + ūᵢᵀRūᵢ + x̄_NᵀPx̄_N + R_l(ū₀ − u_L)²
 ///   s.t. x̄ᵢ₊₁ = A x̄ᵢ + B_c ūᵢ + B ā_p(i|k), x̄ᵢ ∈ X̄, ūᵢ ∈ Ū, x̄_N ∈ X_f, x(k) ∈ x̄₀ ⊕ Z
-/// and applies u_s = ū₀* + K (x(k) − x̄₀*) ∈ U. Solution path: a KKT-verified dual
-/// active-set solve warm-started from the env's previous active set (fast path), else
-/// Ipopt. If neither certifies, the shifted previous plan ū*_{j|k−j} + K(x − x̄*_{j|k−j})
-/// (clipped to U), then K x clipped to U, is applied and reported; the RL action is never
-/// applied uncertified.
+/// and applies u_s = ū₀* + K (x(k) − x̄₀*) ∈ U. Solution path (mpc.solver): the verified
+/// dual active set warm-started from the env's previous active set (active_set, default), or
+/// Ipopt polished by it (ipopt, the reference). If neither certifies, the shifted previous
+/// plan ū*_{j|k−j} + K(x − x̄*_{j|k−j}) (clipped to U), then K x clipped to U, is applied and
+/// reported; the RL action is never applied uncertified.
 
 #include <Eigen/Dense>
 
