@@ -83,7 +83,7 @@ class VecEnv {
 
   /// Returned observations [E × dim] (SPEC §7 order, m and m/s), and the other outputs.
   const double* obs() const { return obs_.data(); }
-  /// Every output array (obs, reward, terminated, truncated and the info fields).
+  /// Every output array: obs, reward, terminated, truncated (in this order), then the info fields.
   const std::vector<VecEnvField>& fields() const { return fields_; }
 
   /// Car-following states x(k) = [x1 (m), x2 (m/s)] of every env, out[e × 2 + i].

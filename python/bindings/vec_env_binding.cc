@@ -49,11 +49,8 @@ py::array Copy(const VecEnvField& f, int num_envs) {
   return view;
 }
 
-const VecEnvField& Field(const VecEnv& env, const std::string& name) {
-  for (const auto& f : env.fields())
-    if (f.name == name) return f;
-  throw std::logic_error("VecEnv has no field " + name);
-}
+/// fields() starts with obs, reward, terminated, truncated (VecEnv's documented order).
+enum FieldIndex { kObs = 0, kReward = 1, kTerminated = 2, kTruncated = 3 };
 
 /// The per-env values of reset option `key`: a scalar for every env or a sequence of E.
 template <class T>
@@ -111,7 +108,7 @@ py::dict Info(py::handle self) {
   const VecEnv& env = Env(self);
   py::dict info;
   for (const auto& f : env.fields()) {
-    if (f.name == "obs" || f.name == "reward" || f.name == "terminated" || f.name == "truncated") continue;
+    if (&f - env.fields().data() <= kTruncated) continue;  // returned on their own
     info[py::str(f.name)] = View(f, env.num_envs(), self);
   }
   dict["_info"] = info;
@@ -126,7 +123,7 @@ py::object ResetPy(py::handle self, std::optional<std::uint64_t> seed, std::opti
     py::gil_scoped_release release;
     env.Reset(seed, options ? &per_env : nullptr);
   }
-  return py::make_tuple(Copy(Field(env, "obs"), env.num_envs()), Info(self));
+  return py::make_tuple(Copy(env.fields()[kObs], env.num_envs()), Info(self));
 }
 
 py::object StepPy(py::handle self, py::handle actions) {
@@ -145,8 +142,9 @@ py::object StepPy(py::handle self, py::handle actions) {
     py::gil_scoped_release release;
     env.Step(a.data());
   }
-  return py::make_tuple(Copy(Field(env, "obs"), E), Copy(Field(env, "reward"), E), Copy(Field(env, "terminated"), E),
-                        Copy(Field(env, "truncated"), E), Info(self));
+  const auto& f = env.fields();
+  return py::make_tuple(Copy(f[kObs], E), Copy(f[kReward], E), Copy(f[kTerminated], E), Copy(f[kTruncated], E),
+                        Info(self));
 }
 
 }  // namespace
