@@ -44,11 +44,11 @@ void RunEvaluate(const EvaluateOptions& o) {
   const auto summary = WriteEvaluationSummaries(result, config, o.out);
   std::cout << "evaluate: " << result.rows.size() << " episodes (" << result.cases.cases.size() << " cases) in "
             << result.wall_time_s << " s on " << result.ranks << " rank(s) x " << result.threads << " threads";
-  if (result.ranks > 1) {
-    std::cout << " (each rank's share:";
-    for (double t : result.rank_work_s) std::cout << " " << t;
-    std::cout << " s)";
-  }
+  std::cout << " (each rank's share: wall";
+  for (double t : result.rank_work_s) std::cout << " " << t;
+  std::cout << " s, CPU";
+  for (double t : result.rank_cpu_s) std::cout << " " << t;
+  std::cout << " s)";
   std::cout << "\n";
   for (const auto& s : summary)
     std::cout << "  " << s.controller << " (d0 " << s.d0 << " m): holistic kJ/km least " << s.least << ", most "

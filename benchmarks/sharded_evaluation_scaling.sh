@@ -7,7 +7,10 @@
 # Runs configs/eval_paper.yaml with the results/ policies on MAX_CASES evenly spaced drivers
 # (x 5 controllers x 2 d0). The calibration is done once beforehand and copied into each
 # output directory, so both timings are of the cases alone (the `evaluate:` line) and of the
-# whole process (`real`).
+# whole process (`real`). On a machine shared with other work, the CPU time of each rank's
+# share (also printed) shows the split independently of the load: with 2 idle cores the
+# wall time follows the largest share's CPU time. Use `--bind-to none` on a loaded machine
+# (OpenMPI pins 2 ranks to cores 0 and 1 by default).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 ranks=${1:-2} cases=${2:-80} build=${3:-$root/build}
@@ -31,7 +34,7 @@ run() {  # NAME LAUNCHER...
   echo "  $name: process wall time $(awk "BEGIN { printf \"%.1f\", $t1 - $t0 }") s"
 }
 run one_rank
-run "ranks_$ranks" mpirun --oversubscribe -n "$ranks"
+run "ranks_$ranks" mpirun --oversubscribe --bind-to none -n "$ranks"
 for f in cases.csv summary.csv; do
   cmp -s "$work/one_rank/$f" "$work/ranks_$ranks/$f" && echo "  $f: identical" || echo "  $f: DIFFERS"
 done

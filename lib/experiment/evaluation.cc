@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -371,10 +372,15 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
     for (int j = 0; j < static_cast<int>(specs.size()); ++j)
       for (int d = 0; d < static_cast<int>(d0s.size()); ++d) jobs.push_back({c, j, d});
   result.rows.resize(jobs.size());
-  // This rank's share: jobs i ≡ rank (mod size), which mixes cases and controllers evenly.
+  // This rank's share: the jobs dealt out in rounds of `size`, the direction reversed every
+  // round, which mixes cases, controllers and d0 evenly (plain i mod size would give one rank
+  // every d0 = 0 run when a case has an even number of runs).
   std::vector<std::size_t> mine;
-  for (std::size_t i = static_cast<std::size_t>(comm.rank()); i < jobs.size(); i += static_cast<std::size_t>(comm.size()))
-    mine.push_back(i);
+  const std::size_t k = static_cast<std::size_t>(comm.size());
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const std::size_t pos = i % k, dealt = (i / k) % 2 == 0 ? pos : k - 1 - pos;
+    if (dealt == static_cast<std::size_t>(comm.rank())) mine.push_back(i);
+  }
 
   const int threads = std::max(1, std::min<int>(config.eval.threads, static_cast<int>(std::max<std::size_t>(1, mine.size()))));
   result.threads = threads;
@@ -458,6 +464,7 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
     }
   };
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t cpu0 = std::clock();  // CPU time of this process (all its threads)
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
@@ -471,9 +478,16 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
   for (std::size_t i : mine) own.emplace_back(i, std::move(result.rows[i]));
   const std::string own_bytes = CaseResultsToBytes(own);
   const double work_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   comm.Barrier();  // ranks done early wait idle here, not spinning inside the gather
   const std::vector<std::string> shards = comm.AllGather(own_bytes);
-  for (const std::string& t : comm.AllGather(CsvNumber(work_s))) result.rank_work_s.push_back(std::stod(t));
+  for (const std::string& t : comm.AllGather(CsvNumber(work_s) + " " + CsvNumber(cpu_s))) {
+    std::istringstream in(t);
+    double w = 0.0, c = 0.0;
+    in >> w >> c;
+    result.rank_work_s.push_back(w);
+    result.rank_cpu_s.push_back(c);
+  }
   result.row_ranks.assign(jobs.size(), -1);
   for (int r = 0; r < static_cast<int>(shards.size()); ++r)
     for (auto& [i, row] : CaseResultsFromBytes(shards[static_cast<std::size_t>(r)])) {

@@ -95,8 +95,9 @@ struct EvaluationOptions {
   std::ostream* progress = nullptr;    ///< progress bar (nullptr: none)
   bool live_progress = false;
   bool write_trajectories = true;      ///< for the cases nearest eval.trajectory_time_headways
-  /// The ranks sharing this evaluation (nullptr: this process alone). Rank r runs the jobs
-  /// i ≡ r (mod size); the rows are gathered on every rank; rank 0 writes the files.
+  /// The ranks sharing this evaluation (nullptr: this process alone). The jobs are dealt to
+  /// the ranks in rounds (direction reversed every round); the rows are gathered on every
+  /// rank; rank 0 writes the files.
   distributed::Communicator* communicator = nullptr;
 };
 
@@ -111,7 +112,8 @@ struct EvaluationResult {
   int threads = 1;           ///< per rank
   int ranks = 1;
   std::vector<int> row_ranks;  ///< the rank that ran each row
-  std::vector<double> rank_work_s;  ///< each rank's time for its own share, s
+  std::vector<double> rank_work_s;  ///< each rank's wall time for its own share, s
+  std::vector<double> rank_cpu_s;   ///< each rank's CPU time for its share (all threads), s
   std::int64_t steps = 0;    ///< simulated steps in total
 };
 

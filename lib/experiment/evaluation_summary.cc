@@ -135,7 +135,9 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
   if (result.rank_work_s.size() > 1) {
     o << "; each rank's share took";
     for (double t : result.rank_work_s) o << " " << Fixed(t, 1);
-    o << " s";
+    o << " s (CPU";
+    for (double t : result.rank_cpu_s) o << " " << Fixed(t, 1);
+    o << " s)";
   }
   o << "\n\n";
 

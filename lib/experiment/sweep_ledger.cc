@@ -57,7 +57,10 @@ fs::path SweepLedger::LogPath(const SweepJob& job) const { return out_ / "logs" 
 
 bool SweepLedger::IsDone(const SweepJob& job) const {
   const std::string want = job.Description();
+  // A finished job, and a started training run (it would resume under the other config);
+  // an unfinished evaluation or report is simply redone with the new description.
   for (const char* kind : {"spec", "done"}) {
+    if (std::string(kind) == "spec" && job.kind != SweepJob::Kind::kTrain) continue;
     const fs::path p = state_ / kind / Key(job);
     if (fs::exists(p) && ReadFileBytes(p) != want)
       throw ConfigError("sweep: job '" + job.id + "' in '" + out_.string() +
@@ -80,7 +83,7 @@ bool SweepLedger::Claim(const SweepJob& job, int rank) {
   ::close(fd);
   if (!ok) throw std::runtime_error("sweep: cannot write claim '" + p.string() + "'");
   const fs::path spec = state_ / "spec" / Key(job);
-  if (!fs::exists(spec)) WriteFileAtomically(spec, job.Description());
+  if (!fs::exists(spec) || job.kind != SweepJob::Kind::kTrain) WriteFileAtomically(spec, job.Description());
   return true;
 }
 

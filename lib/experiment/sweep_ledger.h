@@ -28,8 +28,9 @@ class SweepLedger {
   SweepLedger(const SweepLedger&) = delete;
   SweepLedger& operator=(const SweepLedger&) = delete;
 
-  /// Whether `job` finished in an earlier run or attempt. Throws ConfigError when its
-  /// directory was started or finished by a different job description (the sweep file changed).
+  /// Whether `job` finished in an earlier run or attempt. Throws ConfigError when it finished
+  /// under a different job description (the sweep file changed), or, for a training run, was
+  /// started under one (resuming it would mix two configs).
   bool IsDone(const SweepJob& job) const;
   /// Claims `job` for this rank in this attempt; false when another rank has it. Records the
   /// job's description on its first start (checked by IsDone later).
