@@ -1,4 +1,5 @@
-// Td3Agent: one update against a hand-computed target and Adam step, delayed policy update,
+// Td3Agent: one update against a hand-computed target and Adam step, twelve updates against
+// autograd with torch::optim::Adam, delayed policy update,
 // soft target rate, exploration schedule, reproducibility, exact save/load, a small task.
 
 #include <gtest/gtest.h>
@@ -113,6 +114,65 @@ TEST_P(Td3UpdateTest, UpdatesMatchHandComputedTd3Step) {
   EXPECT_LT((Flatten(*agent.actor()).to(torch::kFloat64) - expected_actor).abs().max().item<double>(), 5e-8);
   EXPECT_EQ(agent.actor_optimizer().step_count(), 1);
   EXPECT_EQ(agent.critic_optimizer().step_count(), 2);
+}
+
+/// Twelve updates on changing batches against an independent TD3 in autograd with
+/// torch::optim::Adam (Adam's first step is ≈ θ − lr·sign(g) and blind to the gradient's
+/// magnitude; later steps weigh each gradient against the earlier ones through m and v).
+TEST_P(Td3UpdateTest, TwelveUpdatesMatchAutogradWithTorchOptimAdam) {
+  const int d = GetParam();
+  Td3Config c;
+  c.hidden = {32, 16};
+  c.target_noise = 0.0;
+  c.actor_lr = 1e-3;  // large steps, so that a wrong gradient would move far from the reference
+  c.critic_lr = 2e-3;
+  Td3Agent agent(c, d, 7);
+  const ObservationNormalizer& norm = agent.normalizer();
+  Actor actor = CopyActor(agent.actor()), actor_t = CopyActor(agent.actor_target());
+  TwinCritic critic = CopyCritic(agent.critic()), critic_t = CopyCritic(agent.critic_target());
+  torch::optim::Adam actor_opt(actor->parameters(), torch::optim::AdamOptions(c.actor_lr));
+  torch::optim::Adam critic_opt(critic->parameters(), torch::optim::AdamOptions(c.critic_lr));
+  const torch::Tensor actor_start = Flatten(*actor), critic_start = Flatten(*critic);
+  auto max_diff = [](const torch::Tensor& a, const torch::Tensor& b) {
+    return (a.to(torch::kFloat64) - b.to(torch::kFloat64)).abs().max().item<double>();
+  };
+  for (int t = 1; t <= 12; ++t) {
+    const ReplayBatch batch = MakeBatch(8, d, 100 + t);
+    const torch::Tensor sn = (batch.obs - norm.OffsetTensor()) / norm.ScaleTensor();
+    const torch::Tensor sn_next = (batch.next_obs - norm.OffsetTensor()) / norm.ScaleTensor();
+    torch::Tensor y;
+    {
+      torch::NoGradGuard g;
+      const TwinCriticOutput qt = critic_t->forward(sn_next, actor_t->forward(sn_next).action.clamp(-3.0, 3.0));
+      y = batch.reward + c.gamma * (1.0 - batch.done) * torch::min(qt.q1, qt.q2);
+    }
+    critic_opt.zero_grad();
+    const TwinCriticOutput q = critic->forward(sn, batch.action);
+    ((q.q1 - y).pow(2).mean() + (q.q2 - y).pow(2).mean()).backward();
+    critic_opt.step();
+    if (t % c.policy_delay == 0) {
+      actor_opt.zero_grad();
+      (-critic->forward(sn, actor->forward(sn).action).q1.mean()).backward();
+      actor_opt.step();
+      torch::NoGradGuard g;
+      for (auto [target, online] : {std::pair<torch::nn::Module*, torch::nn::Module*>{actor_t.get(), actor.get()},
+                                    {critic_t.get(), critic.get()}}) {
+        auto tp = target->parameters();
+        auto op = online->parameters();
+        for (std::size_t i = 0; i < tp.size(); ++i) tp[i].add_(c.target_rate * (op[i] - tp[i]));
+      }
+    }
+    agent.Update(batch);
+    EXPECT_LT(max_diff(Flatten(*agent.critic()), Flatten(*critic)), 2e-5) << "update " << t;
+    EXPECT_LT(max_diff(Flatten(*agent.actor()), Flatten(*actor)), 2e-5) << "update " << t;
+    EXPECT_LT(max_diff(Flatten(*agent.critic_target()), Flatten(*critic_t)), 2e-5) << "update " << t;
+    EXPECT_LT(max_diff(Flatten(*agent.actor_target()), Flatten(*actor_t)), 2e-5) << "update " << t;
+  }
+  // The parameters moved far beyond the tolerance (12 and 6 Adam steps of about lr each).
+  EXPECT_GT(max_diff(Flatten(*actor), actor_start), 3e-3);
+  EXPECT_GT(max_diff(Flatten(*critic), critic_start), 1e-2);
+  EXPECT_EQ(agent.actor_optimizer().step_count(), 6);
+  EXPECT_EQ(agent.critic_optimizer().step_count(), 12);
 }
 
 INSTANTIATE_TEST_SUITE_P(ObsDims, Td3UpdateTest, ::testing::Values(5, 3));
