@@ -38,8 +38,7 @@ int RunTrain(const TrainOptions& o) {
     options.run_dir = o.resume;
     config.data_dir = o.config.data_dir;  // only --data-dir may change on resume
   } else {
-    if (o.config.path.empty()) throw std::runtime_error("train needs a CONFIG (or --resume RUN_DIR)");
-    config = o.config.Load();
+    config = o.config.Load();  // no CONFIG: the embedded defaults (the paper's run)
     options.run_dir = o.out.empty() ? std::filesystem::path("runs") / config.name : std::filesystem::path(o.out);
   }
   options.messages = &std::cerr;

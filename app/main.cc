@@ -29,7 +29,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help/--version exit 0; every command-line mistake (unknown option, missing file,
+    // bad value) is a user error: exit 2 like every other one, not CLI11's own codes.
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const ecodrive::app::CommandExit& e) {
     return e.code;
   } catch (const std::exception& e) {

@@ -1,6 +1,8 @@
 #pragma once
 /// @file Numeric bounds attached to config fields, checked when a config is loaded.
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -14,28 +16,51 @@ struct Bounds {
   bool lo_open = false;
   bool hi_open = false;
 
+  /// Non-finite values (NaN, ±inf) are never contained: an infinite gain or step passes
+  /// "> 0" but breaks every computation after it.
   bool Contains(double x) const {
-    if (!(x == x)) return false;  // NaN is never valid
+    if (!std::isfinite(x)) return false;
     const bool above = lo_open ? x > lo : x >= lo;
     const bool below = hi_open ? x < hi : x <= hi;
     return above && below;
   }
-  std::string Describe() const {
+  /// An end point as text: integers in full (2147483647, not 2.14748e+09), others as %g.
+  static std::string Number(double x) {
+    std::ostringstream s;
+    if (x == std::floor(x) && std::fabs(x) < 1e18) {
+      s << static_cast<long long>(x);
+    } else {
+      s << x;
+    }
+    return s.str();
+  }
+  /// In words, e.g. "a finite number > 0" or, with noun "an integer", "an integer in [1, 10]".
+  std::string Describe(const char* noun = "a finite number") const {
     std::ostringstream s;
     const bool has_lo = lo > -std::numeric_limits<double>::infinity();
     const bool has_hi = hi < std::numeric_limits<double>::infinity();
     if (has_lo && has_hi) {
-      s << "a number in " << (lo_open ? "(" : "[") << lo << ", " << hi << (hi_open ? ")" : "]");
+      s << noun << " in " << (lo_open ? "(" : "[") << Number(lo) << ", " << Number(hi) << (hi_open ? ")" : "]");
     } else if (has_lo) {
-      s << "a number " << (lo_open ? "> " : ">= ") << lo;
+      s << noun << " " << (lo_open ? "> " : ">= ") << Number(lo);
     } else if (has_hi) {
-      s << "a number " << (hi_open ? "< " : "<= ") << hi;
+      s << noun << " " << (hi_open ? "< " : "<= ") << Number(hi);
     } else {
-      s << "a finite number";
+      s << noun;
     }
     return s.str();
   }
 };
+
+/// The intersection of two intervals (a field's bounds with the range of its C++ type).
+inline Bounds Intersect(const Bounds& a, const Bounds& b) {
+  Bounds r;
+  r.lo = std::max(a.lo, b.lo);
+  r.lo_open = (a.lo == r.lo && a.lo_open) || (b.lo == r.lo && b.lo_open);
+  r.hi = std::min(a.hi, b.hi);
+  r.hi_open = (a.hi == r.hi && a.hi_open) || (b.hi == r.hi && b.hi_open);
+  return r;
+}
 
 inline Bounds Any() { return {}; }
 inline Bounds Positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }

@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "lib/config/yaml_reader.h"
@@ -11,14 +12,18 @@
 namespace ecodrive {
 namespace {
 
-// Sets root[a][b][c] = value for the key path "a.b.c" (creating mappings as needed).
-void ApplyOverride(YAML::Node root, const std::string& assignment) {
+// Sets root[a][b][c] = value for the key path "a.b.c" (creating mappings as needed) and
+// records the override as the source of that key.
+void ApplyOverride(YAML::Node root, const std::string& assignment, YamlSource& source) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
     throw ConfigError("--set '" + assignment + "': expected KEY.PATH=VALUE");
   }
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
+  if (text.find_first_not_of(" \t") == std::string::npos) {
+    throw ConfigError("--set '" + assignment + "': empty value (expected KEY.PATH=VALUE; an empty value would silently mean the default)");
+  }
   YAML::Node value;
   try {
     value = YAML::Load(text);
@@ -41,6 +46,7 @@ void ApplyOverride(YAML::Node root, const std::string& assignment) {
     chain.push_back(chain.back()[parts[i]]);
   }
   chain.back()[parts.back()] = value;
+  source.AddOverride(key, assignment);
 }
 
 }  // namespace
@@ -48,23 +54,32 @@ void ApplyOverride(YAML::Node root, const std::string& assignment) {
 ExperimentConfig LoadExperimentConfig(const std::string& path,
                                       const std::vector<std::string>& overrides) {
   YAML::Node root(YAML::NodeType::Map);
-  std::string source = "<embedded defaults>";
+  auto source = std::make_shared<YamlSource>();
+  source->file = "<embedded defaults>";
   if (!path.empty()) {
     std::ifstream in(path);
     if (!in) throw ConfigError(path + ": cannot open config file");
+    std::vector<YAML::Node> documents;
     try {
-      root = YAML::Load(in);
+      documents = YAML::LoadAll(in);
     } catch (const YAML::ParserException& e) {
       throw ConfigError(path + ": not valid YAML: " + e.what());
     }
-    if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-    source = path;
+    // An empty file would silently mean a full paper-length run on the defaults.
+    if (documents.empty() || documents.front().IsNull()) {
+      throw ConfigError(path + ": the config file is empty (expected a mapping of keys; give no CONFIG for the embedded defaults)");
+    }
+    if (documents.size() > 1) {
+      throw ConfigError(path + ": holds " + std::to_string(documents.size()) +
+                        " YAML documents ('---'); a config is one document");
+    }
+    root = documents.front();
+    source->file = path;
   }
-  if (!root.IsMap()) throw ConfigError(source + ": expected a mapping at the top level");
-  for (const auto& o : overrides) ApplyOverride(root, o);
-  if (!overrides.empty()) source += " (with --set overrides)";
+  if (!root.IsMap()) throw ConfigError(source->file + ": expected a mapping at the top level");
+  for (const auto& o : overrides) ApplyOverride(root, o, *source);
   ExperimentConfig config;
-  YamlReader reader(root, "", source);
+  YamlReader reader(root, "", std::shared_ptr<const YamlSource>(source));
   config.Visit(reader);
   reader.Finish();
   return config;

@@ -1,11 +1,15 @@
 #pragma once
 /// @file Strict YAML → config-struct reader. Config structs describe their fields
 /// once in a `template <class V> void Visit(V& v)` member; this visitor reads them,
-/// rejecting unknown keys, wrong types and out-of-range values with the key path.
+/// rejecting unknown and duplicate keys, empty values, wrong types and out-of-range values
+/// (on the field's C++ type: an int never wraps around) with the key path and its source.
 
 #include <yaml-cpp/yaml.h>
 
 #include <initializer_list>
+#include <limits>
+#include <map>
+#include <memory>
 #include <set>
 #include <string>
 #include <type_traits>
@@ -13,6 +17,7 @@
 
 #include "lib/config/bounds.h"
 #include "lib/config/config_error.h"
+#include "lib/core/number_text.h"
 
 namespace ecodrive {
 
@@ -22,6 +27,19 @@ template <class T>
 struct IsVisitable<T, std::void_t<decltype(std::declval<T&>().Visit(std::declval<int&>()))>>
     : std::true_type {};
 
+/// Where the YAML of one config came from: a file (or the embedded defaults) and the
+/// `--set` overrides applied on top of it, so that a message cites the one that set a key.
+struct YamlSource {
+  std::string file;  ///< file name, or "<embedded defaults>"
+  /// Dotted key path → the `--set` text that set it (a key below it came from it too).
+  std::map<std::string, std::string> overrides;
+
+  /// Records `assignment` ("a.b=v") as the source of `key_path` and everything below it.
+  void AddOverride(const std::string& key_path, const std::string& assignment);
+  /// The `--set` text that set `key_path` (or a mapping above it); nullptr: the file.
+  const std::string* OverrideOf(const std::string& key_path) const;
+};
+
 /// Reads one YAML mapping into a config struct through its Visit member.
 class YamlReader {
  public:
@@ -29,13 +47,15 @@ class YamlReader {
   /// @param path   dotted key path of this mapping ("" at the root)
   /// @param source where the YAML came from, for messages (file name)
   YamlReader(YAML::Node node, std::string path, std::string source);
+  /// As above, with the file and the `--set` overrides the node was assembled from.
+  YamlReader(YAML::Node node, std::string path, std::shared_ptr<const YamlSource> source);
 
   template <class T>
   void Field(const char* key, T& value, Bounds bounds = Any()) {
     YAML::Node child;
     if (!Take(key, child)) return;
     if constexpr (IsVisitable<T>::value) {
-      if (!child.IsMap() && !child.IsNull()) Fail(key, "a mapping", child);
+      if (!child.IsMap()) Fail(key, "a mapping", child);
       YamlReader nested(child, Join(key), source_);
       value.Visit(nested);
       nested.Finish();
@@ -43,25 +63,19 @@ class YamlReader {
       value = Scalar<bool>(key, child, "true or false");
     } else if constexpr (std::is_same_v<T, std::string>) {
       value = Scalar<std::string>(key, child, "a string");
-    } else if constexpr (std::is_integral_v<T>) {
-      const long long v = Scalar<long long>(key, child, "an integer");
-      if (!bounds.Contains(static_cast<double>(v))) Fail(key, "an integer, " + bounds.Describe(), child);
-      value = static_cast<T>(v);
-    } else if constexpr (std::is_floating_point_v<T>) {
-      const double v = Scalar<double>(key, child, "a number");
-      if (!bounds.Contains(v)) Fail(key, bounds.Describe(), child);
-      value = static_cast<T>(v);
+    } else if constexpr (std::is_arithmetic_v<T>) {
+      value = Number<T>(key, child, bounds);
     } else {  // std::vector of numbers or strings
       if (!child.IsSequence()) Fail(key, "a list", child);
       T out;
       for (std::size_t i = 0; i < child.size(); ++i) {
         using E = typename T::value_type;
         const std::string item = std::string(key) + "[" + std::to_string(i) + "]";
-        E e = Scalar<E>(item.c_str(), child[i], std::is_same_v<E, std::string> ? "a string" : "a number");
-        if constexpr (std::is_arithmetic_v<E>) {
-          if (!bounds.Contains(static_cast<double>(e))) Fail(item.c_str(), bounds.Describe(), child[i]);
+        if constexpr (std::is_same_v<E, std::string>) {
+          out.push_back(Scalar<E>(item.c_str(), child[i], "a string"));
+        } else {
+          out.push_back(Number<E>(item.c_str(), child[i], bounds));
         }
-        out.push_back(e);
       }
       value = out;
     }
@@ -73,14 +87,19 @@ class YamlReader {
   /// A cross-field condition; `expected` says what must hold, in words.
   void Check(bool ok, const char* key, const std::string& expected);
 
-  /// Rejects keys of this mapping that no field consumed.
+  /// Rejects keys of this mapping that no field consumed, and keys given twice.
   void Finish() const;
 
  private:
-  /// Marks `key` as known; true (and `child` set) when the mapping has a non-null value.
+  /// Marks `key` as known; true (and `child` set) when the mapping has the key. A key
+  /// without a value gives a null `child`, which every reader rejects ("got nothing"):
+  /// silently keeping the default would hide the mistake.
   bool Take(const char* key, YAML::Node& child);
   std::string Join(const char* key) const;
+  /// "FILE" or "--set 'a.b=v'": where the value at key path `full` came from.
+  std::string Where(const std::string& full) const;
   [[noreturn]] void Fail(const char* key, const std::string& expected, const YAML::Node& got) const;
+
   template <class T>
   T Scalar(const char* key, const YAML::Node& n, const char* expected) const {
     if (!n.IsScalar()) Fail(key, expected, n);
@@ -91,9 +110,30 @@ class YamlReader {
     }
   }
 
+  /// An integer is parsed in its own type (out of range: an error, never a wrap-around);
+  /// a real must be finite. Both must lie in `bounds`.
+  template <class T>
+  T Number(const char* key, const YAML::Node& n, const Bounds& bounds) const {
+    if constexpr (std::is_integral_v<T>) {
+      const Bounds type_range{static_cast<double>(std::numeric_limits<T>::min()),
+                              static_cast<double>(std::numeric_limits<T>::max())};
+      const std::string expected = Intersect(bounds, type_range).Describe("an integer");
+      if (!n.IsScalar()) Fail(key, expected, n);
+      const auto v = number_text::ParseInteger<T>(n.Scalar());
+      if (!v || !bounds.Contains(static_cast<double>(*v))) Fail(key, expected, n);
+      return *v;
+    } else {
+      static_assert(std::is_same_v<T, double>, "real config values are doubles");
+      if (!n.IsScalar()) Fail(key, bounds.Describe(), n);
+      const auto v = number_text::ParseReal(n.Scalar());
+      if (!v || !bounds.Contains(*v)) Fail(key, bounds.Describe(), n);
+      return *v;
+    }
+  }
+
   YAML::Node node_;
   std::string path_;
-  std::string source_;
+  std::shared_ptr<const YamlSource> source_;
   std::set<std::string> taken_;
 };
 

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <string>
 
 namespace ecodrive {
@@ -74,6 +77,102 @@ TEST(ConfigLoader, ResolvedYamlRoundTrips) {
   EXPECT_EQ(ToYaml(a), ToYaml(b));
   EXPECT_DOUBLE_EQ(b.world.reward.alpha_c, 0.000123);
   EXPECT_EQ(b.name, "x");
+}
+
+
+bool Has(const std::string& msg, const std::string& part) { return msg.find(part) != std::string::npos; }
+
+// D1: an integer is range-checked in its own type, never narrowed from a wider one.
+TEST(ConfigLoader, IntegerBeyondItsTypeIsRejectedNotWrappedAround) {
+  const std::string int_max = std::to_string(std::numeric_limits<int>::max());
+  const std::string two_pow_32 = std::to_string(std::int64_t{1} << 32);  // wraps to 0 in an int
+  const std::string episodes = ErrorOf("", {"train.episodes=" + two_pow_32});
+  EXPECT_TRUE(Has(episodes, "train.episodes")) << episodes;
+  EXPECT_TRUE(Has(episodes, "[1, " + int_max + "]")) << episodes;
+  EXPECT_TRUE(Has(episodes, two_pow_32)) << episodes;
+  // 2^32 + 10 would wrap to 10.
+  const std::string horizon = ErrorOf(WriteTemp("wrap.yaml", "mpc:\n  horizon: " + std::to_string((std::int64_t{1} << 32) + 10) + "\n"));
+  EXPECT_TRUE(Has(horizon, "mpc.horizon")) << horizon;
+  EXPECT_TRUE(Has(horizon, "(line 2)")) << horizon;
+  EXPECT_FALSE(ErrorOf("", {"train.checkpoint.every_episodes=" + two_pow_32}).empty());
+  EXPECT_FALSE(ErrorOf("", {"td3.hidden=[8, " + two_pow_32 + "]"}).empty());
+  // The largest value of the type itself is accepted; one more is not.
+  EXPECT_EQ(LoadExperimentConfig("", {"train.episodes=" + int_max}).train.episodes, std::numeric_limits<int>::max());
+  const std::int64_t seed_max = std::numeric_limits<std::int64_t>::max();
+  EXPECT_EQ(LoadExperimentConfig("", {"seed=" + std::to_string(seed_max)}).seed, seed_max);
+  EXPECT_TRUE(Has(ErrorOf("", {"seed=9223372036854775808"}), "key 'seed'"));
+  EXPECT_EQ(LoadExperimentConfig("", {"eval.leader_time_headways=[+1.5]"}).eval.leader_time_headways[0], 1.5);
+  // Not integers: a fraction, an exponent, hex.
+  for (const char* v : {"2.5", "1e3", "0x10", "12abc"}) {
+    EXPECT_TRUE(Has(ErrorOf("", {std::string("mpc.horizon=") + v}), "an integer")) << v;
+  }
+}
+
+// D10: a non-finite real passes no bound (".inf > 0" was accepted) and the key is named.
+TEST(ConfigLoader, NonFiniteRealsAreRejectedWithTheKey) {
+  for (const char* v : {".inf", "-.inf", ".nan", "1e400", "inf"}) {
+    const std::string msg = ErrorOf("", {std::string("mpc.q1=") + v});
+    EXPECT_TRUE(Has(msg, "mpc.q1")) << v << ": " << msg;
+    EXPECT_TRUE(Has(msg, "finite")) << v << ": " << msg;
+  }
+  EXPECT_FALSE(ErrorOf("", {"mpc.x1_min=.inf"}).empty());  // even with no bounds at all
+  EXPECT_FALSE(ErrorOf("", {"eval.leader_time_headways=[1.0, .nan]"}).empty());
+  // A denormal is a finite number.
+  const double denormal = std::numeric_limits<double>::denorm_min();
+  EXPECT_EQ(LoadExperimentConfig("", {"world.initial.speed_diff_pc=5e-324"}).world.initial.speed_diff_pc, denormal);
+}
+
+// D8: a key given twice and a second document are errors, not "the first one wins".
+TEST(ConfigLoader, DuplicateKeysAndExtraDocumentsAreRejected) {
+  const std::string top = ErrorOf(WriteTemp("dup.yaml", "seed: 1\nname: a\nseed: 2\n"));
+  EXPECT_TRUE(Has(top, "'seed'")) << top;
+  EXPECT_TRUE(Has(top, "lines 1 and 3")) << top;
+  const std::string nested = ErrorOf(WriteTemp("dup2.yaml", "mpc:\n  horizon: 10\n  horizon: 20\n"));
+  EXPECT_TRUE(Has(nested, "mpc.horizon")) << nested;
+  const std::string docs = ErrorOf(WriteTemp("docs.yaml", "seed: 1\n---\nseed: 2\n"));
+  EXPECT_TRUE(Has(docs, "2 YAML documents")) << docs;
+}
+
+// D9: an empty value is an error, not a silent reset to the default.
+TEST(ConfigLoader, EmptyValuesAndEmptyFilesAreRejected) {
+  const std::string set = ErrorOf("", {"seed="});
+  EXPECT_TRUE(Has(set, "--set 'seed='")) << set;
+  EXPECT_TRUE(Has(set, "empty value")) << set;
+  const std::string key = ErrorOf(WriteTemp("empty_key.yaml", "name: x\nseed:\n"));
+  EXPECT_TRUE(Has(key, "key 'seed'")) << key;
+  EXPECT_TRUE(Has(key, "got nothing")) << key;
+  const std::string map = ErrorOf(WriteTemp("empty_map.yaml", "world:\nseed: 3\n"));
+  EXPECT_TRUE(Has(map, "key 'world'")) << map;
+  const std::string file = ErrorOf(WriteTemp("empty.yaml", "# only a comment\n"));
+  EXPECT_TRUE(Has(file, "empty")) << file;
+  EXPECT_TRUE(Has(ErrorOf("", {"td3.hidden=[8, ~]"}), "td3.hidden[1]"));
+  // An empty string is a value.
+  EXPECT_EQ(LoadExperimentConfig("", {"name=''"}).name, "");
+}
+
+// D19: an error in a --set value cites that --set, not a line of the config file.
+TEST(ConfigLoader, OverrideErrorsCiteTheOverrideNotAFileLine) {
+  const std::string path = WriteTemp("lines.yaml", "name: a\nseed: 3\nmpc:\n  horizon: 10\n");
+  const std::string range = ErrorOf(path, {"mpc.horizon=0"});
+  EXPECT_TRUE(Has(range, "--set 'mpc.horizon=0'")) << range;
+  EXPECT_FALSE(Has(range, "line")) << range;
+  const std::string unknown = ErrorOf(path, {"mpc.horizn=3"});
+  EXPECT_TRUE(Has(unknown, "--set 'mpc.horizn=3'")) << unknown;
+  EXPECT_FALSE(Has(unknown, "(line")) << unknown;
+  // A mapping set by --set is the source of the keys below it.
+  const std::string nested = ErrorOf(path, {"mpc={horizon: -1}"});
+  EXPECT_TRUE(Has(nested, "--set 'mpc={horizon: -1}'")) << nested;
+  // With overrides present, an error in the file still cites the file and its line.
+  const std::string in_file = ErrorOf(WriteTemp("bad_line.yaml", "name: a\nmpc:\n  horizon: 0\n"), {"seed=4"});
+  EXPECT_TRUE(Has(in_file, "bad_line.yaml: key 'mpc.horizon'")) << in_file;
+  EXPECT_TRUE(Has(in_file, "(line 3)")) << in_file;
+}
+
+TEST(ConfigLoader, EveryShippedConfigLoads) {
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(ECODRIVE_SOURCE_DIR) + "/configs")) {
+    if (entry.path().extension() != ".yaml") continue;
+    EXPECT_EQ(ErrorOf(entry.path().string()), "") << entry.path();
+  }
 }
 
 }  // namespace

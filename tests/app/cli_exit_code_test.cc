@@ -1,0 +1,38 @@
+// Every user error of the `ecodrive` command line exits 2 (the README's promise), whether
+// CLI11 or a config check finds it; --help exits 0.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <string>
+
+namespace {
+
+const std::string kBinary = std::string(ECODRIVE_BINARY_DIR) + "/bin/ecodrive";
+
+int ExitCode(const std::string& args) {
+  const int status = std::system((kBinary + " " + args + " >/dev/null 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(CliExitCode, CommandLineMistakesExitTwo) {
+  EXPECT_EQ(ExitCode("config --no-such-option"), 2);            // CLI11: 109
+  EXPECT_EQ(ExitCode("config /no/such/config.yaml"), 2);        // CLI11 ExistingFile: 105
+  EXPECT_EQ(ExitCode("train --resume /no/such/run_dir"), 2);    // CLI11 ExistingDirectory: 105
+  EXPECT_EQ(ExitCode("no-such-command"), 2);
+  EXPECT_EQ(ExitCode(""), 2);  // a subcommand is required
+}
+
+TEST(CliExitCode, ConfigErrorsExitTwo) {
+  EXPECT_EQ(ExitCode("config --set train.episodes=4294967296"), 2);
+  EXPECT_EQ(ExitCode("config --set seed="), 2);
+  EXPECT_EQ(ExitCode("config --set mpc.q1=.inf"), 2);
+}
+
+TEST(CliExitCode, HelpAndAValidConfigExitZero) {
+  EXPECT_EQ(ExitCode("--help"), 0);
+  EXPECT_EQ(ExitCode("config --set train.episodes=2147483647"), 0);
+}
+
+}  // namespace
