@@ -18,6 +18,7 @@ add_library(ecodrive_experiment
   checkpoint.cc
   checkpoint_store.cc
   run_directory.cc
+  run_lock.cc
   metrics_log.cc
   progress_reporter.cc
   stop_signal.cc

@@ -8,23 +8,33 @@
 ///                             status / qp = CertificationStatus / QpOutcome enum index
 ///                             (-1: rl, no certification), x before and after, u_rl, u_safe
 ///   RUN_DIR/policy.pt         final TorchScript policy
+///   RUN_DIR/train.lock        flock held by the one trainer writing the run (RunLock)
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 
 #include "lib/config/experiment_config.h"
+#include "lib/experiment/run_lock.h"
 
 namespace ecodrive {
 
 class RunDirectory {
  public:
-  /// Creates a new run: refuses (std::runtime_error) an existing non-empty directory,
-  /// so finished or interrupted runs are never overwritten (resume those with Open).
-  /// Writes config.yaml atomically.
+  /// Who may write the run while this object lives.
+  enum class Access {
+    kRead,   ///< reading its files (export); no lock
+    kTrain,  ///< the one trainer: holds RUN_DIR/train.lock (throws if another trainer holds it)
+  };
+
+  /// Creates a new run for training (Access::kTrain): refuses (std::runtime_error) an
+  /// existing non-empty directory, so finished or interrupted runs are never overwritten
+  /// (resume those with Open). Writes config.yaml atomically.
   static RunDirectory Create(const std::filesystem::path& root, const ExperimentConfig& config);
 
-  /// Opens an existing run for resuming; throws if it has no config.yaml.
-  static RunDirectory Open(const std::filesystem::path& root);
+  /// Opens an existing run; throws if it has no config.yaml, or for Access::kTrain if
+  /// another trainer holds its lock.
+  static RunDirectory Open(const std::filesystem::path& root, Access access = Access::kRead);
 
   /// The run's config, read back from config.yaml (the same values Create wrote).
   ExperimentConfig LoadConfig() const;
@@ -43,6 +53,7 @@ class RunDirectory {
  private:
   explicit RunDirectory(std::filesystem::path root) : root_(std::move(root)) {}
   std::filesystem::path root_;
+  std::shared_ptr<const RunLock> lock_;  // Access::kTrain (shared by copies of this object)
 };
 
 /// Hash identifying the experiment a checkpoint belongs to: Fnv1a64 of ToYaml(config)

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "lib/config/config_loader.h"
 #include "lib/experiment/atomic_file.h"
 #include "lib/experiment/checksum.h"
@@ -63,6 +65,33 @@ TEST(RunDirectory, CreatesResolvedConfigAndRefusesToOverwrite) {
   EXPECT_NO_THROW(RunDirectory::Create(root, config));
   fs::remove_all(root);
   EXPECT_THROW(RunDirectory::Open(root), std::runtime_error);
+}
+
+// D2: one trainer per run directory; the lock goes with the trainer (here: the object).
+TEST(RunDirectory, ASecondTrainerOnTheSameRunIsRefused) {
+  const fs::path root = TempPath("locked");
+  ExperimentConfig config;
+  {
+    const RunDirectory first = RunDirectory::Create(root, config);
+    try {
+      RunDirectory::Open(root, RunDirectory::Access::kTrain);
+      FAIL() << "two trainers on one run directory";
+    } catch (const std::runtime_error& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("in use by another ecodrive train"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("pid " + std::to_string(::getpid())), std::string::npos) << msg;
+    }
+    EXPECT_NO_THROW(RunDirectory::Open(root));  // reading (export) needs no lock
+  }
+  // Released with its holder: the run can be resumed now, and then locks again.
+  const RunDirectory resumed = RunDirectory::Open(root, RunDirectory::Access::kTrain);
+  EXPECT_THROW(RunDirectory::Open(root, RunDirectory::Access::kTrain), std::runtime_error);
+  fs::remove_all(root);
+  // A directory holding only a lock file (a trainer failed before writing) counts as empty.
+  fs::create_directories(root);
+  { RunLock lock(root); }
+  EXPECT_NO_THROW(RunDirectory::Create(root, config));
+  fs::remove_all(root);
 }
 
 TEST(RunDirectory, ConfigHashIgnoresDataDirButNotExperimentKeys) {

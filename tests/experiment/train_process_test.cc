@@ -17,6 +17,7 @@
 #include "lib/experiment/atomic_file.h"
 #include "lib/experiment/checkpoint.h"
 #include "lib/experiment/episode_record.h"
+#include "lib/experiment/run_lock.h"
 #include "lib/experiment/validation_tracker.h"
 #include "tests/experiment/test_paths.h"
 
@@ -130,6 +131,43 @@ TEST_F(TrainProcess, SigtermWritesACheckpointExits143AndResumesExactly) {
   ASSERT_FALSE(fs::exists(run / "policy.pt"));
   EXPECT_EQ(Wait(Spawn(ResumeArgs(run))), 0);
   ExpectSameRun(ref_, run);
+  fs::remove_all(run);
+}
+
+// D2: a `--resume` while the run is still training is refused (exit 2) and leaves the
+// running trainer alone: it goes on, and its metrics.csv has each episode once, in order
+// (two writers interleaved rows and made the episode numbers go backwards).
+TEST(TrainProcessLock, ResumeWhileTrainingIsRefusedAndDoesNotDisturbTheRun) {
+  const fs::path run = TempRun("locked");
+  std::vector<std::string> args = TrainArgs(run);
+  args.push_back("--set");
+  args.push_back("train.episodes=100000");  // runs until it is stopped below
+  const pid_t pid = Spawn(args);
+  ASSERT_TRUE(WaitForFile(pid, run / "checkpoints" / "ckpt-00000002.bin")) << "run ended too early";
+  // Before the lock the second trainer ran on (here: forever); after 120 s it is a failure.
+  const pid_t second = Spawn(ResumeArgs(run));
+  int status = 0;
+  for (int i = 0; i < 1200 && ::waitpid(second, &status, WNOHANG) == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  if (::kill(second, 0) == 0 && ::waitpid(second, &status, WNOHANG) == 0) {
+    ::kill(second, SIGKILL);
+    ::waitpid(second, &status, 0);
+    ADD_FAILURE() << "a second trainer ran on the same run directory";
+  }
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2);
+  EXPECT_EQ(::waitpid(pid, &status, WNOHANG), 0) << "the first trainer ended";
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(Wait(pid), 143);
+  std::istringstream metrics(ReadFileBytes(run / "metrics.csv"));
+  std::string line;
+  std::getline(metrics, line);
+  ASSERT_EQ(line.rfind("episode,", 0), 0u) << line;
+  int expected = 0;
+  while (std::getline(metrics, line)) EXPECT_EQ(std::stoi(line.substr(0, line.find(','))), expected++);
+  EXPECT_GT(expected, 2);
+  // Stopped, the run can be resumed again: the lock went with its process.
+  EXPECT_NO_THROW(RunLock{run});
   fs::remove_all(run);
 }
 
