@@ -2,7 +2,8 @@
 //
 // Exit codes: 0 = every episode done (policy.pt written); 130 / 143 = stopped by SIGINT /
 // SIGTERM after writing a checkpoint (continue with --resume); 2 = error before or during
-// training (message on stderr).
+// training (message on stderr); 3 = the training diverged (a NaN/inf loss, parameter or
+// action; nothing of the diverged state written).
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -61,7 +62,9 @@ int RunTrain(const TrainOptions& o) {
             << ProgressReporter::FormatDuration(t.total) << " (act " << t.act << " s, certify " << t.certify
             << " s, world " << t.world << " s, learn " << t.learn << " s, validation " << t.validate
             << " s, checkpoints " << t.checkpoint << " s)\n";
-  if (result.outcome == TrainResult::Outcome::kFinished) {
+  if (result.outcome == TrainResult::Outcome::kDiverged) {
+    std::cerr << "ecodrive train: error: " << result.divergence << "\n";
+  } else if (result.outcome == TrainResult::Outcome::kFinished) {
     std::cerr << "ecodrive train: done; policy " << (options.run_dir / "policy.pt").string() << "\n";
     if (result.best_episode >= 0) {
       std::cerr << "ecodrive train: best validated policy (after " << result.best_episode << " episodes, score "
@@ -81,7 +84,8 @@ void RegisterTrainCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "train",
       "Train the TD3 agent (rmpc_rl: certified; rl: unfiltered) into a run directory.\n"
-      "Exit code 0 when done, 130/143 after SIGINT/SIGTERM (checkpoint written; resume with --resume), 2 on error.");
+      "Exit code 0 when done, 130/143 after SIGINT/SIGTERM (checkpoint written; resume with --resume), 2 on error,\n"
+      "3 when the training diverged (NaN/inf losses, weights or actions).");
   o->config.AddTo(cmd);
   cmd->add_option("--out", o->out, "run directory to create (default: runs/<config name>); must not exist or be empty");
   cmd->add_option("--resume", o->resume, "continue RUN_DIR from its newest valid checkpoint")->check(CLI::ExistingDirectory);

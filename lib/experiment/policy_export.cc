@@ -20,6 +20,12 @@ namespace {
 
 void ExportActor(const Actor& actor, const ObservationNormalizer& normalizer, const ExperimentConfig& config,
                  const std::filesystem::path& path) {
+  for (const auto& p : actor->parameters()) {
+    if (!torch::isfinite(p).all().item<bool>()) {
+      throw std::runtime_error("refusing to export a policy with non-finite weights to '" + path.string() +
+                               "' (its training diverged)");
+    }
+  }
   char hash[32];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(RunConfigHash(config)));
   const PolicyMetadata metadata = MakePolicyMetadata(actor->obs_dim(), config.train.algorithm, hash);

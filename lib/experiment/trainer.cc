@@ -54,6 +54,7 @@ struct EnvAccumulator {
 
 int TrainResult::ExitCode() const {
   if (outcome == Outcome::kStopped && stop_signal > 0) return 128 + stop_signal;
+  if (outcome == Outcome::kDiverged) return kDivergedExitCode;
   return 0;
 }
 
@@ -93,6 +94,9 @@ struct Trainer::State {
   std::vector<CertifiedAction> certified;
   StepBatch batch;
   Clock::time_point session_start;
+  /// Set when a loss, a parameter or an action became non-finite (what and where): the run
+  /// stops and never writes that state.
+  std::string divergence;
 
   void Build();
   void StartFresh();
@@ -106,6 +110,10 @@ struct Trainer::State {
   double WallTime() const { return wall_offset + Seconds(session_start, Clock::now()); }
   void Note(const std::string& text) const {
     if (options.messages) *options.messages << "ecodrive train: " << text << "\n";
+  }
+  void Diverged(const std::string& what) {
+    if (divergence.empty()) divergence = what + " after " + std::to_string(updates) + " updates (" +
+                                         std::to_string(episodes_done) + " episodes done)";
   }
 };
 
@@ -296,6 +304,11 @@ void Trainer::State::Restore(const Checkpoint& c) {
 
 std::string Trainer::State::WriteCheckpoint(TrainTimeSplit* time) {
   if (!options.write_checkpoints) return {};
+  // Never replace finite checkpoints by a diverged state (the store prunes the oldest).
+  if (!agent->ParametersFinite()) {
+    Diverged("a network parameter is not finite");
+    return {};
+  }
   const auto t0 = Clock::now();
   last_checkpoint_episodes = episodes_done;
   const auto path = store->Write(Snapshot());
@@ -312,7 +325,7 @@ Trainer::Trainer(const ExperimentConfig& config, const TrainerOptions& options)
   LimitMathThreads(1);
   if (options.run_dir.empty()) throw std::runtime_error("no run directory given (--out RUN_DIR)");
   if (options.resume) {
-    s.run = RunDirectory::Open(options.run_dir);
+    s.run = RunDirectory::Open(options.run_dir, RunDirectory::Access::kTrain);
     s.config = s.run->LoadConfig();
     if (!config.data_dir.empty() && config.data_dir != s.config.data_dir) s.config.data_dir = config.data_dir;
   } else {
@@ -385,8 +398,22 @@ TrainResult Trainer::Run() {
       result.best_episode = s.validation->best_episode();
       result.best_score = s.validation->best_score();
     }
-    if (progress && outcome != TrainResult::Outcome::kAborted) progress->Finish(s.episodes_done, s.transitions, summary);
+    const bool ended_early = outcome == TrainResult::Outcome::kAborted || outcome == TrainResult::Outcome::kDiverged;
+    if (progress && !ended_early) progress->Finish(s.episodes_done, s.transitions, summary);
     return result;
+  };
+  // The state is not finite: stop without writing it. Checkpoints hold finite states only.
+  auto diverged = [&] {
+    result.divergence = "training diverged: " + s.divergence + ". Nothing of the diverged state was written";
+    if (s.last_checkpoint_episodes > 0) {
+      result.divergence += "; the newest checkpoint (" + std::to_string(s.last_checkpoint_episodes) +
+                           " episodes) is finite";
+    }
+    std::ostringstream hint;
+    hint << ". Lower td3.actor_lr / td3.critic_lr (now " << td3.actor_lr << " / " << td3.critic_lr
+         << ") or check the reward scale (world.reward)";
+    result.divergence += hint.str();
+    return finish_result(TrainResult::Outcome::kDiverged);
   };
 
   while (s.episodes_done < total) {
@@ -399,6 +426,7 @@ TrainResult Trainer::Run() {
     if (StopRequested() || (s.options.stop_after_steps >= 0 && result.session_steps >= s.options.stop_after_steps)) {
       result.stop_signal = StopSignalNumber();
       result.last_checkpoint = s.WriteCheckpoint(&result.time);
+      if (!s.divergence.empty()) return diverged();
       s.Note("stopped by request; checkpoint " + result.last_checkpoint + " (resume with --resume)");
       return finish_result(TrainResult::Outcome::kStopped);
     }
@@ -407,6 +435,12 @@ TrainResult Trainer::Run() {
     auto t0 = Clock::now();
     s.world->Observations(s.obs.data());
     s.agent->Act(s.obs.data(), s.E, s.actions_f.data());
+    for (int e = 0; e < s.E; ++e) {
+      if (!std::isfinite(s.actions_f[e])) {
+        s.Diverged("the actor's action for env " + std::to_string(e) + " is " + std::to_string(s.actions_f[e]));
+        return diverged();
+      }
+    }
     for (int e = 0; e < s.E; ++e) {
       if (!s.active[e]) {
         s.u_rl[e] = 0.0;
@@ -485,6 +519,7 @@ TrainResult Trainer::Run() {
       if (!s.agent->CanUpdate()) continue;
       for (int u = 0; u < td3.updates_per_transition; ++u) {
         for (const MetricRecord& m : s.agent->Update()) {
+          if (!std::isfinite(m.value)) s.Diverged("TD3 " + m.name + " is " + std::to_string(m.value));
           if (m.name == "critic_loss") {
             s.critic_sum += m.value;
             ++s.critic_n;
@@ -500,6 +535,7 @@ TrainResult Trainer::Run() {
     }
     auto t4 = Clock::now();
     result.time.learn += Seconds(t3, t4);
+    if (!s.divergence.empty()) return diverged();
 
     // 5. Finished episodes (world summaries come in env order).
     for (const EpisodeSummary& summary_e : s.batch.finished) {
@@ -530,12 +566,17 @@ TrainResult Trainer::Run() {
     const int every = s.config.train.checkpoint.every_episodes;
     if (s.episodes_done / every > s.last_checkpoint_episodes / every && s.episodes_done < total) {
       result.last_checkpoint = s.WriteCheckpoint(nullptr);  // timed just below
+      if (!s.divergence.empty()) return diverged();
     }
     result.time.checkpoint += Seconds(t4, t5) + Seconds(t6, Clock::now());
     if (progress) progress->Update(s.episodes_done, s.transitions, summary);
   }
 
   result.last_checkpoint = s.WriteCheckpoint(&result.time);
+  if (!s.divergence.empty() || (s.options.export_policy && !s.agent->ParametersFinite())) {
+    s.Diverged("a network parameter is not finite");
+    return diverged();
+  }
   if (s.options.export_policy) ExportPolicy(s.run->policy_path());
   return finish_result(TrainResult::Outcome::kFinished);
 }

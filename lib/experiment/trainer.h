@@ -45,7 +45,9 @@ struct TrainTimeSplit {
 };
 
 struct TrainResult {
-  enum class Outcome { kFinished, kStopped, kAborted };
+  /// kDiverged: a TD3 loss, a network parameter or an action became NaN/±inf; the run
+  /// stopped without writing that state (no checkpoint, no policy), see `divergence`.
+  enum class Outcome { kFinished, kStopped, kAborted, kDiverged };
   Outcome outcome = Outcome::kFinished;
   int stop_signal = 0;            ///< SIGINT/SIGTERM number when stopped by a signal
   std::int64_t episodes_done = 0; ///< run totals (including before a resume)
@@ -58,7 +60,12 @@ struct TrainResult {
   /// train.validation: the best validated policy so far (episode −1: none).
   std::int64_t best_episode = -1;
   double best_score = 0.0;
-  /// 0 when finished; 128 + signal after a signal stop (130 SIGINT, 143 SIGTERM).
+  /// kDiverged: what became non-finite, where, and what to change.
+  std::string divergence;
+  /// Exit code of the process exits with after Run.
+  static constexpr int kDivergedExitCode = 3;
+  /// 0 when finished; 128 + signal after a signal stop (130 SIGINT, 143 SIGTERM);
+  /// kDivergedExitCode (3) when the training diverged.
   int ExitCode() const;
 };
 

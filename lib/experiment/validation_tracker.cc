@@ -1,6 +1,7 @@
 #include "lib/experiment/validation_tracker.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <istream>
 #include <ostream>
@@ -35,8 +36,9 @@ ValidationResult ValidationTracker::Validate(Td3Agent& agent, std::int64_t episo
   const ValidationResult r =
       validator_.Run([&agent](const float* obs, int count, float* actions) { agent.Act(obs, count, actions); });
   last_validated_episodes_ = episodes_done;
+  // A non-finite policy (the certifier replaces its NaN actions by the RMPC) is never the best.
   const bool eligible = episodes_done >= config_.train.validation.start_episode && r.collisions == 0 &&
-                        r.constraint_violations == 0;
+                        r.constraint_violations == 0 && std::isfinite(r.score) && agent.ParametersFinite();
   const bool best = eligible && (!has_best() || r.score > best_.score);
   if (best) {
     best_.score = r.score;

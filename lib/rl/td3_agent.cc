@@ -305,4 +305,11 @@ std::vector<float> Td3Agent::ActorParameters() const {
   return std::vector<float>(p, p + flat.numel());
 }
 
+bool Td3Agent::ParametersFinite() const {
+  for (const auto* f : {actor_flat_.get(), actor_target_flat_.get(), critic_flat_.get(), critic_target_flat_.get()}) {
+    if (!torch::isfinite(f->flat()).all().item<bool>()) return false;
+  }
+  return true;
+}
+
 }  // namespace ecodrive

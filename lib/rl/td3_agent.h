@@ -104,6 +104,9 @@ class Td3Agent {
   /// A copy of the online actor's parameters, flat float32 in parameters() order (e.g. the
   /// best validated policy of a run).
   std::vector<float> ActorParameters() const;
+  /// True when every parameter of the online and target networks is finite (a diverged
+  /// update, e.g. from a huge learning rate, leaves NaN or ±inf weights).
+  bool ParametersFinite() const;
   /// Number of Update calls so far (critic steps); actor steps = update_count / policy_delay.
   int64_t update_count() const { return update_count_; }
 

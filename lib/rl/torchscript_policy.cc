@@ -126,6 +126,13 @@ TorchScriptPolicy::TorchScriptPolicy(const std::string& path) {
   metadata_.algorithm = module_.attr("algorithm").toStringRef();
   metadata_.config_hash = module_.attr("config_hash").toStringRef();
   metadata_json_ = extra["metadata.json"];
+  // A diverged training run's NaN weights would act as NaN, which the certifier turns into
+  // the pure RMPC: an evaluation would report "the policy" with no trace of it.
+  for (const auto& p : module_.parameters()) {
+    if (!torch::isfinite(p).all().item<bool>()) {
+      throw std::runtime_error("policy '" + path + "' has non-finite weights (its training diverged); refusing to use it");
+    }
+  }
   module_.eval();
 }
 

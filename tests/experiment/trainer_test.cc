@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
 #include "lib/config/config_loader.h"
@@ -221,6 +222,85 @@ TEST(Trainer, BadInputFailsBeforeTheRunDirectoryIsCreated) {
   WriteFileAtomically(a / "something", "x");
   EXPECT_THROW(Trainer(ok, Options(a)), std::runtime_error);
   fs::remove_all(a);
+}
+
+/// Whether the agent stored in checkpoint file `ckpt` has finite networks.
+bool CheckpointAgentFinite(const ExperimentConfig& c, const fs::path& ckpt) {
+  const ParsedCheckpoint parsed = ParseCheckpoint(ReadFileBytes(ckpt));
+  EXPECT_EQ(parsed.status, CheckpointStatus::kOk) << ckpt;
+  Td3Agent agent(c.td3, 5, 1);
+  std::istringstream in(parsed.checkpoint.Get("agent"));
+  agent.Load(in);
+  return agent.ParametersFinite();
+}
+
+// D3: huge learning rates make TD3 diverge; the run stops with kDiverged (exit code 3), keeps
+// its finite checkpoints, writes no diverged one and exports no policy.
+TEST(Trainer, DivergedTrainingStopsAndNeverWritesTheDivergedState) {
+  for (const char* algorithm : {"rmpc_rl", "rl"}) {
+    ExperimentConfig c = SmallConfig(algorithm);
+    c.td3.actor_lr = 1e30;
+    c.td3.critic_lr = 1e30;
+    c.td3.warmup_transitions = 100;  // first update after >= 5 episodes: checkpoints exist
+    c.train.episodes = 60;           // rl episodes end at a collision: enough to reach it
+    c.train.validation.every_episodes = 1;
+    const fs::path run = TempRun(std::string("diverged_") + algorithm);
+    TrainerOptions o = Options(run);
+    o.export_policy = true;
+    TrainResult r;
+    {
+      Trainer t(c, o);
+      r = t.Run();
+    }
+    EXPECT_EQ(r.outcome, TrainResult::Outcome::kDiverged) << algorithm;
+    EXPECT_EQ(r.ExitCode(), TrainResult::kDivergedExitCode);
+    EXPECT_NE(r.divergence.find("td3.actor_lr"), std::string::npos) << r.divergence;
+    EXPECT_LT(r.episodes_done, c.train.episodes);
+    EXPECT_FALSE(fs::exists(run / "policy.pt"));
+    std::vector<fs::path> checkpoints;
+    for (const auto& e : fs::directory_iterator(run / "checkpoints")) checkpoints.push_back(e.path());
+    ASSERT_FALSE(checkpoints.empty()) << algorithm;
+    for (const fs::path& ckpt : checkpoints) EXPECT_TRUE(CheckpointAgentFinite(c, ckpt)) << ckpt;
+    // Every best validated policy came from a finite agent (validated before any update).
+    if (fs::exists(run / "best_policy.pt")) {
+      EXPECT_NO_THROW(TorchScriptPolicy((run / "best_policy.pt").string()));
+    }
+    // Resuming restores the newest finite checkpoint and diverges again, the same way.
+    Trainer resumed(ExperimentConfig{}, Options(run, /*resume=*/true));
+    EXPECT_GE(resumed.episodes_done(), 4);
+    const TrainResult again = resumed.Run();
+    EXPECT_EQ(again.outcome, TrainResult::Outcome::kDiverged);
+    EXPECT_EQ(again.divergence, r.divergence);
+    fs::remove_all(run);
+  }
+}
+
+// D3: a non-finite policy cannot be exported or loaded (evaluate, simulate).
+TEST(Trainer, NonFinitePoliciesAreNeitherExportedNorLoaded) {
+  ExperimentConfig c = SmallConfig("rmpc_rl");
+  const fs::path dir = TempRun("nan_policy");
+  fs::create_directories(dir);
+  Td3Agent agent(c.td3, 5, 3);
+  ExportTrainedPolicy(agent, c, dir / "finite.pt");
+  EXPECT_NO_THROW(TorchScriptPolicy((dir / "finite.pt").string()));
+  std::vector<float> nan_actor = agent.ActorParameters();
+  nan_actor[nan_actor.size() / 2] = std::nanf("");
+  EXPECT_THROW(ExportTrainedPolicy(agent, nan_actor, c, dir / "nan.pt"), std::runtime_error);
+  EXPECT_FALSE(fs::exists(dir / "nan.pt"));
+  // A file written by another tool (here: the module builder, bypassing the export check).
+  {
+    torch::NoGradGuard no_grad;
+    Actor copy(agent.actor()->obs_dim(), agent.actor()->hidden(), agent.actor()->action_max());
+    copy->parameters()[0].fill_(std::numeric_limits<float>::infinity());
+    ExportPolicy(copy, agent.normalizer(), MakePolicyMetadata(5, "rmpc_rl", "x"), (dir / "inf.pt").string());
+  }
+  try {
+    TorchScriptPolicy((dir / "inf.pt").string());
+    FAIL() << "loaded a policy with infinite weights";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("non-finite weights"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
 }
 
 TEST(Trainer, ExportedPolicyActsLikeTheCheckpointedActor) {
