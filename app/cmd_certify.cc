@@ -3,10 +3,12 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 
 #include "app/commands.h"
 #include "app/config_options.h"
+#include "lib/experiment/atomic_file.h"
 #include "lib/safety/certify_csv.h"
 #include "lib/safety/tube_mpc.h"
 
@@ -27,16 +29,18 @@ void RegisterCertifyCommand(CLI::App& app) {
     const TubeMpc mpc(config.mpc, config.world.dynamics);
     std::ifstream f(*in);
     if (!f) throw std::runtime_error("cannot read " + *in);
-    CertifyCsvSummary sum;
+    // The whole result first: malformed input (exit 2) leaves no output, never a partial
+    // file that looks complete; --out is replaced atomically.
+    std::ostringstream result;
+    const CertifyCsvSummary sum = CertifyCsv(mpc, f, *in, result);
     if (out->empty()) {
-      sum = CertifyCsv(mpc, f, *in, std::cout);
+      std::cout << result.str();
     } else {
-      std::ofstream o(*out);
-      if (!o) throw std::runtime_error("cannot write " + *out);
-      sum = CertifyCsv(mpc, f, *in, o);
+      WriteFileAtomically(*out, result.str());
     }
     std::cerr << "certify: " << sum.rows << " rows, " << sum.certified << " certified, " << sum.not_certified
-              << " not certified (fallback/infeasible), " << sum.fast_path << " by the fast path\n";
+              << " not certified (fallback/infeasible/invalid_input), " << sum.invalid_input
+              << " invalid_input (a non-finite number), " << sum.fast_path << " by the fast path\n";
   });
 }
 

@@ -1,14 +1,15 @@
 #include "lib/safety/certify_csv.h"
 
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
+#include <optional>
 #include <iomanip>
 #include <istream>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
+
+#include "lib/core/number_text.h"
 
 namespace ecodrive {
 namespace {
@@ -33,37 +34,57 @@ std::vector<std::string> SplitCsv(const std::string& line) {
   return cells;
 }
 
-[[noreturn]] void Fail(const std::string& name, int row, const std::string& column, const std::string& what) {
+// `where` is "header (line 1)" or "row R (line L)": R is the output's `row` column.
+[[noreturn]] void Fail(const std::string& name, const std::string& where, const std::string& column,
+                       const std::string& what) {
   std::ostringstream m;
-  m << name << ": row " << row;
+  m << name << ": " << where;
   if (!column.empty()) m << ", column " << column;
   m << ": " << what;
   throw std::runtime_error(m.str());
 }
 
-double ParseFinite(const std::string& cell, const std::string& name, int row, const std::string& column) {
-  if (cell.empty()) Fail(name, row, column, "empty cell (expected a number)");
-  errno = 0;
-  char* end = nullptr;
-  const double v = std::strtod(cell.c_str(), &end);
-  if (end != cell.c_str() + cell.size() || errno == ERANGE) Fail(name, row, column, "'" + cell + "' is not a number");
-  if (!std::isfinite(v)) Fail(name, row, column, "'" + cell + "' is not a finite number");
-  return v;
+const std::string kHeader = "header (line 1)";
+
+// A number, possibly non-finite (nan, inf, or beyond ±1.8e308): such a row is certified
+// as invalid_input, not an error. Text that is no number is malformed input.
+double ParseCell(const std::string& cell, const std::string& name, const std::string& where, const std::string& column) {
+  if (cell.empty()) Fail(name, where, column, "empty cell (expected a number)");
+  const std::optional<double> v = number_text::ParseReal(cell);
+  if (!v) Fail(name, where, column, "'" + cell + "' is not a number");
+  return *v;
 }
+
+// Finite values with 12 digits; a non-finite input as nan / inf / -inf (never empty, which
+// would read as "pure RMPC" in the u_rl column).
+std::string Cell(double v) {
+  std::ostringstream s;
+  if (std::isnan(v)) {
+    s << "nan";
+  } else if (std::isinf(v)) {
+    s << (v > 0 ? "inf" : "-inf");
+  } else {
+    s << std::setprecision(12) << v;
+  }
+  return s.str();
+}
+
+// Outputs that do not exist for this row (no plan, pure RMPC's u_rl) are empty.
+std::string OptionalCell(double v) { return std::isfinite(v) ? Cell(v) : std::string(); }
 
 }  // namespace
 
 CertifyCsvSummary CertifyCsv(const TubeMpc& mpc, std::istream& in, const std::string& name, std::ostream& out) {
   const int N = mpc.horizon();
   std::string line;
-  if (!std::getline(in, line)) Fail(name, 1, "", "empty file (expected a header x1,x2,u_rl[,ap_0,...])");
+  if (!std::getline(in, line)) Fail(name, kHeader, "", "empty file (expected a header x1,x2,u_rl[,ap_0,...])");
   const std::vector<std::string> header = SplitCsv(line);
   int c_x1 = -1, c_x2 = -1, c_u = -1;
   std::vector<int> c_ap;
   for (int c = 0; c < static_cast<int>(header.size()); ++c) {
     const std::string& h = header[c];
     auto take = [&](int* slot) {
-      if (*slot >= 0) Fail(name, 1, h, "duplicate column");
+      if (*slot >= 0) Fail(name, kHeader, h, "duplicate column");
       *slot = c;
     };
     if (h == "x1") {
@@ -74,36 +95,37 @@ CertifyCsvSummary CertifyCsv(const TubeMpc& mpc, std::istream& in, const std::st
       take(&c_u);
     } else if (h.rfind("ap_", 0) == 0) {
       const std::string expect = "ap_" + std::to_string(c_ap.size());
-      if (h != expect) Fail(name, 1, h, "prediction columns must be ap_0, ap_1, ... in order (expected " + expect + ")");
-      if (static_cast<int>(c_ap.size()) >= N) Fail(name, 1, h, "more prediction columns than the horizon N = " + std::to_string(N));
+      if (h != expect) Fail(name, kHeader, h, "prediction columns must be ap_0, ap_1, ... in order (expected " + expect + ")");
+      if (static_cast<int>(c_ap.size()) >= N) Fail(name, kHeader, h, "more prediction columns than the horizon N = " + std::to_string(N));
       c_ap.push_back(c);
     } else {
-      Fail(name, 1, h, "unknown column (expected x1, x2, u_rl, ap_0..ap_" + std::to_string(N - 1) + ")");
+      Fail(name, kHeader, h, "unknown column (expected x1, x2, u_rl, ap_0..ap_" + std::to_string(N - 1) + ")");
     }
   }
-  if (c_x1 < 0) Fail(name, 1, "x1", "missing required column");
-  if (c_x2 < 0) Fail(name, 1, "x2", "missing required column");
-  if (c_u < 0) Fail(name, 1, "u_rl", "missing required column (cells may be empty: pure RMPC)");
+  if (c_x1 < 0) Fail(name, kHeader, "x1", "missing required column");
+  if (c_x2 < 0) Fail(name, kHeader, "x2", "missing required column");
+  if (c_u < 0) Fail(name, kHeader, "u_rl", "missing required column (cells may be empty: pure RMPC)");
 
   out << "row,x1,x2,u_rl,u_safe,status,qp,xbar0_1,xbar0_2,ubar0,cost,iterations,fast_path,solve_us\n";
-  out << std::setprecision(12);
   CertifyCsvSummary sum;
   TubeMpcWorkspace ws;
-  int row = 1;
+  int line_number = 1, row = 0;
   while (std::getline(in, line)) {
+    ++line_number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank line: no row
     ++row;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank line
+    const std::string where = "row " + std::to_string(row) + " (line " + std::to_string(line_number) + ")";
     const std::vector<std::string> cells = SplitCsv(line);
     if (cells.size() != header.size()) {
-      Fail(name, row, "", "has " + std::to_string(cells.size()) + " cells, the header has " + std::to_string(header.size()));
+      Fail(name, where, "", "has " + std::to_string(cells.size()) + " cells, the header has " + std::to_string(header.size()));
     }
     CertifyRequest req;
-    req.x = Eigen::Vector2d(ParseFinite(cells[c_x1], name, row, "x1"), ParseFinite(cells[c_x2], name, row, "x2"));
-    if (!cells[c_u].empty()) req.u_rl = ParseFinite(cells[c_u], name, row, "u_rl");
+    req.x = Eigen::Vector2d(ParseCell(cells[c_x1], name, where, "x1"), ParseCell(cells[c_x2], name, where, "x2"));
+    if (!cells[c_u].empty()) req.u_rl = ParseCell(cells[c_u], name, where, "u_rl");
     req.predicted_ap.resize(c_ap.size());
-    for (std::size_t i = 0; i < c_ap.size(); ++i) req.predicted_ap(i) = ParseFinite(cells[c_ap[i]], name, row, header[c_ap[i]]);
+    for (std::size_t i = 0; i < c_ap.size(); ++i) req.predicted_ap(i) = ParseCell(cells[c_ap[i]], name, where, header[c_ap[i]]);
     TubeMpcState state;  // independent certification per row
-    const CertifyResult r = mpc.Certify(req, state, ws);
+    const CertifyResult r = mpc.Certify(req, state, ws);  // non-finite input: invalid_input
     ++sum.rows;
     if (r.status == CertificationStatus::kCertified) {
       ++sum.certified;
@@ -111,15 +133,12 @@ CertifyCsvSummary CertifyCsv(const TubeMpc& mpc, std::istream& in, const std::st
       ++sum.not_certified;
     }
     sum.fast_path += r.fast_path ? 1 : 0;
-    auto num = [](double v) {
-      std::ostringstream s;
-      if (std::isfinite(v)) s << std::setprecision(12) << v;
-      return s.str();
-    };
-    out << row - 1 << "," << num(req.x(0)) << "," << num(req.x(1)) << "," << num(r.u_rl) << "," << num(r.u_safe)
-        << "," << ToString(r.status) << "," << ToString(r.qp) << "," << num(r.xbar0(0)) << "," << num(r.xbar0(1))
-        << "," << num(r.ubar0) << "," << num(r.cost) << "," << r.iterations << "," << (r.fast_path ? 1 : 0) << ","
-        << num(r.solve_time_us) << "\n";
+    sum.invalid_input += r.status == CertificationStatus::kInvalidInput ? 1 : 0;
+    out << row << "," << Cell(req.x(0)) << "," << Cell(req.x(1)) << "," << (req.u_rl ? Cell(*req.u_rl) : "") << ","
+        << OptionalCell(r.u_safe) << "," << ToString(r.status) << "," << ToString(r.qp) << ","
+        << OptionalCell(r.xbar0(0)) << "," << OptionalCell(r.xbar0(1)) << "," << OptionalCell(r.ubar0) << ","
+        << OptionalCell(r.cost) << "," << r.iterations << "," << (r.fast_path ? 1 : 0) << ","
+        << OptionalCell(r.solve_time_us) << "\n";
   }
   return sum;
 }

@@ -14,16 +14,21 @@ struct CertifyCsvSummary {
   int certified = 0;
   int not_certified = 0;
   int fast_path = 0;
+  int invalid_input = 0;  ///< rows with a non-finite number (status invalid_input)
 };
 
 /// Reads `in` (named `name` in messages) with header columns x1,x2,u_rl and optionally
 /// ap_0..ap_{M−1} (M ≤ N, in this order; missing predictions are 0), certifies every row
 /// independently (fresh TubeMpcState), and writes the columns
 ///   row,x1,x2,u_rl,u_safe,status,qp,xbar0_1,xbar0_2,ubar0,cost,iterations,fast_path,solve_us
-/// to `out`. An empty u_rl cell means the pure RMPC. A state the QP cannot certify (e.g.
-/// outside X) gets status "infeasible". Malformed input — unknown/missing/duplicate
-/// columns, a wrong number of cells, a non-numeric or non-finite number — throws
-/// std::runtime_error naming the file, row (1-based, header = row 1) and column.
+/// to `out`. `row` counts the data rows from 1 (blank lines are skipped and not counted).
+/// An empty u_rl cell means the pure RMPC. A state the QP cannot certify (e.g. outside X)
+/// gets status "infeasible"; a row with a non-finite number (nan, inf, or an overflow such
+/// as 1e999) gets status "invalid_input" with the value written as nan/inf/-inf, and the
+/// file goes on. Denormals are ordinary numbers. Malformed input — unknown/missing/duplicate
+/// columns, a wrong number of cells, a cell that is no number — throws std::runtime_error
+/// naming the file, "row R (line L)" (R as in the output's `row` column) or "header
+/// (line 1)", and the column; `out` then holds a partial result the caller must discard.
 CertifyCsvSummary CertifyCsv(const TubeMpc& mpc, std::istream& in, const std::string& name, std::ostream& out);
 
 }  // namespace ecodrive

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "lib/safety/tube_monitor.h"
 #include "lib/safety/tube_sets_json.h"
@@ -52,15 +54,57 @@ TEST(CertifyCsv, CertifiesRowsAndReportsInfeasibleStates) {
 }
 
 TEST(CertifyCsv, MalformedInputNamesRowAndColumn) {
-  EXPECT_NE(ErrorOf("x1,x2,u_rl\n1,nan,0\n").find("row 2, column x2"), std::string::npos);
-  EXPECT_NE(ErrorOf("x1,x2,u_rl\n1,abc,0\n").find("'abc' is not a number"), std::string::npos);
+  EXPECT_NE(ErrorOf("x1,x2,u_rl\n1,abc,0\n").find("row 1 (line 2), column x2: 'abc' is not a number"), std::string::npos);
+  EXPECT_NE(ErrorOf("x1,x2,u_rl\n1,0x1p3,0\n").find("is not a number"), std::string::npos);  // no hex
+  EXPECT_NE(ErrorOf("x1,x2,u_rl\n1,2,\n\n1,,0\n").find("row 2 (line 4), column x2: empty cell"), std::string::npos);
   EXPECT_NE(ErrorOf("x1,x3,u_rl\n1,2,0\n").find("column x3: unknown column"), std::string::npos);
   EXPECT_NE(ErrorOf("x1,u_rl\n1,0\n").find("column x2: missing"), std::string::npos);
-  EXPECT_NE(ErrorOf("x1,x2,u_rl\n1,2\n").find("row 2: has 2 cells"), std::string::npos);
+  EXPECT_NE(ErrorOf("x1,x2,u_rl\n1,2\n").find("row 1 (line 2): has 2 cells"), std::string::npos);
   EXPECT_NE(ErrorOf("x1,x2,u_rl,ap_1\n1,2,0,0\n").find("expected ap_0"), std::string::npos);
   EXPECT_NE(ErrorOf("x1,x2,x2,u_rl\n").find("duplicate"), std::string::npos);
   EXPECT_NE(ErrorOf("").find("empty file"), std::string::npos);
-  EXPECT_NE(ErrorOf("x1,x2,u_rl\n1,2,inf\n").find("not a finite number"), std::string::npos);
+  EXPECT_NE(ErrorOf("x1,x3,u_rl\n").find("header (line 1), column x3"), std::string::npos);
+}
+
+/// The output rows of `csv` as cell lists (header dropped).
+std::vector<std::vector<std::string>> OutputRows(const std::string& csv, CertifyCsvSummary* summary = nullptr) {
+  std::istringstream in(csv);
+  std::ostringstream out;
+  const CertifyCsvSummary s = CertifyCsv(Mpc(), in, "states.csv", out);
+  if (summary) *summary = s;
+  std::istringstream lines(out.str());
+  std::string line;
+  std::getline(lines, line);
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(lines, line)) {
+    std::vector<std::string> cells;
+    std::istringstream c(line + ",");
+    for (std::string cell; std::getline(c, cell, ',');) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+// D7: a non-finite number makes its row invalid_input; the rows after it are certified
+// exactly as in a file without it; denormals are numbers; row numbers skip blank lines.
+TEST(CertifyCsv, NonFiniteRowsAreInvalidInputAndTheFileGoesOn) {
+  CertifyCsvSummary sum;
+  const auto rows = OutputRows("x1,x2,u_rl,ap_0\n5,1,2.5,0.1\n1,nan,0,0\n\n1,2,inf,0\n1,2,0,-1e999\n5,1,5e-324,0\n", &sum);
+  ASSERT_EQ(rows.size(), 5u);
+  EXPECT_EQ(sum.rows, 5);
+  EXPECT_EQ(sum.invalid_input, 3);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(rows[i][0], std::to_string(i + 1));  // the row column
+  for (int i : {1, 2, 3}) EXPECT_EQ(rows[i][5], "invalid_input") << i;
+  EXPECT_EQ(rows[1][2], "nan");
+  EXPECT_EQ(rows[2][3], "inf");  // a non-finite u_rl is shown, never empty (= pure RMPC)
+  EXPECT_EQ(rows[0][5], "certified");
+  // The denormal row equals the same row with u_rl = 0 (both pull towards 0 inside U).
+  const auto zero = OutputRows("x1,x2,u_rl,ap_0\n5,1,0,0\n");
+  EXPECT_EQ(rows[4][5], "certified");
+  EXPECT_EQ(std::stod(rows[4][4]), std::stod(zero[0][4]));
+  // Rows after an invalid one are certified as if it were not there.
+  const auto alone = OutputRows("x1,x2,u_rl,ap_0\n5,1,2.5,0.1\n");
+  EXPECT_EQ(rows[0][4], alone[0][4]);
 }
 
 TEST(SetsJson, ContainsTheVerifiedSets) {
