@@ -59,6 +59,9 @@ struct DisturbanceConfig {
   double measurement_bound_v = 0.2;  ///< b_v of Δv ~ U[−b_v, b_v], m/s
   double hdv_sigma = 0.1;          ///< σ of the HDV multiplicative noise Δa_h
   double hdv_bound = 0.05;         ///< truncation of Δa_h
+  /// true: the noise above may exceed the MPC's W (mpc.disturbance_bound) on purpose, a
+  /// stress test; otherwise such a config is refused when a certifier is built from it.
+  bool beyond_mpc_bound = false;
 
   template <class V>
   void Visit(V& v) {
@@ -70,6 +73,7 @@ struct DisturbanceConfig {
     v.Field("measurement_bound_v", measurement_bound_v, NonNegative());
     v.Field("hdv_sigma", hdv_sigma, NonNegative());
     v.Field("hdv_bound", hdv_bound, NonNegative());
+    v.Field("beyond_mpc_bound", beyond_mpc_bound);
   }
 };
 

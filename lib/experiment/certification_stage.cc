@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "lib/core/binary_io.h"
+#include "lib/experiment/model_assumptions.h"
 #include "lib/safety/certifier.h"
 #include "lib/safety/tube_monitor.h"
 
@@ -30,7 +31,8 @@ struct CertificationStage::Impl {
 };
 
 CertificationStage::CertificationStage(const ExperimentConfig& config, int num_envs)
-    : impl_(std::make_unique<Impl>(config, num_envs)) {}
+    // The noise is checked against W before the (costly) sets are built.
+    : impl_((RequireDisturbanceWithinMpcBound(config), std::make_unique<Impl>(config, num_envs))) {}
 
 CertificationStage::~CertificationStage() = default;
 

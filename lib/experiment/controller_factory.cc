@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "lib/experiment/idm_controller.h"
+#include "lib/experiment/model_assumptions.h"
 #include "lib/experiment/policy_controller.h"
 #include "lib/experiment/rmpc_controller.h"
 
@@ -13,6 +14,7 @@ std::vector<std::string> ControllerNames() { return {"idm", "rmpc", "rmpc_rl", "
 std::unique_ptr<Controller> MakeController(const std::string& name, const ExperimentConfig& config,
                                            const ControllerOptions& options) {
   if (name == "idm") return std::make_unique<IdmController>(config.world.idm, config.world.idm.time_headway);
+  if (name == "rmpc" || name == "rmpc_rl") RequireDisturbanceWithinMpcBound(config);
   if (name == "rmpc") {
     return std::make_unique<RmpcController>(std::make_shared<const TubeMpc>(config.mpc, config.world.dynamics));
   }
