@@ -70,7 +70,7 @@ struct EvalConfig {
   /// kJ/km is also reported without the first `transient_s` seconds (the start from
   /// s_pc = 15 m is not an equilibrium; on short events it dominates the figure).
   double transient_s = 10.0;
-  std::int64_t seed = 1000;  ///< case i uses world seed `seed + i` for every controller
+  std::int64_t seed = 1000;  ///< case i (of the full list, before max_cases) uses world seed `seed + i`
   int threads = 2;           ///< worker threads over cases
   /// Trajectories are written for the case whose T is closest to each of these (s).
   std::vector<double> trajectory_time_headways = {1.2};

@@ -22,7 +22,9 @@
 #include "lib/experiment/case_result_bytes.h"
 #include "lib/experiment/constraint_check.h"
 #include "lib/experiment/controller_factory.h"
+#include "lib/experiment/model_assumptions.h"
 #include "lib/experiment/progress_reporter.h"
+#include "lib/rl/torchscript_policy.h"
 #include "lib/safety/tube_monitor.h"
 #include "lib/safety/tube_sets_json.h"
 #include "lib/safety/tube_sets.h"
@@ -325,21 +327,41 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
   distributed::Communicator& comm = options.communicator ? *options.communicator : single;
   const bool root = comm.is_root();
   std::ostream* log = root ? options.log : nullptr;
+  EvaluationResult result;
+  result.ranks = comm.size();
+  // Bad controllers, policies (missing, non-finite) or noise beyond W fail before anything
+  // is written; bad data below remove the output directory again if this call created it.
+  result.controllers = ParseControllerSpecs(config, options.policies);
+  for (const ControllerSpec& spec : result.controllers) {
+    if (spec.factory == "rmpc" || spec.factory == "rmpc_rl") RequireDisturbanceWithinMpcBound(config);
+    if (!spec.policy.empty()) TorchScriptPolicy{spec.policy};
+  }
+  const bool created_out_dir = !fs::exists(options.out_dir);
   fs::create_directories(options.out_dir);
   if (root) WriteFileAtomically(fs::path(options.out_dir) / "config.yaml", ToYaml(config));
 
-  EvaluationResult result;
-  result.ranks = comm.size();
-  result.controllers = ParseControllerSpecs(config, options.policies);
   const auto t_cal = std::chrono::steady_clock::now();
-  // Rank 0 calibrates and writes the cache; the other ranks then read it (exact digits).
-  if (root) result.cases = BuildEvaluationCases(config, options.out_dir, log);
-  comm.Barrier();
-  if (!root) result.cases = BuildEvaluationCases(config, options.out_dir, nullptr);
+  try {
+    // Rank 0 calibrates and writes the cache; the other ranks then read it (exact digits).
+    if (root) result.cases = BuildEvaluationCases(config, options.out_dir, log);
+    comm.Barrier();
+    if (!root) result.cases = BuildEvaluationCases(config, options.out_dir, nullptr);
+  } catch (...) {
+    std::error_code ec;
+    if (root && created_out_dir) fs::remove_all(options.out_dir, ec);
+    throw;
+  }
   result.calibration_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cal).count();
   result.standstill_distances = config.eval.standstill_distances;
-  if (result.standstill_distances.empty())
+  if (result.standstill_distances.empty()) {
     result.standstill_distances.push_back(config.world.dynamics.standstill_distance);
+  } else if (log && result.standstill_distances != std::vector<double>{config.world.dynamics.standstill_distance}) {
+    // Not silent: a --set world.dynamics.standstill_distance is overridden by the list.
+    *log << "evaluate: d0 from eval.standstill_distances [";
+    for (std::size_t i = 0; i < result.standstill_distances.size(); ++i) *log << (i ? ", " : "") << result.standstill_distances[i];
+    *log << "] m; world.dynamics.standstill_distance = " << config.world.dynamics.standstill_distance
+         << " m is not used (set eval.standstill_distances=[] to use it)\n";
+  }
 
   const auto& cases = result.cases.cases;
   const auto& specs = result.controllers;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -13,6 +14,7 @@
 
 #include "lib/config/config_loader.h"
 #include "lib/experiment/atomic_file.h"
+#include "lib/experiment/checksum.h"
 #include "lib/world/leader_loaders.h"
 
 namespace ecodrive {
@@ -28,12 +30,22 @@ std::string DataPath(const std::string& data_dir, const std::string& rel) {
 /// Identifies what a calibration table was computed from (a changed input invalidates it).
 std::string CalibrationKey(const std::string& pairs_file, const IdmConfig& idm, const IdmCalibrationOptions& o) {
   std::ostringstream k;
-  k << std::setprecision(17) << "file=" << BaseName(pairs_file)
-    << " bytes=" << std::filesystem::file_size(pairs_file) << " idm=" << idm.max_accel << "," << idm.exponent << ","
+  // The content hash, not name and size: an edit of the same length must invalidate it too.
+  char content[24];
+  std::snprintf(content, sizeof content, "%016llx", static_cast<unsigned long long>(Fnv1a64(ReadFileBytes(pairs_file))));
+  k << std::setprecision(17) << "file=" << BaseName(pairs_file) << " fnv1a64=" << content << " idm=" << idm.max_accel << "," << idm.exponent << ","
     << idm.desired_speed << "," << idm.min_gap << "," << idm.comfortable_decel << "," << idm.gap_guard
     << " search=" << o.t_min << "," << o.t_max << "," << o.grid_points << "," << o.tolerance
     << " accept=" << o.accept_min << "," << o.accept_max;
   return k.str();
+}
+
+/// Last line of a calibration table: its row count and the hash of everything above, so a
+/// truncated or edited table is never read as a valid (smaller) one.
+std::string CalibrationTrailer(const std::string& body, std::size_t rows) {
+  char t[80];
+  std::snprintf(t, sizeof t, "# rows=%zu fnv1a64=%016llx\n", rows, static_cast<unsigned long long>(Fnv1a64(body)));
+  return t;
 }
 
 std::string LeaderSourceOfPath(const std::string& rel) {
@@ -60,6 +72,12 @@ int CaseSteps(const EvalConfig& e, const LeaderProfile& profile, bool cap) {
   return cap ? std::min(e.episode_steps, own) : e.episode_steps;
 }
 
+/// World seed of the case at position `i` of the full case list (before eval.max_cases
+/// picks a subset), so a subset reproduces the full evaluation's rows of its drivers.
+std::uint64_t CaseSeed(const EvalConfig& e, int i) {
+  return static_cast<std::uint64_t>(e.seed) + static_cast<std::uint64_t>(i);
+}
+
 }  // namespace
 
 std::vector<int> EvenlySpacedSubset(int n, int m) {
@@ -82,15 +100,22 @@ void WriteCalibrationCsv(const std::vector<IdmCalibrationResult>& results, const
   for (const auto& r : results)
     o << r.event_id << "," << r.time_headway << "," << r.fit_rmse << "," << r.n_samples << "," << (r.in_range ? 1 : 0)
       << "," << (r.at_search_bound ? 1 : 0) << "," << r.duration_s << "," << r.mean_follower_speed << "\n";
-  WriteFileAtomically(path, o.str());
+  const std::string body = o.str();
+  WriteFileAtomically(path, body + CalibrationTrailer(body, results.size()));
 }
 
 bool ReadCalibrationCsv(const std::string& path, const std::string& key, std::vector<IdmCalibrationResult>* out) {
   out->clear();
-  std::ifstream in(path);
-  if (!in) return false;
+  if (!std::filesystem::exists(path)) return false;
+  const std::string text = ReadFileBytes(path);
+  if (text.rfind("# " + key + "\n", 0) != 0) return false;
+  // The trailer must match the rows above it (a cut-off or edited cache is stale).
+  const std::size_t trailer = text.rfind("# rows=");
+  if (trailer == std::string::npos || trailer == 0) return false;
+  const std::string body = text.substr(0, trailer);
+  std::istringstream in(body);
   std::string line;
-  if (!std::getline(in, line) || line != "# " + key) return false;
+  std::getline(in, line);
   if (!std::getline(in, line)) throw std::runtime_error(path + ":2: missing header");
   int row = 2;
   std::vector<IdmCalibrationResult> results;
@@ -108,6 +133,7 @@ bool ReadCalibrationCsv(const std::string& path, const std::string& key, std::ve
     r.at_search_bound = at_bound != 0;
     results.push_back(r);
   }
+  if (text.substr(trailer) != CalibrationTrailer(body, results.size())) return false;
   *out = std::move(results);
   return true;
 }
@@ -120,6 +146,9 @@ std::vector<IdmCalibrationResult> CalibrateOrLoad(const std::string& pairs_file,
   if (!cache_path.empty() && ReadCalibrationCsv(cache_path, key, &results)) {
     if (log) *log << "calibration: " << results.size() << " drivers read from " << cache_path << "\n";
     return results;
+  }
+  if (log && !cache_path.empty() && std::filesystem::exists(cache_path)) {
+    *log << "calibration: " << cache_path << " was made from other data or settings, or is incomplete; calibrating again\n";
   }
   const auto pairs = LoadNgsimEventPairs(pairs_file);
   results = CalibrateIdmCases(pairs, IdmModel(idm), options);
@@ -174,6 +203,7 @@ EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std
       c.time_headway = r.time_headway;
       c.fit_rmse = r.fit_rmse;
       c.steps = CaseSteps(e, pool->profiles[0], false);
+      c.seed = CaseSeed(e, i);
       set.cases.push_back(c);
     }
   } else if (e.protocol == "per_event") {
@@ -193,6 +223,7 @@ EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std
       c.time_headway = r.time_headway;
       c.fit_rmse = r.fit_rmse;
       c.steps = CaseSteps(e, p.profiles[static_cast<std::size_t>(c.profile_index)], true);
+      c.seed = CaseSeed(e, i);
       set.cases.push_back(c);
     }
   } else {  // leaders
@@ -224,12 +255,12 @@ EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std
       }
     }
     set.leader_description = d.str();
-    for (int i : EvenlySpacedSubset(static_cast<int>(all.size()), e.max_cases)) set.cases.push_back(all[i]);
+    for (int i : EvenlySpacedSubset(static_cast<int>(all.size()), e.max_cases)) {
+      set.cases.push_back(all[i]);
+      set.cases.back().seed = CaseSeed(e, i);
+    }
   }
-  for (std::size_t i = 0; i < set.cases.size(); ++i) {
-    set.cases[i].index = static_cast<int>(i);
-    set.cases[i].seed = static_cast<std::uint64_t>(e.seed) + i;
-  }
+  for (std::size_t i = 0; i < set.cases.size(); ++i) set.cases[i].index = static_cast<int>(i);
   set.pool = pool;
   if (set.cases.empty()) throw std::runtime_error("eval: no cases (protocol " + e.protocol + ")");
   return set;

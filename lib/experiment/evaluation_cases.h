@@ -42,17 +42,19 @@ struct EvaluationCaseSet {
 
 /// Calibrates the IDM T of every pair of `pairs_file` (the world room's CalibrateIdmCases),
 /// or reads the result from `cache_path` when that file exists and was written for the
-/// same data file (name and size), IDM parameters and calibration options. Writes the cache
+/// same data file (its FNV-1a content hash), IDM parameters and calibration options. Writes the cache
 /// when it had to calibrate (cache_path empty: no cache).
 std::vector<IdmCalibrationResult> CalibrateOrLoad(const std::string& pairs_file, const IdmConfig& idm,
                                                   const IdmCalibrationOptions& options,
                                                   const std::string& cache_path, std::ostream* log = nullptr);
 
-/// Writes / reads the calibration table (CSV with a `# key` first line; doubles in 17
-/// significant digits so that reading back is exact). Read throws std::runtime_error.
+/// Writes / reads the calibration table (CSV with a `# key` first line and a
+/// `# rows=N fnv1a64=H` last line over everything above it; doubles in 17 significant
+/// digits so that reading back is exact). Read throws std::runtime_error on a malformed row.
 void WriteCalibrationCsv(const std::vector<IdmCalibrationResult>& results, const std::string& key,
                          const std::string& path);
-/// Returns false (and leaves `out` empty) when the file is absent or its key differs.
+/// Returns false (and leaves `out` empty) when the file is absent, its key differs, or its
+/// last line does not match the rows (truncated or edited: a stale cache).
 bool ReadCalibrationCsv(const std::string& path, const std::string& key, std::vector<IdmCalibrationResult>* out);
 
 

@@ -2,6 +2,7 @@
 // calculations and invariants recomputed independently from the written CSV files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <cstdlib>
@@ -13,7 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "lib/config/config_error.h"
 #include "lib/config/config_loader.h"
+#include "lib/experiment/atomic_file.h"
 #include "lib/experiment/controller_factory.h"
 #include "lib/experiment/evaluation.h"
 #include "lib/experiment/evaluation_cases.h"
@@ -113,6 +116,97 @@ TEST(EvaluationCases, CalibrationCacheRoundTripsExactly) {
   EXPECT_TRUE(back[0].at_search_bound);
   EXPECT_FALSE(ReadCalibrationCsv((dir / "c.csv").string(), "another key", &back));
   EXPECT_FALSE(ReadCalibrationCsv((dir / "absent.csv").string(), "key one", &back));
+  fs::remove_all(dir);
+}
+
+// Extra of issue 13: eval.max_cases keeps each case's seed, so a subset reproduces rows.
+TEST(EvaluationCases, SubsetKeepsTheSeedsOfTheFullEvaluation) {
+  ExperimentConfig c = QuickConfig();
+  c.eval.protocol = "leaders";
+  c.eval.leader_files = {"drive_cycles/udds.csv", "drive_cycles/hwfet.csv"};
+  c.eval.leader_time_headways = {1.0, 1.5, 2.0};
+  const EvaluationCaseSet all = BuildEvaluationCases(c, "", nullptr);
+  ASSERT_EQ(all.cases.size(), 6u);
+  c.eval.max_cases = 2;
+  const EvaluationCaseSet subset = BuildEvaluationCases(c, "", nullptr);
+  ASSERT_EQ(subset.cases.size(), 2u);
+  for (const EvaluationCase& s : subset.cases) {
+    const auto same = std::find_if(all.cases.begin(), all.cases.end(), [&](const EvaluationCase& a) { return a.name == s.name; });
+    ASSERT_NE(same, all.cases.end()) << s.name;
+    EXPECT_EQ(s.seed, same->seed) << s.name;
+  }
+  EXPECT_NE(subset.cases[1].seed, static_cast<std::uint64_t>(c.eval.seed) + 1);  // not renumbered
+}
+
+// D17 / D4: bad input fails before the output directory exists, or removes the one it made.
+TEST(Evaluation, BadInputLeavesNoOutputDirectory) {
+  const fs::path out = TempDir("bad_input");
+  EvaluationOptions o;
+  o.out_dir = out.string();
+  ExperimentConfig missing_data = QuickConfig();
+  missing_data.eval.calibration_file = "ngsim_i80_events/no_such_events.csv";
+  EXPECT_ANY_THROW(RunEvaluation(missing_data, o));
+  EXPECT_FALSE(fs::exists(out));
+  ExperimentConfig noisy = QuickConfig();  // controllers idm, rmpc
+  noisy.world.disturbance.measurement_bound_s = 100.0;
+  EXPECT_THROW(RunEvaluation(noisy, o), ConfigError);
+  EXPECT_FALSE(fs::exists(out));
+  o.policies = {"rmpc_rl=/no/such/policy.pt"};
+  ExperimentConfig with_policy = QuickConfig();
+  with_policy.eval.controllers = {"rmpc", "rmpc_rl"};
+  EXPECT_ANY_THROW(RunEvaluation(with_policy, o));
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// D5: a cache cut after some rows, or with an edited row, is stale, not a smaller table.
+TEST(EvaluationCases, TruncatedOrEditedCalibrationCacheIsStale) {
+  const fs::path dir = TempDir("cache_cut");
+  fs::create_directories(dir);
+  std::vector<IdmCalibrationResult> rows(3);
+  for (int i = 0; i < 3; ++i) rows[i].event_id = 10 + i;
+  const std::string path = (dir / "c.csv").string();
+  WriteCalibrationCsv(rows, "k", path);
+  std::vector<IdmCalibrationResult> back;
+  ASSERT_TRUE(ReadCalibrationCsv(path, "k", &back));
+  EXPECT_EQ(back.size(), 3u);
+  const std::string full = ReadFileBytes(path);
+  // Cut after the second row (at a line end: still well-formed CSV).
+  std::size_t cut = 0;
+  for (int newlines = 0; newlines < 4; ++cut) newlines += full[cut] == '\n';
+  WriteFileAtomically(path, full.substr(0, cut));
+  EXPECT_FALSE(ReadCalibrationCsv(path, "k", &back));
+  EXPECT_TRUE(back.empty());
+  // The same length, one digit changed.
+  std::string edited = full;
+  edited[edited.find("\n11,") + 1] = '9';
+  WriteFileAtomically(path, edited);
+  EXPECT_FALSE(ReadCalibrationCsv(path, "k", &back));
+  fs::remove_all(dir);
+}
+
+// D5: the cache key follows the data file's content, not its name and size.
+TEST(EvaluationCases, CalibrationCacheFollowsTheDataContent) {
+  const fs::path dir = TempDir("cache_content");
+  fs::create_directories(dir);
+  const std::string events = std::string(ECODRIVE_SHARED_DATA) + "/ngsim_i80_events/events.csv";
+  if (!fs::exists(events)) GTEST_SKIP() << "no " << events;
+  std::string bytes = ReadFileBytes(events);
+  const std::string copy = (dir / "events.csv").string(), cache = (dir / "calibration.csv").string();
+  WriteFileAtomically(copy, bytes);
+  IdmCalibrationOptions options;
+  std::ostringstream log1, log2, log3;
+  const auto first = CalibrateOrLoad(copy, IdmConfig{}, options, cache, &log1);
+  EXPECT_NE(log1.str().find("fitted"), std::string::npos) << log1.str();
+  CalibrateOrLoad(copy, IdmConfig{}, options, cache, &log2);
+  EXPECT_NE(log2.str().find("read from"), std::string::npos) << log2.str();
+  // Edit one digit of the data (same size): the cache is no longer used.
+  const std::size_t digit = bytes.find('\n') + 1 + std::string("0,0,0.0,").size();  // first spacing_m
+  ASSERT_TRUE(bytes[digit] >= '0' && bytes[digit] <= '8') << bytes.substr(0, digit + 4);
+  bytes[digit] = static_cast<char>(bytes[digit] + 1);
+  WriteFileAtomically(copy, bytes);
+  CalibrateOrLoad(copy, IdmConfig{}, options, cache, &log3);
+  EXPECT_NE(log3.str().find("calibrating again"), std::string::npos) << log3.str();
+  EXPECT_NE(log3.str().find("fitted"), std::string::npos) << log3.str();
   fs::remove_all(dir);
 }
 
