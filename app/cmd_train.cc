@@ -1,7 +1,7 @@
 // `ecodrive train CONFIG [--out RUN_DIR] [--set k=v ...]` and `ecodrive train --resume RUN_DIR`.
 //
-// Exit codes: 0 = every episode done (policy.pt written); 130 / 143 = stopped by SIGINT /
-// SIGTERM after writing a checkpoint (continue with --resume); 2 = error before or during
+// Exit codes: 0 = every episode done (policy.pt written); 130 / 143 / 129 = stopped by SIGINT /
+// SIGTERM / SIGHUP after writing a checkpoint (continue with --resume); 2 = error before or during
 // training (message on stderr); 3 = the training diverged (a NaN/inf loss, parameter or
 // action; nothing of the diverged state written).
 #include <cstdlib>
@@ -23,6 +23,7 @@ struct TrainOptions {
   ConfigOptions config;
   std::string out;
   std::string resume;
+  bool allow_changed_data = false;
   double progress_interval_s = 30.0;
 };
 
@@ -36,6 +37,7 @@ int RunTrain(const TrainOptions& o) {
       throw std::runtime_error("--resume takes the config from RUN_DIR/config.yaml; give no CONFIG, --set or --out");
     }
     options.resume = true;
+    options.allow_changed_data = o.allow_changed_data;
     options.run_dir = o.resume;
     config.data_dir = o.config.data_dir;  // only --data-dir may change on resume
   } else {
@@ -84,11 +86,13 @@ void RegisterTrainCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "train",
       "Train the TD3 agent (rmpc_rl: certified; rl: unfiltered) into a run directory.\n"
-      "Exit code 0 when done, 130/143 after SIGINT/SIGTERM (checkpoint written; resume with --resume), 2 on error,\n"
+      "Exit code 0 when done, 130/143/129 after SIGINT/SIGTERM/SIGHUP (checkpoint written; resume with --resume), 2 on error,\n"
       "3 when the training diverged (NaN/inf losses, weights or actions).");
   o->config.AddTo(cmd);
   cmd->add_option("--out", o->out, "run directory to create (default: runs/<config name>); must not exist or be empty");
   cmd->add_option("--resume", o->resume, "continue RUN_DIR from its newest valid checkpoint")->check(CLI::ExistingDirectory);
+  cmd->add_flag("--allow-changed-data", o->allow_changed_data,
+                "with --resume: continue although the leader data differ from those the checkpoint was trained on");
   cmd->add_option("--progress-interval", o->progress_interval_s,
                   "seconds between progress lines when stderr is not a terminal")
       ->capture_default_str();

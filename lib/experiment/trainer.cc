@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -15,6 +16,7 @@
 #include "lib/core/binary_io.h"
 #include "lib/experiment/certification_stage.h"
 #include "lib/experiment/checkpoint_store.h"
+#include "lib/experiment/checksum.h"
 #include "lib/experiment/constraint_check.h"
 #include "lib/experiment/episode_record.h"
 #include "lib/experiment/metrics_log.h"
@@ -49,6 +51,25 @@ struct EnvAccumulator {
   double critic_sum0 = 0, actor_sum0 = 0, q_sum0 = 0;
   std::int64_t critic_n0 = 0, actor_n0 = 0;
 };
+
+}  // namespace
+
+namespace {
+
+/// What the run's data are, as a checkpoint records them: the FNV-1a hash of every leader
+/// profile (id, source, τ, speeds) the run trains and validates on, and their count.
+std::string LeaderDataFingerprint(const LeaderPool& pool) {
+  std::string bytes;
+  for (const LeaderProfile& p : pool.profiles) {
+    bytes += std::to_string(p.id) + "|" + p.source + "|";
+    bytes.append(reinterpret_cast<const char*>(&p.tau), sizeof p.tau);
+    bytes.append(reinterpret_cast<const char*>(p.speed.data()), p.speed.size() * sizeof(double));
+  }
+  char text[96];
+  std::snprintf(text, sizeof text, "leader profiles %d, fnv1a64 %016llx", pool.size(),
+                static_cast<unsigned long long>(Fnv1a64(bytes)));
+  return text;
+}
 
 }  // namespace
 
@@ -273,6 +294,7 @@ Checkpoint Trainer::State::Snapshot() const {
     c.Put("certifier", cert_bytes.str());
   }
   c.Put("trainer", TrainerBytes());
+  c.Put("data", LeaderDataFingerprint(*pool));
   if (validation) c.Put("validation", validation->Bytes());
   c.Put("metrics", metrics->text());
   c.Put("fallbacks", events->text());
@@ -280,6 +302,13 @@ Checkpoint Trainer::State::Snapshot() const {
 }
 
 void Trainer::State::Restore(const Checkpoint& c) {
+  // The data must be those the run was trained on (checkpoints before this check have none).
+  if (c.Has("data") && c.Get("data") != LeaderDataFingerprint(*pool) && !options.allow_changed_data) {
+    throw std::runtime_error("cannot resume " + options.run_dir.string() + ": its leader data changed since the checkpoint (" +
+                             c.Get("data") + " then, " + LeaderDataFingerprint(*pool) + " now, from data_dir '" +
+                             ResolveDataDir(config) + "'); restore the files or point --data-dir at the originals, "
+                             "or pass --allow-changed-data to continue on the new data");
+  }
   {
     std::istringstream in(c.Get("agent"));
     agent->Load(in);

@@ -16,6 +16,8 @@ namespace ecodrive {
 struct TrainerOptions {
   std::filesystem::path run_dir;  ///< created (new run) or continued (resume)
   bool resume = false;            ///< continue run_dir from its newest valid checkpoint
+  /// Resume even when the leader data differ from the checkpoint's fingerprint (else refused).
+  bool allow_changed_data = false;
   std::ostream* messages = nullptr;  ///< notes (resume, corrupt checkpoints); nullptr: none
   std::ostream* progress = nullptr;  ///< progress bar / lines; nullptr: none
   bool live_progress = false;     ///< redraw in place (a terminal) instead of periodic lines
