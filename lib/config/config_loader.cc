@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -97,6 +98,16 @@ std::string ToYaml(const ExperimentConfig& config) {
 
 std::string ResolveDataDir(const ExperimentConfig& config) {
   if (const char* env = std::getenv("ECODRIVE_DATA_DIR"); env && *env) return env;
+  namespace fs = std::filesystem;
+  const fs::path dir(config.data_dir);
+  std::error_code ec;
+  // A relative data_dir (the default "../shared/data") is taken from the current directory;
+  // when it is not there, from the checkout the binary was built in, so that ecodrive also
+  // works when started from elsewhere.
+  if (dir.is_relative() && !fs::exists(dir, ec)) {
+    const fs::path from_checkout = fs::path(ECODRIVE_CHECKOUT_DIR) / dir;
+    if (fs::exists(from_checkout, ec)) return from_checkout.lexically_normal().string();
+  }
   return config.data_dir;
 }
 

@@ -18,7 +18,9 @@ ExperimentConfig LoadExperimentConfig(const std::string& path,
 /// The config as YAML text, every key resolved (what a run directory records).
 std::string ToYaml(const ExperimentConfig& config);
 
-/// The data directory after ECODRIVE_DATA_DIR is applied.
+/// The data directory: $ECODRIVE_DATA_DIR when set; else config.data_dir, a relative one
+/// taken from the current directory or, when it does not exist there, from the checkout
+/// ecodrive was built in.
 std::string ResolveDataDir(const ExperimentConfig& config);
 
 }  // namespace ecodrive

@@ -16,8 +16,8 @@ namespace ecodrive {
 struct ExperimentConfig {
   std::string name = "default";
   std::int64_t seed = 1;
-  /// Directory of the real data (NGSIM, drive cycles); relative paths are taken from
-  /// the current directory. The environment variable ECODRIVE_DATA_DIR overrides it.
+  /// Directory of the real data (NGSIM, drive cycles); relative: from the current directory,
+  /// else from the checkout (ResolveDataDir). Environment variable ECODRIVE_DATA_DIR overrides it.
   std::string data_dir = "../shared/data";
   WorldConfig world;
   MpcConfig mpc;

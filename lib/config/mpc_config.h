@@ -52,7 +52,7 @@ struct MpcConfig {
 
   template <class V>
   void Visit(V& v) {
-    v.Field("horizon", horizon, AtLeast(1));
+    v.Field("horizon", horizon, Between(1, 1000));  // the condensed QP is O(N²) in memory
     v.Field("q1", q1, Positive());
     v.Field("q2", q2, Positive());
     v.Field("r", r, Positive());

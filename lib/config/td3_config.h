@@ -31,9 +31,10 @@ struct Td3Config {
 
   template <class V>
   void Visit(V& v) {
-    v.Field("replay_capacity", replay_capacity, AtLeast(1));
+    // Upper bounds keep a typo from ending in std::bad_alloc: 1e7 transitions are ~0.5 GB.
+    v.Field("replay_capacity", replay_capacity, Between(1, 1e7));
     v.Field("gamma", gamma, Between(0.0, 1.0));
-    v.Field("batch_size", batch_size, AtLeast(1));
+    v.Field("batch_size", batch_size, Between(1, 1e5));
     v.Field("actor_lr", actor_lr, Positive());
     v.Field("critic_lr", critic_lr, Positive());
     v.Field("target_rate", target_rate, UnitInterval());
@@ -42,7 +43,7 @@ struct Td3Config {
     v.Field("exploration_decay", exploration_decay, UnitInterval());
     v.Field("target_noise", target_noise, NonNegative());
     v.Field("target_noise_clip", target_noise_clip, NonNegative());
-    v.Field("hidden", hidden, AtLeast(1));
+    v.Field("hidden", hidden, Between(1, 8192));
     v.Field("action_max", action_max, Positive());
     v.Field("warmup_transitions", warmup_transitions, AtLeast(1));
     v.Field("updates_per_transition", updates_per_transition, AtLeast(0));
@@ -51,6 +52,8 @@ struct Td3Config {
     v.Check(observation_offset.size() == 5, "observation_offset", "a list of 5 numbers");
     v.Check(observation_scale.size() == 5, "observation_scale", "a list of 5 numbers");
     v.Check(!hidden.empty(), "hidden", "at least one hidden layer");
+    v.Check(warmup_transitions <= replay_capacity, "warmup_transitions",
+            "warmup_transitions <= replay_capacity (a smaller buffer never holds enough to start learning)");
   }
 };
 

@@ -71,7 +71,7 @@ struct TrainConfig {
   void Visit(V& v) {
     v.Choice("algorithm", algorithm, {"rmpc_rl", "rl"});
     v.Field("episodes", episodes, AtLeast(1));
-    v.Field("num_envs", num_envs, AtLeast(1));
+    v.Field("num_envs", num_envs, Between(1, 4096));  // each env holds a world and a certifier
     v.Choice("stored_action", stored_action, {"u_L", "u_s"});
     v.Field("checkpoint", checkpoint);
     v.Field("validation", validation);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <cstdint>
 #include <fstream>
@@ -166,6 +167,33 @@ TEST(ConfigLoader, OverrideErrorsCiteTheOverrideNotAFileLine) {
   const std::string in_file = ErrorOf(WriteTemp("bad_line.yaml", "name: a\nmpc:\n  horizon: 0\n"), {"seed=4"});
   EXPECT_TRUE(Has(in_file, "bad_line.yaml: key 'mpc.horizon'")) << in_file;
   EXPECT_TRUE(Has(in_file, "(line 3)")) << in_file;
+}
+
+// D11: settings that cannot work, or would exhaust memory, are refused at load time.
+TEST(ConfigLoader, ResourceAndLearningLimitsAreChecked) {
+  const std::string replay = ErrorOf("", {"td3.replay_capacity=1"});  // warmup 16: no update ever
+  EXPECT_TRUE(Has(replay, "td3.warmup_transitions")) << replay;
+  EXPECT_TRUE(Has(ErrorOf("", {"mpc.horizon=100000"}), "mpc.horizon"));
+  EXPECT_TRUE(Has(ErrorOf("", {"train.num_envs=1000000"}), "train.num_envs"));
+  EXPECT_TRUE(Has(ErrorOf("", {"td3.hidden=[100000000]"}), "td3.hidden[0]"));
+  EXPECT_EQ(ErrorOf("", {"td3.replay_capacity=16"}), "");
+}
+
+// D17: the default data_dir ("../shared/data") also resolves when run from elsewhere.
+TEST(ConfigLoader, DefaultDataDirWorksFromAnyDirectory) {
+  namespace fs = std::filesystem;
+  if (std::getenv("ECODRIVE_DATA_DIR")) GTEST_SKIP() << "ECODRIVE_DATA_DIR is set";
+  const fs::path checkout_data = fs::path(ECODRIVE_SOURCE_DIR) / "../shared/data";
+  if (!fs::exists(checkout_data)) GTEST_SKIP() << "no " << checkout_data;
+  const fs::path cwd = fs::current_path();
+  fs::current_path(fs::path("/"));
+  const std::string dir = ResolveDataDir(ExperimentConfig{});
+  fs::current_path(cwd);
+  EXPECT_TRUE(fs::equivalent(dir, checkout_data)) << dir;
+  // An explicit path is taken as given.
+  ExperimentConfig c;
+  c.data_dir = "/no/such/data";
+  EXPECT_EQ(ResolveDataDir(c), "/no/such/data");
 }
 
 TEST(ConfigLoader, EveryShippedConfigLoads) {
