@@ -64,10 +64,18 @@ void RegisterCalibrateCommand(CLI::App& app) {
   cmd->add_option("--events", o->events, "NGSIM events CSV (default: DATA_DIR/ngsim_i80_events/events.csv)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out, "cases CSV to write")->required();
-  cmd->add_option("--t-min", o->fit.t_min, "lower end of the T search, s")->capture_default_str();
-  cmd->add_option("--t-max", o->fit.t_max, "upper end of the T search, s")->capture_default_str();
-  cmd->add_option("--grid", o->fit.grid_points, "coarse grid points before golden section")->capture_default_str();
-  cmd->add_option("--threads", o->fit.threads, "worker threads")->capture_default_str();
+  cmd->add_option("--t-min", o->fit.t_min, "lower end of the T search, s")
+      ->capture_default_str()
+      ->check(InBounds(Positive()));
+  cmd->add_option("--t-max", o->fit.t_max, "upper end of the T search, s")
+      ->capture_default_str()
+      ->check(InBounds(Positive()));
+  cmd->add_option("--grid", o->fit.grid_points, "coarse grid points before golden section")
+      ->capture_default_str()
+      ->check(InBounds(AtLeast(2), /*integer=*/true));
+  cmd->add_option("--threads", o->fit.threads, "worker threads")
+      ->capture_default_str()
+      ->check(InBounds(AtLeast(1), /*integer=*/true));
   cmd->callback([o] {
     if (!(o->fit.t_min > 0.0 && o->fit.t_min < o->fit.t_max))
       throw std::invalid_argument("calibrate: need 0 < --t-min < --t-max");

@@ -66,7 +66,8 @@ void RegisterEvaluateCommand(CLI::App& app) {
   cmd->add_option("--policy", o->policies, "policy of a learning controller: --policy rmpc_rl=runs/x/policy.pt")
       ->type_name("LABEL=PATH");
   cmd->add_option("--out", o->out, "output directory (cases.csv, summary.md, trajectories/)")->required();
-  cmd->add_option("--threads", o->threads, "worker threads over cases (default: eval.threads)");
+  cmd->add_option("--threads", o->threads, "worker threads over cases (default: eval.threads)")
+      ->check(InBounds(AtLeast(1), /*integer=*/true));
   cmd->add_flag("--quiet", o->quiet, "no progress bar");
   cmd->callback([o] { RunEvaluate(*o); });
 }

@@ -61,7 +61,8 @@ void RegisterSimulateCommand(CLI::App& app) {
   cmd->add_option("--out", o->out, "trajectory CSV to write (one row per step)")->required();
   cmd->add_option("--case", o->case_id,
                   "leader profile id (NGSIM event id / platoon lane) of world.leader.source; default: the first");
-  cmd->add_option("--hdv-T", o->hdv_T, "HDV time headway T, s (default: world.idm.time_headway)");
+  cmd->add_option("--hdv-T", o->hdv_T, "HDV time headway T, s (default: world.idm.time_headway)")
+      ->check(InBounds(Positive()));
   cmd->add_option("--policy", o->policy, "exported policy for the rl / rmpc_rl controllers");
   cmd->callback([o] { RunSimulate(*o); });
 }

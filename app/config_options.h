@@ -6,9 +6,30 @@
 #include <string>
 #include <vector>
 
+#include "lib/config/bounds.h"
 #include "lib/config/config_loader.h"
+#include "lib/core/number_text.h"
 
 namespace ecodrive::app {
+
+/// CLI11 check of a numeric flag with the config keys' Bounds, so a flag accepts exactly
+/// what the matching key would: a finite number (an integer for `integer`) in `bounds`.
+inline CLI::Validator InBounds(Bounds bounds, bool integer = false) {
+  const std::string expected = bounds.Describe(integer ? "an integer" : "a finite number");
+  return CLI::Validator(
+      [bounds, integer, expected](std::string& text) -> std::string {
+        bool ok = false;
+        if (integer) {
+          const auto v = number_text::ParseInteger<int>(text);
+          ok = v && bounds.Contains(static_cast<double>(*v));
+        } else {
+          const auto v = number_text::ParseReal(text);
+          ok = v && bounds.Contains(*v);
+        }
+        return ok ? std::string() : "expected " + expected + ", got '" + text + "'";
+      },
+      expected);
+}
 
 struct ConfigOptions {
   std::string path;

@@ -5,6 +5,8 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 namespace {
@@ -13,6 +15,15 @@ const std::string kBinary = std::string(ECODRIVE_BINARY_DIR) + "/bin/ecodrive";
 
 int ExitCode(const std::string& args) {
   const int status = std::system((kBinary + " " + args + " >/dev/null 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// The exit code of `ecodrive ARGS`, with its stderr in `*err`.
+int ExitCode(const std::string& args, std::string* err) {
+  const std::string file = ::testing::TempDir() + "cli_stderr.txt";
+  const int status = std::system((kBinary + " " + args + " >/dev/null 2>" + file).c_str());
+  std::ifstream in(file);
+  err->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -28,6 +39,22 @@ TEST(CliExitCode, ConfigErrorsExitTwo) {
   EXPECT_EQ(ExitCode("config --set train.episodes=4294967296"), 2);
   EXPECT_EQ(ExitCode("config --set seed="), 2);
   EXPECT_EQ(ExitCode("config --set mpc.q1=.inf"), 2);
+}
+
+// D18: numeric flags are checked like config keys (finite, in range), naming the flag.
+TEST(CliExitCode, NumericFlagsAreCheckedLikeConfigKeys) {
+  const std::string out = ::testing::TempDir() + "never_written.csv";
+  for (const char* t : {"-1", "0", "inf", "nan", "1e999", "x"}) {
+    std::string err;
+    EXPECT_EQ(ExitCode(std::string("simulate --hdv-T ") + t + " --out " + out, &err), 2) << t;
+    EXPECT_NE(err.find("--hdv-T"), std::string::npos) << t << ": " << err;
+  }
+  std::string err;
+  EXPECT_EQ(ExitCode("evaluate --threads 0 --out " + out, &err), 2);
+  EXPECT_NE(err.find("--threads"), std::string::npos) << err;
+  EXPECT_EQ(ExitCode("calibrate --grid -5 --out " + out, &err), 2);
+  EXPECT_NE(err.find("--grid"), std::string::npos) << err;
+  EXPECT_EQ(ExitCode("calibrate --t-max inf --out " + out, &err), 2);
 }
 
 TEST(CliExitCode, HelpAndAValidConfigExitZero) {
