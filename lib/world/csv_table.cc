@@ -1,10 +1,11 @@
 #include "lib/world/csv_table.h"
 
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
+#include <optional>
 #include <fstream>
 #include <sstream>
+
+#include "lib/core/number_text.h"
 
 namespace ecodrive {
 namespace {
@@ -46,6 +47,8 @@ CsvTable ReadNumericCsv(const std::string& path, const std::vector<std::string>&
   while (std::getline(in, line)) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    // A UTF-8 byte-order mark (spreadsheet exports) is no part of the first column's name.
+    if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
     if (line.find_first_not_of(" \t") == std::string::npos) continue;
     header = SplitFields(line);
     break;
@@ -53,8 +56,16 @@ CsvTable ReadNumericCsv(const std::string& path, const std::vector<std::string>&
   if (header.empty()) throw DataError(path + ": empty file, expected a header row");
   for (const auto& name : columns) {
     int found = 0;
-    for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) found = static_cast<int>(i) + 1;
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (header[i] != name) continue;
+      if (found != 0) {
+        std::ostringstream m;
+        m << path << ":" << line_no << ": column '" << name << "' appears twice (columns " << found << " and "
+          << i + 1 << ")";
+        throw DataError(m.str());
+      }
+      found = static_cast<int>(i) + 1;
+    }
     if (found == 0) {
       std::ostringstream m;
       m << path << ":" << line_no << ": expected a column named '" << name << "' in the header '"
@@ -77,16 +88,15 @@ CsvTable ReadNumericCsv(const std::string& path, const std::vector<std::string>&
     std::vector<double> row(columns.size());
     for (std::size_t c = 0; c < columns.size(); ++c) {
       const std::string& f = fields[static_cast<std::size_t>(table.column_numbers[c] - 1)];
-      char* end = nullptr;
-      errno = 0;
-      const double value = f.empty() ? 0.0 : std::strtod(f.c_str(), &end);
-      if (f.empty() || end != f.c_str() + f.size() || errno == ERANGE || !std::isfinite(value)) {
+      // Decimal only (no hex); a denormal is a number, an overflow is not finite.
+      const std::optional<double> value = number_text::ParseReal(f);
+      if (!value || !std::isfinite(*value)) {
         std::ostringstream m;
         m << path << ":" << line_no << ":" << table.column_numbers[c] << " (" << columns[c]
           << "): expected a finite number, got '" << f << "'";
         throw DataError(m.str());
       }
-      row[c] = value;
+      row[c] = *value;
     }
     table.rows.push_back(std::move(row));
     table.lines.push_back(line_no);

@@ -25,9 +25,10 @@ struct CsvTable {
   std::string Where(std::size_t r, std::size_t c) const;
 };
 
-/// Reads `path`: the header must contain every name in `columns` (other columns are
-/// ignored); every data row must have as many fields as the header and a finite number in
-/// each requested column. Blank lines are skipped, CRLF accepted. Throws DataError.
+/// Reads `path`: the header must contain every name in `columns` once (other columns are
+/// ignored); every data row must have as many fields as the header and a finite decimal
+/// number in each requested column. Blank lines are skipped, CRLF and a UTF-8 byte-order
+/// mark accepted. Throws DataError.
 CsvTable ReadNumericCsv(const std::string& path, const std::vector<std::string>& columns);
 
 }  // namespace ecodrive

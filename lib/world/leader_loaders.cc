@@ -47,6 +47,14 @@ void CheckSpeed(const CsvTable& t, std::size_t r, std::size_t c) {
     throw DataError(t.Where(r, c) + "expected a speed in [-0.5, 80] m/s, got " + std::to_string(t.rows[r][c]));
 }
 
+// A profile needs two samples to have a duration (one row would be a zero-length event).
+void CheckTwoSamples(const CsvTable& t, const std::vector<std::size_t>& rows, std::size_t key_col, const char* what) {
+  if (rows.size() < 2) {
+    throw DataError(t.Where(rows.front(), key_col) + "expected at least 2 samples per " + what + ", got " +
+                    std::to_string(rows.size()));
+  }
+}
+
 std::vector<double> Column(const CsvTable& t, const std::vector<std::size_t>& rows, std::size_t c) {
   std::vector<double> out;
   out.reserve(rows.size());
@@ -65,6 +73,7 @@ std::vector<LeaderProfile> LoadNgsimEventLeaders(const std::string& path, double
   const CsvTable t = ReadNumericCsv(path, {"event_id", "t_s", "v_leader_mps"});
   std::vector<LeaderProfile> out;
   for (const auto& [id, rows] : GroupRows(t, 0, 1)) {
+    CheckTwoSamples(t, rows, 0, "event");
     for (std::size_t r : rows) CheckSpeed(t, r, 2);
     out.push_back(LeaderProfile::FromSpeeds(id, "ngsim_events:" + BaseName(path), tau,
                                             ResampleLinear(Column(t, rows, 1), Column(t, rows, 2), tau)));
@@ -76,9 +85,13 @@ std::vector<CarFollowingPair> LoadNgsimEventPairs(const std::string& path) {
   const CsvTable t = ReadNumericCsv(path, {"event_id", "t_s", "spacing_m", "v_follower_mps", "v_leader_mps"});
   std::vector<CarFollowingPair> out;
   for (const auto& [id, rows] : GroupRows(t, 0, 1)) {
+    CheckTwoSamples(t, rows, 0, "event");
     for (std::size_t r : rows) {
       CheckSpeed(t, r, 3);
       CheckSpeed(t, r, 4);
+      if (t.rows[r][2] < 0.0) {
+        throw DataError(t.Where(r, 2) + "expected a spacing >= 0 m, got " + std::to_string(t.rows[r][2]));
+      }
     }
     CarFollowingPair p;
     p.event_id = id;
@@ -145,6 +158,7 @@ LeaderProfile LoadDriveCycle(const std::string& path, double tau, int id) {
     if (r > 0 && !(t.rows[r][0] > t.rows[r - 1][0]))
       throw DataError(t.Where(r, 0) + "expected strictly increasing times");
   }
+  CheckTwoSamples(t, rows, 0, "drive cycle");
   return LeaderProfile::FromSpeeds(id, "drive_cycle:" + BaseName(path), tau,
                                    ResampleLinear(Column(t, rows, 0), Column(t, rows, 1), tau));
 }

@@ -130,6 +130,25 @@ TEST(Loaders, BrokenFilesNameFileLineColumn) {
   ExpectDataError([&] { LoadNgsimPlatoons(platoon, 0.5); }, {platoon + ":2:7", "space_headway_m"});
 }
 
+// D14: spreadsheet byte-order marks are stripped, a column given twice is an error (it
+// silently used the last one), hex numbers are not numbers.
+TEST(Loaders, ByteOrderMarkDuplicateColumnsAndHex) {
+  const auto bom = TempFile("bom.csv", "\xEF\xBB\xBFtime_s,speed_mps\n0,5\n1,6\n");
+  EXPECT_EQ(LoadDriveCycle(bom, 0.5).Speed(0), 5.0);
+  const auto twice = TempFile("twice.csv", "time_s,speed_mps,speed_mps\n0,5,7\n1,6,7\n");
+  ExpectDataError([&] { LoadDriveCycle(twice, 0.5); }, {twice + ":1", "'speed_mps' appears twice", "columns 2 and 3"});
+  const auto hex = TempFile("hex.csv", "time_s,speed_mps\n0,0x5\n1,6\n");
+  ExpectDataError([&] { LoadDriveCycle(hex, 0.5); }, {hex + ":2:2", "'0x5'"});
+  // One row is no profile; an event of one sample is named with its file and line.
+  const auto one = TempFile("one_row.csv", "time_s,speed_mps\n0,5\n");
+  ExpectDataError([&] { LoadDriveCycle(one, 0.5); }, {one + ":2:1", "at least 2 samples"});
+  const std::string header = "event_id,k,t_s,spacing_m,v_follower_mps,dv_mps,v_leader_mps\n";
+  const auto lone = TempFile("lone_event.csv", header + "0,0,0.0,19.5,8.5,-2.4,6.1\n0,1,0.1,19.3,8.4,-2.3,6.1\n1,0,0.0,9,8,0,8\n");
+  ExpectDataError([&] { LoadNgsimEventPairs(lone); }, {lone + ":4:1", "at least 2 samples per event"});
+  const auto negative = TempFile("negative_gap.csv", header + "0,0,0.0,19.5,8.5,-2.4,6.1\n0,1,0.1,-3,8.4,-2.3,6.1\n");
+  ExpectDataError([&] { LoadNgsimEventPairs(negative); }, {negative + ":3:4", "spacing >= 0"});
+}
+
 TEST(SyntheticLeader, SeededWithinAccelerationAndJerkBounds) {
   SyntheticLeaderConfig c;
   c.duration = 2000.0;
