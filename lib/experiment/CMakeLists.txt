@@ -2,6 +2,7 @@
 # environment. No LibTorch, position-independent: the Python extension links it too.
 add_library(ecodrive_env
   certification_stage.cc
+  model_assumptions.cc
   vec_env.cc
 )
 target_include_directories(ecodrive_env PUBLIC ${ECODRIVE_ROOT})

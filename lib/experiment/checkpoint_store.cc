@@ -84,7 +84,8 @@ CheckpointStore::LoadResult CheckpointStore::LoadNewestValid(std::uint64_t expec
       std::ostringstream msg;
       msg << "checkpoint " << it->string() << " was written for a different config (hash "
           << std::hex << parsed.checkpoint.config_hash << ", config.yaml gives " << expected_config_hash
-          << "); refusing to resume";
+          << "); refusing to resume. A run's config.yaml must stay byte for byte as the run wrote it (an "
+             "edited comment or blank counts): undo the edit to resume, or start a new run with the edited config";
       throw std::runtime_error(msg.str());
     }
     for (const auto& s : skipped) result.messages.push_back(s + "; using " + it->filename().string());

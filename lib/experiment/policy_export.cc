@@ -70,6 +70,10 @@ std::filesystem::path ExportPolicyFromRun(const std::filesystem::path& source, c
   namespace fs = std::filesystem;
   if (!fs::exists(source)) throw std::runtime_error("'" + source.string() + "' does not exist");
   const bool is_file = fs::is_regular_file(source);
+  if (is_file && !CheckpointEpisodeFromName(source.filename().string())) {
+    throw std::runtime_error("'" + source.string() + "' is neither a run directory nor a checkpoint file "
+                             "(RUN_DIR/checkpoints/ckpt-<episode>.bin)");
+  }
   const fs::path run_root = is_file ? source.parent_path().parent_path() : source;
   const RunDirectory run = RunDirectory::Open(run_root);
   const ExperimentConfig config = run.LoadConfig();

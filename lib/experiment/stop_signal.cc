@@ -32,6 +32,8 @@ void InstallStopHandlers() {
   sa.sa_flags = SA_RESTART;  // slow system calls (writes) continue instead of failing
   ::sigaction(SIGINT, &sa, nullptr);
   ::sigaction(SIGTERM, &sa, nullptr);
+  // A closed terminal or ssh session (SIGHUP) stops as gracefully as Ctrl-C, with a checkpoint.
+  ::sigaction(SIGHUP, &sa, nullptr);
 }
 
 bool StopRequested() { return g_stop.load() != 0; }

@@ -1,9 +1,9 @@
 #pragma once
-/// @file Graceful stop on SIGINT/SIGTERM: the handler only sets a flag; the training loop
+/// @file Graceful stop on SIGINT/SIGTERM/SIGHUP: the handler only sets a flag; the training loop
 /// polls it at safe points (between vectorised steps), writes a checkpoint and returns.
 ///
 /// Exit codes of `ecodrive train` (documented in its --help): 0 when every episode is done,
-/// 128 + signal (130 for SIGINT, 143 for SIGTERM) after a stop that wrote its checkpoint, so
+/// 128 + signal (130 for SIGINT, 143 for SIGTERM, 129 for SIGHUP) after a stop that wrote its checkpoint, so
 /// scripts can tell "finished" from "interrupted but resumable".
 
 namespace ecodrive {
@@ -11,7 +11,7 @@ namespace ecodrive {
 /// Installs the handlers (idempotent). A second signal while a stop is pending restores
 /// the default action, so pressing Ctrl-C twice still kills a stuck process.
 void InstallStopHandlers();
-/// True once SIGINT or SIGTERM arrived (or RequestStop was called).
+/// True once SIGINT, SIGTERM or SIGHUP arrived (or RequestStop was called).
 bool StopRequested();
 /// The signal that asked for the stop (0 if none or requested programmatically).
 int StopSignalNumber();

@@ -10,6 +10,9 @@ ecodrive_add_test(experiment_tests
 # The real `ecodrive train` process killed and resumed (needs the binary).
 ecodrive_add_test(train_process_tests SOURCES train_process_test.cc LIBS ecodrive_experiment)
 add_dependencies(train_process_tests ecodrive)
+# >= 20 SIGKILLs at random times (half mid-write), each continued and compared bitwise.
+ecodrive_add_test(train_kill_trials_tests SOURCES train_kill_trials_test.cc LIBS ecodrive_experiment LABELS slow)
+add_dependencies(train_kill_trials_tests ecodrive)
 # Controllers, episode runner and trajectory CSV (world engineer).
 ecodrive_add_test(experiment_runner_tests SOURCES episode_runner_test.cc controller_factory_test.cc LIBS ecodrive_experiment)
 

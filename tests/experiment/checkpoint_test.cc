@@ -141,7 +141,13 @@ TEST(CheckpointStore, NoValidCheckpointAndConfigMismatch) {
   CheckpointStore store(dir, 3);
   EXPECT_FALSE(store.LoadNewestValid(1).checkpoint.has_value());
   store.Write(Sample(5));
-  EXPECT_THROW(store.LoadNewestValid(Sample(5).config_hash + 1), std::runtime_error);
+  try {
+    store.LoadNewestValid(Sample(5).config_hash + 1);
+    ADD_FAILURE() << "resumed with a different config";
+  } catch (const std::runtime_error& e) {
+    // D20: the message says what to do (an edited comment also changes the hash).
+    EXPECT_NE(std::string(e.what()).find("undo the edit"), std::string::npos) << e.what();
+  }
   store.RemoveNewerThan(4);
   EXPECT_TRUE(store.List().empty());
   fs::remove_all(dir);

@@ -94,6 +94,27 @@ TEST(RunDirectory, ASecondTrainerOnTheSameRunIsRefused) {
   fs::remove_all(root);
 }
 
+// D15: what a killed trainer leaves behind is no dead end and is cleaned up.
+TEST(RunDirectory, LeftoversOfKilledTrainersAreHandled) {
+  const fs::path root = TempPath("leftovers");
+  ExperimentConfig config;
+  // Killed before config.yaml: an empty checkpoints/ and a lock file; a new run may use it.
+  fs::create_directories(root / "checkpoints");
+  { RunLock lock(root); }
+  EXPECT_NO_THROW(RunDirectory::Create(root, config));
+  // Killed mid-write: stale temporaries are removed when the next trainer takes the run.
+  WriteFileAtomically(root / "metrics.csv.tmp.12345", "partial");
+  WriteFileAtomically(root / "checkpoints" / "ckpt-00000002.bin.tmp.777", "partial");
+  WriteFileAtomically(root / "notes.tmp.txt", "user file");  // not a temporary
+  { const RunDirectory reader = RunDirectory::Open(root); }  // reading removes nothing
+  EXPECT_TRUE(fs::exists(root / "metrics.csv.tmp.12345"));
+  { const RunDirectory trainer = RunDirectory::Open(root, RunDirectory::Access::kTrain); }
+  EXPECT_FALSE(fs::exists(root / "metrics.csv.tmp.12345"));
+  EXPECT_FALSE(fs::exists(root / "checkpoints" / "ckpt-00000002.bin.tmp.777"));
+  EXPECT_TRUE(fs::exists(root / "notes.tmp.txt"));
+  fs::remove_all(root);
+}
+
 TEST(RunDirectory, ConfigHashIgnoresDataDirButNotExperimentKeys) {
   ExperimentConfig a, b, c;
   b.data_dir = "/elsewhere";

@@ -15,87 +15,14 @@
 #include <vector>
 
 #include "lib/experiment/atomic_file.h"
-#include "lib/experiment/checkpoint.h"
-#include "lib/experiment/episode_record.h"
 #include "lib/experiment/run_lock.h"
-#include "lib/experiment/validation_tracker.h"
-#include "tests/experiment/test_paths.h"
+#include "tests/experiment/train_process_util.h"
 
 namespace ecodrive {
 namespace {
 namespace fs = std::filesystem;
 
-const std::string kBinary = std::string(ECODRIVE_BINARY_DIR) + "/bin/ecodrive";
-const std::string kConfig = std::string(ECODRIVE_SOURCE_DIR) + "/configs/quick_train.yaml";
-constexpr int kEpisodes = 60;
-
-pid_t Spawn(const std::vector<std::string>& args) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    // Quiet child: progress goes to a file, not the test log.
-    ::execv(kBinary.c_str(), argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-int Wait(pid_t pid, int* signal_out = nullptr) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  if (signal_out) *signal_out = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::vector<std::string> TrainArgs(const fs::path& out) {
-  return {kBinary, "train", kConfig, "--out", out.string(), "--data-dir", ECODRIVE_SHARED_DATA,
-          "--set", "train.episodes=" + std::to_string(kEpisodes), "--progress-interval", "1000"};
-}
-
-std::vector<std::string> ResumeArgs(const fs::path& run) {
-  return {kBinary, "train", "--resume", run.string(), "--data-dir", ECODRIVE_SHARED_DATA};
-}
-
-fs::path TempRun(const std::string& name) { return testing_support::ScratchPath("process_" + name); }
-
-/// Waits until `file` exists (or the process ended); true if it appeared while running.
-bool WaitForFile(pid_t pid, const fs::path& file) {
-  for (int i = 0; i < 60000; ++i) {
-    if (fs::exists(file)) return true;
-    int status = 0;
-    if (::waitpid(pid, &status, WNOHANG) == pid) return false;
-    std::this_thread::sleep_for(std::chrono::microseconds(500));
-  }
-  return false;
-}
-
-std::string CsvWithoutTimings(const fs::path& file) {
-  return testing_support::CsvWithoutLastColumns(file, ValidationTracker::kTimingColumns);
-}
-
-Checkpoint Final(const fs::path& run) {
-  char name[64];
-  std::snprintf(name, sizeof name, "ckpt-%08d.bin", kEpisodes);
-  const ParsedCheckpoint p = ParseCheckpoint(ReadFileBytes(run / "checkpoints" / name));
-  EXPECT_EQ(p.status, CheckpointStatus::kOk);
-  return p.checkpoint;
-}
-
-void ExpectSameRun(const fs::path& ref, const fs::path& got) {
-  EXPECT_EQ(testing_support::MetricsWithoutTimings(got), testing_support::MetricsWithoutTimings(ref));
-  const Checkpoint a = Final(ref), b = Final(got);
-  // Networks, targets, Adam states, counters, RNGs and replay buffer; world; certifier.
-  for (const char* section : {"agent", "world", "certifier"}) {
-    EXPECT_TRUE(a.Get(section) == b.Get(section)) << "section " << section << " differs";
-  }
-  EXPECT_TRUE(fs::exists(got / "policy.pt"));
-  // train.validation of the quick config: the same log (timings aside) and the same best policy.
-  EXPECT_TRUE(fs::exists(got / "best_policy.pt"));
-  EXPECT_EQ(ReadBestValidatedPolicy(a.Get("validation")).actor, ReadBestValidatedPolicy(b.Get("validation")).actor);
-  EXPECT_EQ(CsvWithoutTimings(got / "validation.csv"), CsvWithoutTimings(ref / "validation.csv"));
-}
+using namespace testing_support;  // NOLINT: the process helpers of this test
 
 class TrainProcess : public ::testing::Test {
  protected:
@@ -122,16 +49,27 @@ TEST_F(TrainProcess, SigkillMidRunThenResumeEqualsUninterrupted) {
   fs::remove_all(run);
 }
 
-TEST_F(TrainProcess, SigtermWritesACheckpointExits143AndResumesExactly) {
-  const fs::path run = TempRun("sigterm");
+/// Sends `sig` mid-run: the trainer writes a checkpoint, exits 128 + sig, and the resumed
+/// run ends exactly like the uninterrupted one.
+void ExpectGracefulStopAndExactResume(const fs::path& ref, const std::string& name, int sig) {
+  const fs::path run = TempRun(name);
   const pid_t pid = Spawn(TrainArgs(run));
   ASSERT_TRUE(WaitForFile(pid, run / "checkpoints" / "ckpt-00000004.bin")) << "run ended before the signal";
-  ::kill(pid, SIGTERM);
-  EXPECT_EQ(Wait(pid), 143);
+  ::kill(pid, sig);
+  EXPECT_EQ(Wait(pid), 128 + sig);
   ASSERT_FALSE(fs::exists(run / "policy.pt"));
   EXPECT_EQ(Wait(Spawn(ResumeArgs(run))), 0);
-  ExpectSameRun(ref_, run);
+  ExpectSameRun(ref, run);
   fs::remove_all(run);
+}
+
+TEST_F(TrainProcess, SigtermWritesACheckpointExits143AndResumesExactly) {
+  ExpectGracefulStopAndExactResume(ref_, "sigterm", SIGTERM);
+}
+
+// D21: a hang-up (closed terminal or ssh session) stops as gracefully as SIGTERM.
+TEST_F(TrainProcess, SighupWritesACheckpointExits129AndResumesExactly) {
+  ExpectGracefulStopAndExactResume(ref_, "sighup", SIGHUP);
 }
 
 // D2: a `--resume` while the run is still training is refused (exit 2) and leaves the

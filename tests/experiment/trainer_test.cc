@@ -275,6 +275,50 @@ TEST(Trainer, DivergedTrainingStopsAndNeverWritesTheDivergedState) {
   }
 }
 
+// D6: a resume on changed data (a drive cycle's speeds halved) is refused unless asked for.
+TEST(Trainer, ResumeOnChangedLeaderDataIsRefusedUnlessAllowed) {
+  const fs::path run = TempRun("data_changed"), data = TempRun("data_dir");
+  fs::create_directories(data / "drive_cycles");
+  auto write_cycle = [&](double scale) {
+    std::string csv = "time_s,speed_mps\n";
+    for (int t = 0; t <= 60; ++t) csv += std::to_string(t) + "," + std::to_string(scale * (8.0 + 0.1 * t)) + "\n";
+    WriteFileAtomically(data / "drive_cycles" / "cycle.csv", csv);
+  };
+  write_cycle(1.0);
+  ExperimentConfig c = SmallConfig("rmpc_rl");
+  c.data_dir = data.string();
+  c.world.leader.source = "drive_cycle";
+  c.world.leader.file = "drive_cycles/cycle.csv";
+  {
+    TrainerOptions o = Options(run);
+    o.abort_after_steps = 45;  // checkpoints at 2 and 4 episodes
+    Trainer(c, o).Run();
+  }
+  write_cycle(0.5);
+  try {
+    Trainer resumed(ExperimentConfig{}, Options(run, /*resume=*/true));
+    FAIL() << "resumed on changed data";
+  } catch (const std::runtime_error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("leader data changed"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("--allow-changed-data"), std::string::npos) << msg;
+  }
+  TrainerOptions allowed = Options(run, /*resume=*/true);
+  allowed.allow_changed_data = true;
+  EXPECT_EQ(Trainer(ExperimentConfig{}, allowed).Run().outcome, TrainResult::Outcome::kFinished);
+  // The original data resume without any flag.
+  fs::remove_all(run);
+  write_cycle(1.0);
+  {
+    TrainerOptions o = Options(run);
+    o.abort_after_steps = 45;
+    Trainer(c, o).Run();
+  }
+  EXPECT_EQ(Trainer(ExperimentConfig{}, Options(run, true)).Run().outcome, TrainResult::Outcome::kFinished);
+  fs::remove_all(run);
+  fs::remove_all(data);
+}
+
 // D3: a non-finite policy cannot be exported or loaded (evaluate, simulate).
 TEST(Trainer, NonFinitePoliciesAreNeitherExportedNorLoaded) {
   ExperimentConfig c = SmallConfig("rmpc_rl");
@@ -365,6 +409,13 @@ TEST(Trainer, ExportedPolicyActsLikeTheCheckpointedActor) {
   bytes[bytes.size() / 2] ^= 1;
   WriteFileAtomically(ckpt, bytes);
   EXPECT_THROW(ExportPolicyFromRun(ckpt, run / "x.pt"), std::runtime_error);
+  // D16: a YAML file given as the source is named as such (it said "cannot resume <checkout>").
+  try {
+    ExportPolicyFromRun(run / "config.yaml", run / "y.pt");
+    ADD_FAILURE() << "exported from a YAML file";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("neither a run directory nor a checkpoint"), std::string::npos) << e.what();
+  }
   fs::remove_all(run);
 }
 

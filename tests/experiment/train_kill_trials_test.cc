@@ -1,0 +1,90 @@
+// The kill-trial harness (label `slow`): the real `ecodrive train` process is SIGKILLed at
+// random times — half of the trials the moment a temporary file of an atomic write appears,
+// i.e. mid-write — and then continued (`--resume`, or a fresh `train --out` when it died
+// before writing config.yaml) until it finishes. Every trial must end bit for bit equal to
+// the uninterrupted run (metrics, validation log, networks, world and certifier states).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <random>
+#include <string>
+#include <thread>
+
+#include "tests/experiment/train_process_util.h"
+
+namespace ecodrive {
+namespace {
+namespace fs = std::filesystem;
+using namespace testing_support;  // NOLINT: the process helpers of this test
+
+constexpr int kTrials = 24;
+
+// True once any "*.tmp.<pid>" file (an atomic write in progress) exists in the run.
+bool WriteInProgress(const fs::path& run) {
+  std::error_code ec;
+  for (const fs::path dir : {run, run / "checkpoints"}) {
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      if (e.path().filename().string().find(".tmp.") != std::string::npos) return true;
+    }
+  }
+  return false;
+}
+
+/// Kills `pid` after `delay`, or (mid_write) at the first write in progress after `delay`.
+/// Returns false when the process ended by itself first.
+bool KillAt(pid_t pid, const fs::path& run, std::chrono::milliseconds delay, bool mid_write) {
+  const auto start = std::chrono::steady_clock::now();
+  for (;;) {
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) return false;
+    const bool due = std::chrono::steady_clock::now() - start >= delay;
+    if (due && (!mid_write || WriteInProgress(run))) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      return true;
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(mid_write && due ? 50 : 1000));
+  }
+}
+
+TEST(TrainKillTrials, EveryKilledAndContinuedRunEqualsTheUninterruptedOne) {
+  const fs::path ref = TempRun("kill_reference");
+  ASSERT_EQ(Wait(Spawn(TrainArgs(ref))), 0);
+  std::mt19937_64 rng(20261216);  // fixed: the trial schedule is reproducible
+  std::uniform_int_distribution<int> delay_ms(0, 4000);
+  int killed = 0, killed_mid_write = 0, ended_first = 0, restarted_fresh = 0, equal = 0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const fs::path run = TempRun("kill_trial_" + std::to_string(trial));
+    const bool mid_write = trial % 2 == 1;
+    const std::chrono::milliseconds delay(delay_ms(rng));
+    const bool was_killed = KillAt(Spawn(TrainArgs(run)), run, delay, mid_write);
+    killed += was_killed ? 1 : 0;
+    killed_mid_write += was_killed && mid_write ? 1 : 0;
+    ended_first += was_killed ? 0 : 1;
+    // Continue until finished: a run killed before config.yaml existed is started again.
+    int rc = 0;
+    if (!fs::exists(run / "config.yaml")) {
+      ++restarted_fresh;
+      rc = Wait(Spawn(TrainArgs(run)));
+    } else if (!fs::exists(run / "policy.pt")) {
+      rc = Wait(Spawn(ResumeArgs(run)));
+    }
+    EXPECT_EQ(rc, 0) << "trial " << trial << " (delay " << delay.count() << " ms)";
+    const int failures_before = ::testing::UnitTest::GetInstance()->current_test_result()->total_part_count();
+    ExpectSameRun(ref, run);
+    if (::testing::UnitTest::GetInstance()->current_test_result()->total_part_count() == failures_before) ++equal;
+    fs::remove_all(run);
+  }
+  fs::remove_all(ref);
+  std::cout << "kill trials: " << kTrials << " (" << killed << " killed, " << killed_mid_write
+            << " of them mid-write, " << ended_first << " finished before the kill, " << restarted_fresh
+            << " restarted before config.yaml existed); " << equal << " equal to the uninterrupted run\n";
+  RecordProperty("trials_equal", equal);
+  EXPECT_EQ(equal, kTrials);
+  EXPECT_GE(killed, 20);
+}
+
+}  // namespace
+}  // namespace ecodrive
