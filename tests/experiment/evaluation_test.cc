@@ -125,6 +125,7 @@ TEST(EvaluationCases, SubsetKeepsTheSeedsOfTheFullEvaluation) {
   c.eval.protocol = "leaders";
   c.eval.leader_files = {"drive_cycles/udds.csv", "drive_cycles/hwfet.csv"};
   c.eval.leader_time_headways = {1.0, 1.5, 2.0};
+  c.eval.max_cases = 0;  // all
   const EvaluationCaseSet all = BuildEvaluationCases(c, "", nullptr);
   ASSERT_EQ(all.cases.size(), 6u);
   c.eval.max_cases = 2;

@@ -24,7 +24,7 @@ constexpr int kTrials = 24;
 // True once any "*.tmp.<pid>" file (an atomic write in progress) exists in the run.
 bool WriteInProgress(const fs::path& run) {
   std::error_code ec;
-  for (const fs::path dir : {run, run / "checkpoints"}) {
+  for (const fs::path& dir : {run, run / "checkpoints"}) {
     for (const auto& e : fs::directory_iterator(dir, ec)) {
       if (e.path().filename().string().find(".tmp.") != std::string::npos) return true;
     }
@@ -72,9 +72,9 @@ TEST(TrainKillTrials, EveryKilledAndContinuedRunEqualsTheUninterruptedOne) {
       rc = Wait(Spawn(ResumeArgs(run)));
     }
     EXPECT_EQ(rc, 0) << "trial " << trial << " (delay " << delay.count() << " ms)";
-    const int failures_before = ::testing::UnitTest::GetInstance()->current_test_result()->total_part_count();
+    const int failures_before = ::testing::UnitTest::GetInstance()->current_test_info()->result()->total_part_count();
     ExpectSameRun(ref, run);
-    if (::testing::UnitTest::GetInstance()->current_test_result()->total_part_count() == failures_before) ++equal;
+    if (::testing::UnitTest::GetInstance()->current_test_info()->result()->total_part_count() == failures_before) ++equal;
     fs::remove_all(run);
   }
   fs::remove_all(ref);

@@ -294,9 +294,11 @@ TEST(Trainer, ResumeOnChangedLeaderDataIsRefusedUnlessAllowed) {
     o.abort_after_steps = 45;  // checkpoints at 2 and 4 episodes
     Trainer(c, o).Run();
   }
+  ExperimentConfig resume_with;  // only data_dir is taken on resume
+  resume_with.data_dir = data.string();
   write_cycle(0.5);
   try {
-    Trainer resumed(ExperimentConfig{}, Options(run, /*resume=*/true));
+    Trainer resumed(resume_with, Options(run, /*resume=*/true));
     FAIL() << "resumed on changed data";
   } catch (const std::runtime_error& e) {
     const std::string msg = e.what();
@@ -305,7 +307,7 @@ TEST(Trainer, ResumeOnChangedLeaderDataIsRefusedUnlessAllowed) {
   }
   TrainerOptions allowed = Options(run, /*resume=*/true);
   allowed.allow_changed_data = true;
-  EXPECT_EQ(Trainer(ExperimentConfig{}, allowed).Run().outcome, TrainResult::Outcome::kFinished);
+  EXPECT_EQ(Trainer(resume_with, allowed).Run().outcome, TrainResult::Outcome::kFinished);
   // The original data resume without any flag.
   fs::remove_all(run);
   write_cycle(1.0);
@@ -314,7 +316,7 @@ TEST(Trainer, ResumeOnChangedLeaderDataIsRefusedUnlessAllowed) {
     o.abort_after_steps = 45;
     Trainer(c, o).Run();
   }
-  EXPECT_EQ(Trainer(ExperimentConfig{}, Options(run, true)).Run().outcome, TrainResult::Outcome::kFinished);
+  EXPECT_EQ(Trainer(resume_with, Options(run, true)).Run().outcome, TrainResult::Outcome::kFinished);
   fs::remove_all(run);
   fs::remove_all(data);
 }
