@@ -1,11 +1,12 @@
 // The kill-trial harness (label `slow`): the real `ecodrive train` process is SIGKILLed at
 // random times — two trials in three during training (a random delay after config.yaml
-// appeared), one in three during start-up; half of them the moment after the delay that a
+// appeared, up to 90 % of the uninterrupted run's training time), one in three during start-up; half of them the moment after the delay that a
 // temporary file of an atomic write exists, i.e. mid-write — and then continued (`--resume`, or a fresh `train --out` when it died
 // before writing config.yaml) until it finishes. Every trial must end bit for bit equal to
 // the uninterrupted run (metrics, validation log, networks, world and certifier states).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -20,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace testing_support;  // NOLINT: the process helpers of this test
 
-constexpr int kTrials = 30;
+constexpr int kTrials = 36;
 
 // True once any "*.tmp.<pid>" file (an atomic write in progress) exists in the run.
 bool WriteInProgress(const fs::path& run) {
@@ -58,9 +59,16 @@ bool KillAt(pid_t pid, const fs::path& run, std::chrono::milliseconds delay, boo
 
 TEST(TrainKillTrials, EveryKilledAndContinuedRunEqualsTheUninterruptedOne) {
   const fs::path ref = TempRun("kill_reference");
-  ASSERT_EQ(Wait(Spawn(TrainArgs(ref))), 0);
-  std::mt19937_64 rng(20261216);  // fixed: the trial schedule is reproducible
-  std::uniform_int_distribution<int> startup_ms(0, 4000), training_ms(0, 2500);
+  const pid_t ref_pid = Spawn(TrainArgs(ref));
+  ASSERT_TRUE(WaitForFile(ref_pid, ref / "config.yaml"));
+  const auto training_start = std::chrono::steady_clock::now();
+  ASSERT_EQ(Wait(ref_pid), 0);
+  // Kill delays span this machine's training time (from config.yaml to the exit).
+  const int training_ms_max = std::max(100, static_cast<int>(0.9 * std::chrono::duration<double, std::milli>(
+                                                                         std::chrono::steady_clock::now() - training_start)
+                                                                         .count()));
+  std::mt19937_64 rng(20261216);  // fixed seed: the same schedule relative to the training time
+  std::uniform_int_distribution<int> startup_ms(0, 4000), training_ms(0, training_ms_max);
   int killed = 0, killed_training = 0, killed_mid_write = 0, ended_first = 0, restarted_fresh = 0, equal = 0;
   for (int trial = 0; trial < kTrials; ++trial) {
     const fs::path run = TempRun("kill_trial_" + std::to_string(trial));
@@ -92,7 +100,7 @@ TEST(TrainKillTrials, EveryKilledAndContinuedRunEqualsTheUninterruptedOne) {
             << " restarted before config.yaml existed); " << equal << " equal to the uninterrupted run\n";
   RecordProperty("trials_equal", equal);
   EXPECT_EQ(equal, kTrials);
-  EXPECT_GE(killed_training, 18);
+  EXPECT_GE(killed_training, 20);
 }
 
 }  // namespace
