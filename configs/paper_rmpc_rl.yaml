@@ -21,6 +21,13 @@ mpc:
   horizon: 50
   threads: 1   # one env: the certifier's second thread would only add hand-over latency
   r_l: 50.0
+  # The paper's certification formulation (SPEC §9; lib/safety/README.md). The built-in
+  # defaults are the safe formulation, which the results/ evaluations use.
+  x2_max_hard: true
+  terminal_set: nominal
+  stop_aware: false
+  preview_memory: false
+  backup: linear_feedback
 td3:
   replay_capacity: 20000
   gamma: 0.9

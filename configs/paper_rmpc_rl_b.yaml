@@ -17,6 +17,13 @@ world:
     window_start: 0.0
     window_length: 150.0
 mpc:
+  # The paper's certification formulation (SPEC §9; lib/safety/README.md). The built-in
+  # defaults are the safe formulation, which the results/ evaluations use.
+  x2_max_hard: true
+  terminal_set: nominal
+  stop_aware: false
+  preview_memory: false
+  backup: linear_feedback
   horizon: 50
   r_l: 50.0
 td3:

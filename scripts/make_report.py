@@ -40,6 +40,18 @@ COLORS = {"idm": "tab:gray", "idm_c": "tab:orange", "rmpc": "tab:blue", "rmpc_rl
 SPARE_COLORS = ["tab:purple", "tab:brown", "tab:pink", "tab:cyan"]  # none of the above
 
 
+
+def finite_or_inf(j):
+    """tube_sets.json writes unbounded set limits as the strings "inf" / "-inf" (JSON has no
+    infinity): turn them back into floats."""
+    if isinstance(j, dict):
+        return {k: finite_or_inf(v) for k, v in j.items()}
+    if isinstance(j, list):
+        return [finite_or_inf(v) for v in j]
+    if j in ("inf", "-inf"):
+        return float(j)
+    return j
+
 def color(label, i=0):
     return COLORS.get(label, SPARE_COLORS[i % len(SPARE_COLORS)])
 
@@ -87,7 +99,7 @@ class EvalDir:
         p = os.path.join(path, "tube_sets.json")
         if os.path.exists(p):
             with open(p) as f:
-                self.sets = json.load(f)
+                self.sets = finite_or_inf(json.load(f))
         self.trajectories = {}  # (case_name, controller, d0 or None) -> rows
         for p in sorted(glob.glob(os.path.join(path, "trajectories", "*.csv"))):
             parts = os.path.basename(p)[:-4].split("__")
@@ -144,14 +156,17 @@ def fig_tube(ev, out_dir, made, notes):
         X, Xb = s["X"], s["X_bar"]
         ax.axvline(X["x1_min"], color="k", lw=1.2, label="X bounds")
         for v in (X["x2_min"], X["x2_max"]):
-            ax.axhline(v, color="k", lw=1.2)
+            if np.isfinite(v):  # the safe formulation has no x2_max
+                ax.axhline(v, color="k", lw=1.2)
         ax.axvline(Xb["x1_min"], color="k", ls=":", lw=1, label=r"$\bar X$ = X ⊖ Z")
         for v in (Xb["x2_min"], Xb["x2_max"]):
-            ax.axhline(v, color="k", ls=":", lw=1)
+            if np.isfinite(v):
+                ax.axhline(v, color="k", ls=":", lw=1)
         lo = min(X["x1_min"] - 1, np.nanmin(x1) - 1)
         hi = max(np.nanmax(x1) + 1, 5)
         ax.set_xlim(lo, hi)
-        ax.set_ylim(min(X["x2_min"], np.nanmin(x2)) - 0.8, max(X["x2_max"], np.nanmax(x2)) + 0.8)
+        x2_top = X["x2_max"] if np.isfinite(X["x2_max"]) else -np.inf
+        ax.set_ylim(min(X["x2_min"], np.nanmin(x2)) - 0.8, max(x2_top, np.nanmax(x2)) + 0.8)
         ax.set_xlabel(r"$x_1 = s_{pc} - h v_c - d_0$ (m)")
         ax.set_ylabel(r"$x_2 = v_p - v_c$ (m/s)")
         ax.set_title("%s, %s (T = %.2f s)" % (c, case, tr[0]["T_true"]))

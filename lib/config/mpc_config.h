@@ -47,8 +47,50 @@ struct MpcConfig {
   std::string solver = "active_set";
   /// Cap on the active-set changes per certification (0: 6·(N + 2)); bounds the decision time.
   int active_set_max_iterations = 0;
+  // Safe formulation (lib/safety/README.md "What is guaranteed"). The paper's formulation is
+  // x2_max_hard: true, terminal_set: nominal, stop_aware: false, preview_memory: false,
+  // backup: linear_feedback.
+  /// x2 ≤ x2_max (CAV slower than the PV by at most 5 m/s) as a hard constraint. It is not a
+  /// safety constraint and a leader that accelerates harder than U allows must break it, so
+  /// the safe formulation drops it.
+  bool x2_max_hard = false;
+  /// Terminal set X_f: "nominal" (paper: maximal positively invariant set of A_K with ā_p = 0
+  /// beyond the horizon; bounds x1, so large gaps are infeasible) or "robust" (maximal robust
+  /// control invariant set inside X̄ for every leader acceleration ≥ −terminal_leader_decel
+  /// beyond the horizon; unbounded above in x1).
+  std::string terminal_set = "robust";
+  /// Leader deceleration (m/s², > 0) the robust terminal set absorbs at each new preview
+  /// stage; must be below −Ū_min (the nominal braking the tube leaves the CAV).
+  double terminal_leader_decel = 1.5;
+  /// Stop-aware certification: the first-step stop row u_s ≥ −v_c/τ in the QP (the certified
+  /// input never asks a CAV to reverse, so the world's stop clamp never changes it), and the
+  /// preview clipped to ā_p(i) ≥ −v̂_p(i)/τ from the measured leader speed (a stopped leader
+  /// is never predicted to reverse).
+  bool stop_aware = true;
+  /// Keep, per future time, the preview value first received for it (the new last stage
+  /// each step), so that the shifted plan stays a feasible candidate for the next QP.
+  bool preview_memory = true;
+  /// Last resort when no QP solution and no valid shifted plan exist, or the leader leaves
+  /// the stated bounds: "brake" (u = max(u_min, −v_c/τ), status backup_brake, guarantee in
+  /// lib/safety/README.md) or "linear_feedback" (paper: K x clipped to U, no guarantee).
+  std::string backup = "brake";
+  /// Stated bound on the leader's deceleration (m/s², > 0) behind which the brake backup's
+  /// guarantee holds; a measured or previewed leader acceleration below −leader_decel_max
+  /// switches to the backup and is labelled.
+  double leader_decel_max = 3.0;
   int threads = 2;              ///< certification worker threads (batch calls)
   IpoptConfig ipopt;
+
+  /// The paper's formulation (SPEC §9) with the other fields at their defaults.
+  static MpcConfig PaperFormulation() {
+    MpcConfig c;
+    c.x2_max_hard = true;
+    c.terminal_set = "nominal";
+    c.stop_aware = false;
+    c.preview_memory = false;
+    c.backup = "linear_feedback";
+    return c;
+  }
 
   template <class V>
   void Visit(V& v) {
@@ -67,6 +109,13 @@ struct MpcConfig {
     v.Field("terminal_max_iterations", terminal_max_iterations, AtLeast(1));
     v.Choice("solver", solver, {"active_set", "ipopt"});
     v.Field("active_set_max_iterations", active_set_max_iterations, NonNegative());
+    v.Field("x2_max_hard", x2_max_hard);
+    v.Choice("terminal_set", terminal_set, {"robust", "nominal"});
+    v.Field("terminal_leader_decel", terminal_leader_decel, Positive());
+    v.Field("stop_aware", stop_aware);
+    v.Field("preview_memory", preview_memory);
+    v.Choice("backup", backup, {"brake", "linear_feedback"});
+    v.Field("leader_decel_max", leader_decel_max, Positive());
     v.Field("threads", threads, AtLeast(1));
     v.Field("ipopt", ipopt);
     v.Check(x2_min < x2_max, "x2_max", "x2_max > x2_min");

@@ -17,7 +17,7 @@ struct CertificationStage::Impl {
   std::vector<TubeMonitor> monitors;     // per env
   std::vector<CertifyRequest> requests;  // per env, storage reused
   std::vector<CertifyResult> results;
-  std::vector<double> ap0;               // ā_p(0|k) of the last request, per env
+  std::vector<double> ap0;               // ā_p(0|k) the last QP used, per env
 
   Impl(const ExperimentConfig& config, int num_envs)
       : mpc(std::make_shared<const TubeMpc>(config.mpc, config.world.dynamics)),
@@ -48,12 +48,13 @@ void CertificationStage::Certify(const VecWorld& world, const double* u_rl, cons
     CertifyRequest& r = m.requests[e];
     r.x = world.CarFollowingState(e);
     r.u_rl = active[e] ? u_rl[e] : 0.0;
+    r.v_c = world.State(e).v_c;
     world.PredictLeaderAcceleration(e, N, r.predicted_ap.data());
-    m.ap0[e] = r.predicted_ap(0);
   }
   m.certifier.CertifyBatch(m.requests, &m.results);
   for (int e = 0; e < E; ++e) {
     const CertifyResult& res = m.results[e];
+    m.ap0[e] = res.ap0;  // the ā_p(0|k) the QP used
     out[e].u_safe = res.u_safe;
     out[e].fallback = res.status != CertificationStatus::kCertified;
     out[e].solve_ms = res.solve_time_us * 1e-3;

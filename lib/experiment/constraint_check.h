@@ -7,10 +7,11 @@
 
 namespace ecodrive {
 
-/// x ∈ X = {x1 ≥ x1_min, x2_min ≤ x2 ≤ x2_max}, with a tolerance `tol` (default 1e-9,
-/// far below any physical meaning, only to absorb floating-point rounding of the QP).
+/// x ∈ X = {x1 ≥ x1_min, x2_min ≤ x2 (≤ x2_max if mpc.x2_max_hard)}, with a tolerance `tol`
+/// (default 1e-9, far below any physical meaning, only to absorb floating-point rounding of
+/// the QP). The safe formulation drops x2 ≤ x2_max (not a safety constraint).
 inline bool InStateSet(const MpcConfig& c, const Eigen::Vector2d& x, double tol = 1e-9) {
-  return x(0) >= c.x1_min - tol && x(1) >= c.x2_min - tol && x(1) <= c.x2_max + tol;
+  return x(0) >= c.x1_min - tol && x(1) >= c.x2_min - tol && (!c.x2_max_hard || x(1) <= c.x2_max + tol);
 }
 
 /// u ∈ U = [u_min, u_max] (same tolerance).

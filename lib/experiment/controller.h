@@ -37,6 +37,9 @@ struct ControllerOutput {
   Eigen::Vector2d x_nominal0{std::numeric_limits<double>::quiet_NaN(),
                              std::numeric_limits<double>::quiet_NaN()};  ///< x̄*(0|k) (tube MPC)
   double solve_time_s = 0.0;       ///< wall time of the decision, s
+  /// ā_p(0|k) of the controller's own model (tube MPC: after preview memory and standstill
+  /// clipping), NaN if none; the tube monitor measures w against it.
+  double a_p0_model = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> extra;       ///< values of Controller::ExtraColumns(), same order
 };
 

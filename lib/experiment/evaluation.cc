@@ -49,8 +49,16 @@ std::vector<std::string> Split(const std::string& s, char sep) {
   return out;
 }
 
-bool IsFallbackStatus(const std::string& s) {
-  return s.rfind("fallback", 0) == 0 || s == "infeasible" || s == "invalid_input";
+// Every certification status but an optimal solve ("certified") is a fallback; controllers
+// without certification report "ok".
+bool IsFallbackStatus(const std::string& s) { return s != "certified" && s != "ok"; }
+
+void CountFallback(const std::string& s, CaseResult* r) {
+  ++r->fallbacks;
+  if (s == "fallback_shifted_plan") ++r->fallbacks_shifted_plan;
+  else if (s == "backup_brake") ++r->fallbacks_backup_brake;
+  else if (s == "invalid_input") ++r->fallbacks_invalid_input;
+  else ++r->fallbacks_linear_feedback;  // fallback_linear_feedback, infeasible
 }
 
 /// Passes everything to the wrapped controller and records ā_p(0|k) of every step (asking
@@ -67,13 +75,18 @@ class PredictionRecorder : public Controller {
   }
   ControllerOutput Act(const ControllerInput& input) override {
     ap0_.push_back(input.horizon > 0 && input.a_p_prediction ? input.a_p_prediction[0] : kNaN);
+    ControllerOutput out;
     if (inner_.PredictionHorizon() == 0) {
       ControllerInput in = input;
       in.a_p_prediction = nullptr;
       in.horizon = 0;
-      return inner_.Act(in);
+      out = inner_.Act(in);
+    } else {
+      out = inner_.Act(input);
     }
-    return inner_.Act(input);
+    // A tube MPC's own ā_p(0|k) (preview memory, standstill-aware) is what its w is about.
+    if (std::isfinite(out.a_p0_model)) ap0_.back() = out.a_p0_model;
+    return out;
   }
   const std::vector<double>& ap0() const { return ap0_; }
 
@@ -162,6 +175,10 @@ std::vector<std::string> CaseResult::Columns() {
           "collisions",
           "collisions_ch",
           "fallbacks",
+          "fallbacks_shifted_plan",
+          "fallbacks_backup_brake",
+          "fallbacks_linear_feedback",
+          "fallbacks_invalid_input",
           "tube_flags",
           "max_w_excess",
           "mean_abs_rl_correction",
@@ -195,6 +212,10 @@ std::vector<std::string> CaseResult::Values() const {
           std::to_string(collisions),
           std::to_string(collisions_ch),
           std::to_string(fallbacks),
+          std::to_string(fallbacks_shifted_plan),
+          std::to_string(fallbacks_backup_brake),
+          std::to_string(fallbacks_linear_feedback),
+          std::to_string(fallbacks_invalid_input),
           std::to_string(tube_flags),
           CsvNumber(max_w_excess),
           CsvNumber(mean_abs_rl_correction),
@@ -275,7 +296,7 @@ CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& 
     const double closing = (no_cav ? row.v_h : row.v_c) - row.v_p;
     if (gap <= 0.0) r.min_ttc = 0.0;
     else if (closing > 1e-9) r.min_ttc = std::min(r.min_ttc, gap / closing);
-    if (IsFallbackStatus(row.status)) ++r.fallbacks;
+    if (IsFallbackStatus(row.status)) CountFallback(row.status, &r);
     t_sum += 1e3 * row.solve_time_s;
     t_max = std::max(t_max, 1e3 * row.solve_time_s);
     if (std::isfinite(row.u_rl)) {

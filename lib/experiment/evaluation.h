@@ -57,7 +57,11 @@ struct CaseResult {
   int input_violations = 0;  ///< steps with the applied u_c ∉ U (A: not checked)
   int collisions = 0;        ///< steps with the PV–CAV gap ≤ collision_gap (A: PV–HDV)
   int collisions_ch = 0;     ///< steps with the CAV–HDV gap ≤ collision_gap
-  int fallbacks = 0;         ///< steps whose status is a fallback / infeasible / invalid input
+  int fallbacks = 0;         ///< steps whose status is neither "certified" nor "ok" (uncertified)
+  /// fallbacks by status: shifted plan, brake backup, linear feedback or infeasible (the
+  /// paper's backup), invalid input
+  int fallbacks_shifted_plan = 0, fallbacks_backup_brake = 0, fallbacks_linear_feedback = 0,
+      fallbacks_invalid_input = 0;
   int tube_flags = 0;        ///< steps with w(k) ∉ W (B/C; realised u, ā_p(0|k) as predicted)
   double max_w_excess = 0.0; ///< max ‖w‖∞ − c_w, m or m/s (NaN for A)
   /// Controller time per step (certification), ms: wall time, in timing.csv, not cases.csv.

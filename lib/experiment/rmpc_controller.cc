@@ -27,19 +27,21 @@ ControllerOutput RmpcController::Act(const ControllerInput& in) {
   if (has_last_) w_ok = monitor_.Record(last_x_, last_u_, last_ap0_, in.x).inside ? 1.0 : 0.0;
   CertifyRequest req;
   req.x = in.x;
+  req.v_c = in.state.v_c;
   req.predicted_ap = Eigen::VectorXd::Zero(N);
   for (int i = 0; i < std::min(N, in.horizon); ++i) req.predicted_ap(i) = in.a_p_prediction[i];
   const CertifyResult r = mpc_->Certify(req, state_, workspace_);
   ControllerOutput out;
   out.u = r.u_safe;
   out.status = ToString(r.status);
+  out.a_p0_model = r.ap0;
   out.x_nominal0 = r.xbar0;
   out.solve_time_s = r.solve_time_us * 1e-6;
   out.extra = {r.xbar0(0), r.xbar0(1), r.ubar0, r.fast_path ? 1.0 : 0.0, static_cast<double>(r.plan_age), w_ok};
   has_last_ = true;
   last_x_ = in.x;
   last_u_ = r.u_safe;
-  last_ap0_ = req.predicted_ap(0);
+  last_ap0_ = r.ap0;  // what the QP used (the preview memory's value)
   return out;
 }
 

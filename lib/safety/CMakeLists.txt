@@ -11,6 +11,7 @@ add_library(ecodrive_safety
   thread_pool.cc
   certifier.cc
   tube_monitor.cc
+  brake_backup.cc
   tube_sets_json.cc
   certify_csv.cc
 )

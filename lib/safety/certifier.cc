@@ -19,6 +19,7 @@ void CertifierStats::Add(const CertifyResult& r) {
     case CertificationStatus::kFallbackLinearFeedback: ++fallback_linear; break;
     case CertificationStatus::kInfeasible: ++infeasible; break;
     case CertificationStatus::kInvalidInput: ++invalid; break;
+    case CertificationStatus::kBackupBrake: ++backup_brake; break;
   }
   fast_path += r.fast_path ? 1 : 0;
   ipopt += r.ipopt_used ? 1 : 0;
@@ -57,7 +58,7 @@ void Certifier::ResetAll() {
 }
 
 namespace {
-constexpr std::uint64_t kCertifierMagic = 0x45434f4345525431ULL;  // "ECOCERT1"
+constexpr std::uint64_t kCertifierMagic = 0x45434f4345525432ULL;  // "ECOCERT2" (brake backup, preview memory)
 }
 
 void Certifier::Save(std::ostream& os) const {
@@ -65,7 +66,7 @@ void Certifier::Save(std::ostream& os) const {
   io::Write(os, kCertifierMagic);
   io::Write<std::int32_t>(os, num_envs());
   for (long v : {stats_.calls, stats_.certified, stats_.fallback_shifted, stats_.fallback_linear,
-                 stats_.infeasible, stats_.invalid, stats_.fast_path, stats_.ipopt})
+                 stats_.infeasible, stats_.invalid, stats_.backup_brake, stats_.fast_path, stats_.ipopt})
     io::Write<std::int64_t>(os, v);
   for (const auto& s : states_) s.Save(os);
 }
@@ -81,7 +82,7 @@ void Certifier::Load(std::istream& is) {
   }
   CertifierStats st;
   for (long* v : {&st.calls, &st.certified, &st.fallback_shifted, &st.fallback_linear, &st.infeasible,
-                  &st.invalid, &st.fast_path, &st.ipopt})
+                  &st.invalid, &st.backup_brake, &st.fast_path, &st.ipopt})
     *v = io::Read<std::int64_t>(is, kWhat);
   std::vector<TubeMpcState> states(num_envs());
   for (auto& s : states) s.Load(is);

@@ -14,7 +14,7 @@ namespace ecodrive {
 /// depend on the thread count either).
 struct CertifierStats {
   long calls = 0;
-  long certified = 0, fallback_shifted = 0, fallback_linear = 0, infeasible = 0, invalid = 0;
+  long certified = 0, fallback_shifted = 0, fallback_linear = 0, infeasible = 0, invalid = 0, backup_brake = 0;
   long fast_path = 0, ipopt = 0;
   void Add(const CertifyResult& r);
 };

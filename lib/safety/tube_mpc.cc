@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "lib/core/binary_io.h"
+#include "lib/safety/brake_backup.h"
 #include "lib/safety/ipopt_qp_solver.h"
 
 namespace ecodrive {
@@ -28,6 +29,7 @@ std::string ToString(CertificationStatus s) {
     case CertificationStatus::kFallbackLinearFeedback: return "fallback_linear_feedback";
     case CertificationStatus::kInfeasible: return "infeasible";
     case CertificationStatus::kInvalidInput: return "invalid_input";
+    case CertificationStatus::kBackupBrake: return "backup_brake";
   }
   return "unknown";
 }
@@ -49,11 +51,12 @@ void TubeMpcState::Reset() {
   plan_age_ = 0;
   plan_ = NominalPlan{};
   active_.clear();
+  preview_.resize(0);
 }
 
 namespace {
 
-constexpr std::uint64_t kStateMagic = 0x45434f5354415431ULL;  // "ECOSTAT1"
+constexpr std::uint64_t kStateMagic = 0x45434f5354415432ULL;  // "ECOSTAT2"
 
 constexpr const char* kStateWhat = "TubeMpcState::Load";  // names the state in read errors
 
@@ -72,6 +75,8 @@ void TubeMpcState::Save(std::ostream& os) const {
   for (int i = 0; i < plan_.ubar.size(); ++i) io::Write(os, plan_.ubar(i));
   io::Write<std::int32_t>(os, static_cast<std::int32_t>(active_.size()));
   for (int r : active_) io::Write<std::int32_t>(os, r);
+  io::Write<std::int32_t>(os, static_cast<std::int32_t>(preview_.size()));
+  for (int i = 0; i < preview_.size(); ++i) io::Write(os, preview_(i));
 }
 
 void TubeMpcState::Load(std::istream& is) {
@@ -92,12 +97,16 @@ void TubeMpcState::Load(std::istream& is) {
   const int na = io::Read<std::int32_t>(is, kStateWhat);
   if (na < 0 || na > 1000000) throw std::runtime_error("TubeMpcState::Load: bad active set");
   for (int i = 0; i < na; ++i) s.active_.push_back(io::Read<std::int32_t>(is, kStateWhat));
+  const int np = io::Read<std::int32_t>(is, kStateWhat);
+  if (np < 0 || np > 100000) throw std::runtime_error("TubeMpcState::Load: bad preview");
+  s.preview_.resize(np);
+  for (int i = 0; i < np; ++i) s.preview_(i) = io::Read<double>(is, kStateWhat);
   *this = std::move(s);
 }
 
 bool TubeMpcState::operator==(const TubeMpcState& o) const {
   return has_plan_ == o.has_plan_ && plan_age_ == o.plan_age_ && plan_.xbar == o.plan_.xbar &&
-         plan_.ubar == o.plan_.ubar && active_ == o.active_;
+         plan_.ubar == o.plan_.ubar && active_ == o.active_ && preview_ == o.preview_;
 }
 
 // ---------------------------------------------------------------- workspace (per thread)
@@ -110,11 +119,11 @@ TubeMpcWorkspace& TubeMpcWorkspace::operator=(TubeMpcWorkspace&&) noexcept = def
 // ---------------------------------------------------------------- model
 
 TubeMpc::TubeMpc(const MpcConfig& mpc, const DynamicsConfig& dynamics)
-    : config_(mpc), sets_(ComputeTubeSets(mpc, dynamics)) {
-  qp_pure_ = BuildCondensedQp(sets_, mpc.horizon, 0.0);
-  qp_rl_ = BuildCondensedQp(sets_, mpc.horizon, mpc.r_l);
+    : config_(mpc), dynamics_(dynamics), sets_(ComputeTubeSets(mpc, dynamics)) {
+  qp_pure_ = BuildCondensedQp(sets_, mpc.horizon, 0.0, mpc.stop_aware);
+  qp_rl_ = BuildCondensedQp(sets_, mpc.horizon, mpc.r_l, mpc.stop_aware);
   xbar_plus_z_ = MinkowskiSum(sets_.Xbar, sets_.Z);
-  sparse_ = BuildSparseTubeQp(sets_, mpc.horizon, mpc.r_l);
+  sparse_ = BuildSparseTubeQp(sets_, mpc.horizon, mpc.r_l, mpc.stop_aware);
   ipopt_lb_ = sparse_.lb;
   ipopt_ub_ = sparse_.ub;
   for (int j = 0; j < sparse_.n; ++j) {
@@ -123,6 +132,51 @@ TubeMpc::TubeMpc(const MpcConfig& mpc, const DynamicsConfig& dynamics)
   }
   ipopt_solver_ = mpc.solver == "ipopt";
   das_options_.max_iterations = mpc.active_set_max_iterations > 0 ? mpc.active_set_max_iterations : 6 * (mpc.horizon + 2);
+}
+
+void TubeMpc::PreviewForQp(const CertifyRequest& request, TubeMpcState* state, Eigen::VectorXd* ap) const {
+  const int N = horizon();
+  ap->setZero(N);
+  ap->head(request.predicted_ap.size()) = request.predicted_ap;
+  if (config_.preview_memory && state) {
+    if (state->preview_.size() == N) {
+      // Times k..k+N−2 keep the value first received for them; only k+N−1 is new. The
+      // shifted plan of the last step is then a feasible candidate of this step's QP.
+      const double newest = (*ap)(N - 1);
+      for (int i = 0; i + 1 < N; ++i) (*ap)(i) = state->preview_(i + 1);
+      (*ap)(N - 1) = newest;
+    }
+    state->preview_ = *ap;
+  }
+  if (config_.stop_aware && request.v_c) {
+    // A leader that stands stays standing: ā_p(i) ≥ −v̂_p(i)/τ along the predicted speeds,
+    // from the measured v_p = v_c + x2.
+    const double tau = dynamics_.tau;
+    double v = std::max(0.0, *request.v_c + request.x(1));
+    for (int i = 0; i < N; ++i) {
+      (*ap)(i) = std::max((*ap)(i), -v / tau);
+      v = std::max(0.0, v + tau * (*ap)(i));
+    }
+  }
+}
+
+void TubeMpc::ApplyBackup(const CertifyRequest& request, bool never_certified, CertifyResult* res) const {
+  if (config_.backup == "brake") {
+    const double v_c = request.v_c.value_or(0.0);
+    res->status = CertificationStatus::kBackupBrake;
+    res->u_safe = request.v_c ? BrakeBackupInput(v_c, sets_.U(0), dynamics_.tau) : sets_.U(0);
+    if (request.v_c) {
+      // Worst case inside W: gap and leader speed each lower by c_w.
+      const double c = config_.disturbance_bound;
+      const double gap = request.x(0) + dynamics_.headway * v_c + dynamics_.standstill_distance;
+      res->backup_guaranteed = BrakeBackupMinGap(gap - c, v_c, v_c + request.x(1) - c, sets_.U(0),
+                                                 config_.leader_decel_max, dynamics_.tau) > dynamics_.collision_gap;
+    }
+    return;
+  }
+  res->status = (res->qp == QpOutcome::kInfeasible && never_certified) ? CertificationStatus::kInfeasible
+                                                                       : CertificationStatus::kFallbackLinearFeedback;
+  res->u_safe = ClipU(K() * request.x);
 }
 
 double TubeMpc::ClipU(double u) const { return std::clamp(u, sets_.U(0), sets_.U(1)); }
@@ -183,7 +237,7 @@ bool TubeMpc::SolveActiveSet(const CondensedQp& qp, const QpInstance& inst, cons
 }
 
 bool TubeMpc::SolveIpopt(const Eigen::Vector2d& x, const Eigen::VectorXd& ap, double u_pull, bool with_rl,
-                         const CondensedQp& qp, const QpInstance& inst, const TubeMpcState* state, bool polish,
+                         double v_c_row, const CondensedQp& qp, const QpInstance& inst, const TubeMpcState* state, bool polish,
                          TubeMpcWorkspace& ws, CertifyResult* res, Eigen::VectorXd* z) const {
   const int N = config_.horizon;
   const IpoptConfig& ic = config_.ipopt;
@@ -205,6 +259,7 @@ bool TubeMpc::SolveIpopt(const Eigen::Vector2d& x, const Eigen::VectorXd& ap, do
     ws.g_lower_.segment<2>(2 * i) = sets_.dynamics.B * ap(i);
   }
   ws.g_upper_.segment(sq.tube_offset, sq.tube_A.rows()) -= sq.tube_A * x;
+  if (sq.stop_row >= 0) ws.g_upper_(sq.stop_row) = v_c_row / dynamics_.tau + K() * x;
   // Ipopt's point is feasible only to its tolerance (and its dynamics residuals add up over
   // the horizon): the inequalities are backed off so that the re-simulated plan can satisfy
   // the condensed rows exactly.
@@ -277,9 +332,11 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
   const auto t0 = std::chrono::steady_clock::now();
   const int N = config_.horizon;
   CertifyResult res;
-  const bool with_rl = request.u_rl.has_value();
-  res.u_rl = with_rl ? *request.u_rl : std::numeric_limits<double>::quiet_NaN();
-  const double u_pull = with_rl && std::isfinite(*request.u_rl) ? ClipU(*request.u_rl) : 0.0;
+  // A non-finite u_L is invalid input: the pure RMPC is solved and applied, labelled so.
+  const bool rl_invalid = request.u_rl.has_value() && !std::isfinite(*request.u_rl);
+  const bool with_rl = request.u_rl.has_value() && !rl_invalid;
+  res.u_rl = request.u_rl ? *request.u_rl : std::numeric_limits<double>::quiet_NaN();
+  const double u_pull = with_rl ? ClipU(*request.u_rl) : 0.0;
   const CondensedQp& qp = this->qp(with_rl);
   auto finish = [&](CertifyResult& r) {
     r.solve_time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
@@ -288,22 +345,33 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
 
   // Inputs.
   const bool x_ok = request.x.allFinite();
-  bool ok = x_ok && (!with_rl || std::isfinite(*request.u_rl)) && request.predicted_ap.allFinite() &&
-            request.predicted_ap.size() <= N;
+  const bool v_ok = !request.v_c || (std::isfinite(*request.v_c) && *request.v_c >= 0.0);
+  bool ok = x_ok && v_ok && request.predicted_ap.allFinite() && request.predicted_ap.size() <= N;
   if (!ok) {
     res.status = CertificationStatus::kInvalidInput;
     res.u_safe = x_ok ? ClipU(K() * request.x) : 0.0;
     res.message = request.predicted_ap.size() > N ? "more predictions than the horizon"
-                                                  : "non-finite state, RL action or prediction";
+                                                  : "non-finite state, speed or prediction";
     return finish(res);
   }
-  Eigen::VectorXd ap = Eigen::VectorXd::Zero(N);
-  ap.head(request.predicted_ap.size()) = request.predicted_ap;
-  MakeQpInstance(qp, request.x, ap, u_pull, &ws.inst_);
+  Eigen::VectorXd ap;
+  PreviewForQp(request, mode == Mode::kConfigured ? state : nullptr, &ap);
+  res.ap0 = ap(0);
+  res.leader_outside_bounds =
+      std::min(ap(0), request.predicted_ap.size() > 0 ? request.predicted_ap(0) : 0.0) < -config_.leader_decel_max;
+  const double v_c_row = request.v_c.value_or(kStopRowInactiveSpeed);
+  MakeQpInstance(qp, request.x, ap, u_pull, v_c_row, &ws.inst_);
   const QpInstance& inst = ws.inst_;
 
   bool solved = false;
   Eigen::VectorXd z;
+  if (mode == Mode::kConfigured && config_.backup == "brake" && res.leader_outside_bounds) {
+    // The certificate's assumption on the leader is broken: the backup, no QP.
+    res.message = "leader acceleration below -leader_decel_max";
+    if (state) state->has_plan_ = false;
+    ApplyBackup(request, true, &res);
+    return finish(res);
+  }
   if (!InTightenedTubeRegion(request.x)) {
     // x ∉ X̄ ⊕ Z: no x̄₀ ∈ X̄ with x ∈ x̄₀ ⊕ Z, the QP is infeasible (no solver needed).
     res.qp = QpOutcome::kInfeasible;
@@ -311,12 +379,13 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
   } else if (mode == Mode::kConfigured && !ipopt_solver_) {
     solved = SolveActiveSet(qp, inst, ShiftedActiveSet(qp, state), ws, &res, &z);
   } else {
-    solved = SolveIpopt(request.x, ap, u_pull, with_rl, qp, inst, mode == Mode::kConfigured ? state : nullptr,
+    solved = SolveIpopt(request.x, ap, u_pull, with_rl, v_c_row, qp, inst, mode == Mode::kConfigured ? state : nullptr,
                         /*polish=*/mode == Mode::kConfigured, ws, &res, &z);
   }
 
   if (solved) {
-    res.status = CertificationStatus::kCertified;
+    res.status = rl_invalid ? CertificationStatus::kInvalidInput : CertificationStatus::kCertified;
+    if (rl_invalid) res.message = "non-finite RL action: the pure RMPC was applied";
     res.cost = 0.5 * z.dot(qp.H * z) + inst.f.dot(z) + inst.c0;
     res.plan.ubar = z.tail(N);
     res.plan.xbar.resize(N + 1, 2);
@@ -335,21 +404,27 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
     return finish(res);
   }
 
-  // Fallbacks: the shifted previous plan, then K x, both clipped to U.
+  // Fallbacks: the shifted previous plan (clipped to U) while it is younger than N steps and
+  // does not ask a stopped CAV to reverse, then the backup of mpc.backup.
+  const bool never_certified = !(state && state->has_plan_);
   if (state && state->has_plan_ && state->plan_age_ + 1 <= N - 1) {
-    const int j = ++state->plan_age_;
-    res.status = CertificationStatus::kFallbackShiftedPlan;
-    res.plan_age = j;
-    res.xbar0 = state->plan_.xbar.row(j).transpose();
-    res.ubar0 = state->plan_.ubar(j);
-    res.u_safe = ClipU(res.ubar0 + K() * (request.x - res.xbar0));
-  } else {
-    if (state && state->has_plan_) ++state->plan_age_;
-    const bool never_certified = !(state && state->has_plan_);
-    res.status = (res.qp == QpOutcome::kInfeasible && never_certified) ? CertificationStatus::kInfeasible
-                                                                       : CertificationStatus::kFallbackLinearFeedback;
-    res.u_safe = ClipU(K() * request.x);
+    const int j = state->plan_age_ + 1;
+    const Eigen::Vector2d xbar_j = state->plan_.xbar.row(j).transpose();
+    const double u = ClipU(state->plan_.ubar(j) + K() * (request.x - xbar_j));
+    const bool reverses = config_.stop_aware && request.v_c && u < -*request.v_c / dynamics_.tau;
+    if (!reverses || config_.backup != "brake") {
+      state->plan_age_ = j;
+      res.status = CertificationStatus::kFallbackShiftedPlan;
+      res.plan_age = j;
+      res.xbar0 = xbar_j;
+      res.ubar0 = state->plan_.ubar(j);
+      res.u_safe = u;
+      return finish(res);
+    }
   }
+  if (state && state->has_plan_) ++state->plan_age_;
+  if (state && config_.backup == "brake") state->has_plan_ = false;  // braking leaves the plan's tube
+  ApplyBackup(request, never_certified, &res);
   return finish(res);
 }
 

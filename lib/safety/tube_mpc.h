@@ -38,6 +38,10 @@ enum class CertificationStatus {
   kFallbackLinearFeedback,  ///< QP not solved, no plan left; u = clip(K x, U)
   kInfeasible,              ///< QP infeasible and no certified plan at all; u = clip(K x, U)
   kInvalidInput,            ///< non-finite x, u_L or ā; u = clip(K x, U) (0 if x non-finite)
+  /// mpc.backup = brake: no QP solution and no valid shifted plan, or the leader outside
+  /// the stated bound; u = max(u_min, −v_c/τ) (CertifyResult::backup_guaranteed says
+  /// whether its guarantee condition held)
+  kBackupBrake,
 };
 std::string ToString(CertificationStatus status);
 
@@ -54,6 +58,10 @@ struct CertifyRequest {
   std::optional<double> u_rl;
   /// ā_p(0..|k) (m/s²); missing entries (beyond its size, up to N) are 0.
   Eigen::VectorXd predicted_ap;
+  /// The CAV's speed v_c (m/s, ≥ 0) for the stop row, the standstill-aware preview and the
+  /// brake backup; empty: unknown (stop row inactive, backup guarantee not evaluated). The
+  /// measured leader speed is then v_c + x2.
+  std::optional<double> v_c;
 };
 
 /// The nominal plan x̄(0..N|k), ū(0..N−1|k).
@@ -79,6 +87,12 @@ struct CertifyResult {
   bool fast_path = false;
   bool ipopt_used = false;
   int plan_age = 0;       ///< fallback on the shifted plan: steps since it was certified
+  /// ā_p(0|k) the QP used (the preview memory's value; the monitor measures w against it)
+  double ap0 = 0.0;
+  /// The leader's previewed acceleration ā_p(0|k) is below −mpc.leader_decel_max.
+  bool leader_outside_bounds = false;
+  /// kBackupBrake: BrakeBackupMinGap > collision gap at this step (v_c known).
+  bool backup_guaranteed = false;
   KktResiduals kkt;       ///< of the accepted QP solution
   std::string message;    ///< solver detail for non-certified steps
 };
@@ -96,6 +110,8 @@ class TubeMpcState {
   int plan_age() const { return plan_age_; }
   const NominalPlan& plan() const { return plan_; }
   const std::vector<int>& active_set() const { return active_; }
+  /// mpc.preview_memory: ā_p of the next N steps as first received (empty before the first step)
+  const Eigen::VectorXd& preview() const { return preview_; }
   /// Binary, exact (doubles bit for bit). Load throws std::runtime_error on a bad stream.
   void Save(std::ostream& os) const;
   void Load(std::istream& is);
@@ -107,6 +123,7 @@ class TubeMpcState {
   int plan_age_ = 0;  // steps since the plan was certified
   NominalPlan plan_;
   std::vector<int> active_;
+  Eigen::VectorXd preview_;
 };
 
 /// Per-thread scratch storage (fast-path buffers, the Ipopt application).
@@ -140,6 +157,7 @@ class TubeMpc {
   /// The QP data (r_l = 0: pure RMPC).
   const CondensedQp& qp(bool with_rl) const { return with_rl ? qp_rl_ : qp_pure_; }
   const Eigen::RowVector2d& K() const { return sets_.lqr.K; }
+  const DynamicsConfig& dynamics() const { return dynamics_; }
 
   /// Certifies one request with the env's `state` (updated) and a thread's `workspace`.
   CertifyResult Certify(const CertifyRequest& request, TubeMpcState& state,
@@ -163,10 +181,16 @@ class TubeMpc {
   bool SolveActiveSet(const CondensedQp& qp, const QpInstance& inst, const std::vector<int>& guess,
                       TubeMpcWorkspace& ws, CertifyResult* res, Eigen::VectorXd* z) const;
   bool SolveIpopt(const Eigen::Vector2d& x, const Eigen::VectorXd& ap, double u_pull, bool with_rl,
-                  const CondensedQp& qp, const QpInstance& inst, const TubeMpcState* state, bool polish,
+                  double v_c_row, const CondensedQp& qp, const QpInstance& inst, const TubeMpcState* state, bool polish,
                   TubeMpcWorkspace& ws, CertifyResult* res, Eigen::VectorXd* z) const;
+  // The ā_p the QP uses this step: the memory (updated in `state`) or the request's, made
+  // standstill-aware from the measured leader speed when v_c is known.
+  void PreviewForQp(const CertifyRequest& request, TubeMpcState* state, Eigen::VectorXd* ap) const;
+  // The backup of mpc.backup for a step without a certificate.
+  void ApplyBackup(const CertifyRequest& request, bool never_certified, CertifyResult* res) const;
 
   MpcConfig config_;
+  DynamicsConfig dynamics_;
   TubeSets sets_;
   CondensedQp qp_pure_, qp_rl_;
   Polyhedron2d xbar_plus_z_;

@@ -12,7 +12,7 @@ int CondensedQp::ShiftedRow(int row) const {
   return row;
 }
 
-CondensedQp BuildCondensedQp(const TubeSets& sets, int N, double r_l) {
+CondensedQp BuildCondensedQp(const TubeSets& sets, int N, double r_l, bool stop_row) {
   CondensedQp qp;
   qp.N = N;
   qp.n = N + 2;
@@ -46,7 +46,8 @@ CondensedQp BuildCondensedQp(const TubeSets& sets, int N, double r_l) {
   const Polyhedron2d& Xf = sets.Xf;
   const Polyhedron2d& Z = sets.Z;
   const int nx = Xb.NumConstraints(), nf = Xf.NumConstraints(), nz = Z.NumConstraints();
-  qp.m = N * nx + 2 * N + nf + nz;
+  qp.m = N * nx + 2 * N + nf + nz + (stop_row ? 1 : 0);
+  qp.tau = sets.dynamics.tau;
   qp.G = Eigen::MatrixXd::Zero(qp.m, n);
   qp.h0 = Eigen::VectorXd::Zero(qp.m);
   qp.Ha = Eigen::MatrixXd::Zero(qp.m, N);
@@ -89,6 +90,14 @@ CondensedQp BuildCondensedQp(const TubeSets& sets, int N, double r_l) {
   qp.Hx.middleRows(r, nz) = -Z.A();
   for (int j = 0; j < nz; ++j) qp.row_kind[r + j] = QpRowKind::kTube;
   r += nz;
+  if (stop_row) {
+    qp.stop_row = r;
+    qp.G.block<1, 2>(r, 0) = sets.lqr.K;
+    qp.G(r, 2) = -1.0;
+    qp.Hx.row(r) = sets.lqr.K;
+    qp.row_kind[r] = QpRowKind::kStop;
+    ++r;
+  }
 
   qp.H_llt.compute(qp.H);
   qp.Hinv = qp.H_llt.solve(Eigen::MatrixXd::Identity(n, n));
@@ -99,11 +108,12 @@ CondensedQp BuildCondensedQp(const TubeSets& sets, int N, double r_l) {
 }
 
 void MakeQpInstance(const CondensedQp& qp, const Eigen::Vector2d& x,
-                    const Eigen::VectorXd& ap, double u_l, QpInstance* out) {
+                    const Eigen::VectorXd& ap, double u_l, double v_c, QpInstance* out) {
   out->f.noalias() = qp.Fa * ap;
   out->h = qp.h0;
   out->h.noalias() += qp.Ha * ap;
   out->h.noalias() += qp.Hx * x;
+  if (qp.stop_row >= 0) out->h(qp.stop_row) += v_c / qp.tau;
   // c0 = Σ c_iᵀ Q̄_i c_i + R_l u_L², c = C ā (block-diagonal Q̄: loop over stages).
   double c0 = 0.0;
   Eigen::VectorXd c = qp.Ca2 * ap;
@@ -123,7 +133,7 @@ void MakeQpInstance(const CondensedQp& qp, const Eigen::Vector2d& x,
 
 namespace ecodrive {
 
-SparseTubeQp BuildSparseTubeQp(const TubeSets& sets, int N, double r_l) {
+SparseTubeQp BuildSparseTubeQp(const TubeSets& sets, int N, double r_l, bool stop_row) {
   SparseTubeQp q;
   q.N = N;
   q.n = 3 * N + 2;
@@ -162,6 +172,13 @@ SparseTubeQp BuildSparseTubeQp(const TubeSets& sets, int N, double r_l) {
   add_rows(sets.Xf, 2 * N, 1.0);
   q.tube_offset = r;
   add_rows(sets.Z, 0, -1.0);
+  if (stop_row) {  // K x̄_0 − ū_0 ≤ v_c/τ + K x (both parts per request)
+    q.stop_row = r;
+    for (int b = 0; b < 2; ++b) q.G.emplace_back(r, b, sets.lqr.K(b));
+    q.G.emplace_back(r, u0, -1.0);
+    upper.push_back(0.0);
+    ++r;
+  }
   q.m = r;
   q.g_upper0 = Eigen::VectorXd::Zero(q.m);
   for (std::size_t k = 0; k < upper.size(); ++k) q.g_upper0(q.eq_rows + k) = upper[k];

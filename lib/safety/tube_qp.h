@@ -8,7 +8,9 @@
 ///   ½ zᵀ H z + fᵀ z + c0,   f = F_a ā − 2 R_l u_L e_{u0},
 /// and all constraints become G z ≤ h, h = h0 + H_a ā + H_x x(k), with rows
 ///   [X̄ rows of x̄_i, i = 0..N−1] [ū_i ≤ ū_max, −ū_i ≤ −ū_min] [X_f rows of x̄_N] [tube rows]
-/// where the tube constraint x(k) ∈ x̄_0 ⊕ Z reads −F_Z x̄_0 ≤ g_Z − F_Z x(k).
+///   [stop row, if mpc.stop_row]
+/// where the tube constraint x(k) ∈ x̄_0 ⊕ Z reads −F_Z x̄_0 ≤ g_Z − F_Z x(k), and the stop
+/// row u_s = ū_0 + K(x − x̄_0) ≥ −v_c/τ reads K x̄_0 − ū_0 ≤ v_c/τ + K x(k).
 /// H is positive definite (Q, R, P > 0), so the QP is strictly convex with a unique optimum.
 
 #include <Eigen/Dense>
@@ -21,7 +23,7 @@
 namespace ecodrive {
 
 /// What a constraint row constrains (for active-set shifting and reporting).
-enum class QpRowKind { kState, kInput, kTerminal, kTube };
+enum class QpRowKind { kState, kInput, kTerminal, kTube, kStop };
 
 /// Immutable condensed QP data for one R_l (R_l = 0: the pure RMPC).
 struct CondensedQp {
@@ -44,6 +46,8 @@ struct CondensedQp {
   int input_offset = 0;             ///< first ū row
   int terminal_offset = 0;          ///< first X_f row
   int tube_offset = 0;              ///< first tube row
+  int stop_row = -1;                ///< index of the stop row (−1: none)
+  double tau = 0.0;                 ///< τ (the stop row's v_c/τ)
   // Factorisations shared by every solve (the fast path).
   Eigen::LLT<Eigen::MatrixXd> H_llt;
   Eigen::MatrixXd Hinv;      ///< H⁻¹
@@ -55,8 +59,13 @@ struct CondensedQp {
   int ShiftedRow(int row) const;
 };
 
-/// Builds the condensed QP for `sets`, horizon N and pull weight r_l.
-CondensedQp BuildCondensedQp(const TubeSets& sets, int N, double r_l);
+/// Builds the condensed QP for `sets`, horizon N and pull weight r_l, with the stop row if
+/// `stop_row`.
+CondensedQp BuildCondensedQp(const TubeSets& sets, int N, double r_l, bool stop_row);
+
+/// The stop row's right-hand side when the CAV's speed is not given: u_s ≥ −1e3 m/s², far
+/// below U, so the row can never be active.
+constexpr double kStopRowInactiveSpeed = 1e3;
 
 /// Per-request data of the QP: f and h for measured x, predictions ā and RL action u_L
 /// (ignored when qp.r_l = 0); c0 is the constant of the cost.
@@ -66,9 +75,10 @@ struct QpInstance {
   double c0 = 0.0;
 };
 
-/// Fills `out` (reusing its storage) for one request.
+/// Fills `out` (reusing its storage) for one request; v_c (m/s, ≥ 0) is the CAV's speed
+/// of the stop row (ignored without one).
 void MakeQpInstance(const CondensedQp& qp, const Eigen::Vector2d& x,
-                    const Eigen::VectorXd& ap, double u_l, QpInstance* out);
+                    const Eigen::VectorXd& ap, double u_l, double v_c, QpInstance* out);
 
 }  // namespace ecodrive
 
@@ -81,12 +91,13 @@ struct SparseTubeQp {
   int N = 0, n = 0, m = 0;
   int eq_rows = 0;       ///< first 2N rows are the dynamics
   int tube_offset = 0;   ///< first tube row
+  int stop_row = -1;     ///< the stop row K x̄_0 − ū_0 ≤ v_c/τ + K x (−1: none)
   std::vector<Eigen::Triplet<double>> H_pure, H_rl, G;
   Eigen::VectorXd g_upper0;  ///< constant part of the upper bounds (inequalities)
   Eigen::VectorXd lb, ub;
   Eigen::MatrixX2d tube_A;   ///< F_Z (rows of Z)
 };
 
-SparseTubeQp BuildSparseTubeQp(const TubeSets& sets, int N, double r_l);
+SparseTubeQp BuildSparseTubeQp(const TubeSets& sets, int N, double r_l, bool stop_row);
 
 }  // namespace ecodrive

@@ -4,17 +4,100 @@
 #include <limits>
 #include <sstream>
 
+#include "lib/geometry/robust_control_invariant.h"
+
 namespace ecodrive {
+
+namespace {
+
+constexpr double kVerifyTol = 1e-9;
+
+void CheckTerminalSet(const TubeSets& s) {
+  if (s.xf_invariance_violation > kVerifyTol || s.xf_constraint_violation > kVerifyTol) {
+    std::ostringstream m;
+    m << "terminal set X_f failed verification: invariance violation " << s.xf_invariance_violation
+      << ", constraint violation " << s.xf_constraint_violation;
+    throw TubeSetError(m.str());
+  }
+}
+
+double ConstraintViolation(const Polyhedron2d& inner, const Polyhedron2d& C) {
+  double worst = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < C.NumConstraints(); ++i) {
+    worst = std::max(worst, inner.Support(C.A().row(i).transpose()) - C.b()(i));
+  }
+  return worst;
+}
+
+// Paper: the maximal positively invariant set of x̄⁺ = A_K x̄ in {x̄ ∈ X̄, K x̄ ∈ Ū}.
+void BuildNominalTerminalSet(const MpcConfig& mpc, TubeSets* sp) {
+  TubeSets& s = *sp;
+  Eigen::MatrixX2d Ak(2, 2);
+  Ak << s.lqr.K, -s.lqr.K;
+  const Polyhedron2d C = s.Xbar.Intersect(Polyhedron2d(Ak, Eigen::Vector2d(s.Ubar(1), -s.Ubar(0))));
+  const MaximalInvariantSet mpi = MaximalPositivelyInvariantSet(s.lqr.AK, C, mpc.terminal_max_iterations);
+  s.Xf = mpi.set;
+  s.xf_iterations = mpi.iterations;
+  if (!mpi.converged) {
+    std::ostringstream m;
+    m << "terminal set X_f: the Gilbert–Tan iteration did not converge in "
+      << mpc.terminal_max_iterations << " iterations (raise mpc.terminal_max_iterations)";
+    throw TubeSetError(m.str());
+  }
+  if (s.Xf.IsEmpty()) throw TubeSetError("terminal set X_f is empty");
+  s.xf_invariance_violation = InvarianceViolation(s.lqr.AK, s.Xf);
+  s.xf_constraint_violation = ConstraintViolation(s.Xf, C);
+  CheckTerminalSet(s);
+}
+
+}  // namespace
+
+ScalarInputSystem2d TerminalSystem(const TubeSets& s, double leader_decel) {
+  ScalarInputSystem2d sys;
+  sys.A = s.dynamics.A;
+  sys.b = s.dynamics.Bc;
+  sys.e = s.dynamics.B;
+  sys.u_lo = s.Ubar(0);
+  sys.u_hi = s.Ubar(1);
+  sys.a_lo = -leader_decel;
+  sys.a_hi = std::numeric_limits<double>::infinity();
+  return sys;
+}
+
+void BuildRobustTerminalSet(const MpcConfig& mpc, TubeSets* sp) {
+  TubeSets& s = *sp;
+  if (!(mpc.terminal_leader_decel < -s.Ubar(0))) {
+    std::ostringstream m;
+    m << "mpc.terminal_leader_decel = " << mpc.terminal_leader_decel
+      << " m/s²: the robust terminal set must absorb a leader braking that hard with the tightened "
+         "input Ū_min = " << s.Ubar(0) << " m/s², so it must be below " << -s.Ubar(0);
+    throw TubeSetError(m.str());
+  }
+  s.terminal_system = TerminalSystem(s, mpc.terminal_leader_decel);
+  const RobustControlInvariantSet rci =
+      MaximalRobustControlInvariantSet(s.terminal_system, s.Xbar, mpc.terminal_max_iterations);
+  s.Xf = rci.set;
+  s.xf_iterations = rci.iterations;
+  if (!rci.converged || s.Xf.IsEmpty()) {
+    std::ostringstream m;
+    m << "robust terminal set X_f: the pre-set iteration did not converge in "
+      << mpc.terminal_max_iterations << " iterations (raise mpc.terminal_max_iterations or lower "
+      << "mpc.terminal_leader_decel)";
+    throw TubeSetError(m.str());
+  }
+  s.xf_invariance_violation = RobustControlInvarianceViolation(s.terminal_system, s.Xf);
+  s.xf_constraint_violation = ConstraintViolation(s.Xf, s.Xbar);
+  CheckTerminalSet(s);
+}
 
 TubeSets ComputeTubeSets(const MpcConfig& mpc, const DynamicsConfig& dynamics) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  constexpr double kVerifyTol = 1e-9;
   TubeSets s;
   s.dynamics = MakeErrorDynamics(dynamics);
   s.Q = Eigen::Vector2d(mpc.q1, mpc.q2).asDiagonal();
   s.R = mpc.r;
   s.lqr = SolveDiscreteLqr(s.dynamics.A, s.dynamics.Bc, s.Q, s.R);
-  s.X = Polyhedron2d::Box({mpc.x1_min, mpc.x2_min}, {kInf, mpc.x2_max});
+  s.X = Polyhedron2d::Box({mpc.x1_min, mpc.x2_min}, {kInf, mpc.x2_max_hard ? mpc.x2_max : kInf});
   s.U = {mpc.u_min, mpc.u_max};
   const double c = mpc.disturbance_bound;
   s.W = Polyhedron2d::Box({-c, -c}, {c, c});
@@ -56,31 +139,10 @@ TubeSets ComputeTubeSets(const MpcConfig& mpc, const DynamicsConfig& dynamics) {
       << " m/s²; reduce disturbance_bound (" << c << ") or widen U";
     throw TubeSetError(m.str());
   }
-  // Constraint set of the terminal set: x̄ ∈ X̄ and K x̄ ∈ Ū.
-  Eigen::MatrixX2d Ak(2, 2);
-  Ak << s.lqr.K, -s.lqr.K;
-  const Polyhedron2d C = s.Xbar.Intersect(Polyhedron2d(Ak, Eigen::Vector2d(s.Ubar(1), -s.Ubar(0))));
-  const MaximalInvariantSet mpi = MaximalPositivelyInvariantSet(s.lqr.AK, C, mpc.terminal_max_iterations);
-  s.Xf = mpi.set;
-  s.xf_iterations = mpi.iterations;
-  if (!mpi.converged) {
-    std::ostringstream m;
-    m << "terminal set X_f: the Gilbert–Tan iteration did not converge in "
-      << mpc.terminal_max_iterations << " iterations (raise mpc.terminal_max_iterations)";
-    throw TubeSetError(m.str());
-  }
-  if (s.Xf.IsEmpty()) throw TubeSetError("terminal set X_f is empty");
-  s.xf_invariance_violation = InvarianceViolation(s.lqr.AK, s.Xf);
-  s.xf_constraint_violation = -std::numeric_limits<double>::infinity();
-  for (int i = 0; i < C.NumConstraints(); ++i) {
-    s.xf_constraint_violation =
-        std::max(s.xf_constraint_violation, s.Xf.Support(C.A().row(i).transpose()) - C.b()(i));
-  }
-  if (s.xf_invariance_violation > kVerifyTol || s.xf_constraint_violation > kVerifyTol) {
-    std::ostringstream m;
-    m << "terminal set X_f failed verification: invariance violation " << s.xf_invariance_violation
-      << ", constraint violation " << s.xf_constraint_violation;
-    throw TubeSetError(m.str());
+  if (mpc.terminal_set == "robust") {
+    BuildRobustTerminalSet(mpc, &s);
+  } else {
+    BuildNominalTerminalSet(mpc, &s);
   }
   return s;
 }

@@ -27,7 +27,9 @@ std::string HRep(const Polyhedron2d& P) {
   return s.str();
 }
 
+// null for an unbounded set (the robust X_f, X̄ without x2_max): its H-representation says it all.
 std::string Vertices(const Polyhedron2d& P) {
+  if (!P.IsBounded()) return "null";
   std::ostringstream s;
   s << "[";
   const auto v = P.Vertices();
@@ -66,8 +68,10 @@ void WriteTubeSetsJson(const TubeSets& s, double mrpi_epsilon, std::ostream& os)
      << HRep(s.Xbar) << "},\n";
   os << "  \"U\": [" << Num(s.U(0)) << ", " << Num(s.U(1)) << "],\n";
   os << "  \"U_bar\": [" << Num(s.Ubar(0)) << ", " << Num(s.Ubar(1)) << "],\n";
-  os << "  \"X_f\": {\"iterations\": " << s.xf_iterations << ", \"hrep\": " << HRep(s.Xf) << ", \"vertices\": "
-     << Vertices(s.Xf) << "},\n";
+  os << "  \"X_f\": {\"kind\": \"" << (s.terminal_system.b.isZero() ? "nominal" : "robust") << "\", \"leader_accel_min\": "
+     << Num(s.terminal_system.b.isZero() ? 0.0 : s.terminal_system.a_lo) << ", \"bounded\": "
+     << (s.Xf.IsBounded() ? "true" : "false") << ", \"iterations\": " << s.xf_iterations << ", \"hrep\": "
+     << HRep(s.Xf) << ", \"vertices\": " << Vertices(s.Xf) << "},\n";
   os << "  \"verification\": {\"dare_residual\": " << Num(s.lqr.dare_residual)
      << ", \"Z_rpi_violation\": " << Num(s.rpi_violation) << ", \"Z_is_rpi\": "
      << (s.rpi_violation <= 1e-9 ? "true" : "false") << ", \"X_f_invariance_violation\": "

@@ -24,3 +24,5 @@ ecodrive_add_test(safety_world_tests SOURCES safety_world_consistency_test.cc LI
 
 # Sweeps: sweep files, the sequential runner, resume and the tables over seeds.
 ecodrive_add_test(sweep_tests SOURCES sweep_test.cc LIBS ecodrive_experiment)
+# The safe formulation in closed loop through VecWorld and the certification stage.
+ecodrive_add_test(certified_closed_loop_tests SOURCES certified_closed_loop_test.cc LIBS ecodrive_experiment)

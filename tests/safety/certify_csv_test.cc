@@ -112,7 +112,7 @@ TEST(SetsJson, ContainsTheVerifiedSets) {
   WriteTubeSetsJson(Mpc().sets(), 1e-4, os);
   const std::string j = os.str();
   for (const char* key : {"\"K\"", "\"P\"", "\"spectral_radius_A_K\"", "\"Z\"", "\"vertices\"", "\"hrep\"",
-                          "\"X_bar\"", "\"U_bar\"", "\"X_f\"", "\"Z_is_rpi\": true", "\"X_f_is_invariant\": true"}) {
+                          "\"X_bar\"", "\"U_bar\"", "\"X_f\"", "\"kind\": \"robust\"", "\"bounded\": false", "\"Z_is_rpi\": true", "\"X_f_is_invariant\": true"}) {
     EXPECT_NE(j.find(key), std::string::npos) << key;
   }
 }

@@ -10,7 +10,7 @@ namespace {
 using testing_sim::Disturbance;
 
 TEST(ClosedLoopSweep, ManySeedsNeverLeaveXOrUAndNeverCollide) {
-  const TubeMpc mpc(MpcConfig{}, DynamicsConfig{});
+  const TubeMpc mpc(MpcConfig::PaperFormulation(), DynamicsConfig{});
   const DynamicsConfig dyn;
   const int steps = 400;
   long total = 0, certified = 0;

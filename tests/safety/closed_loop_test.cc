@@ -29,7 +29,7 @@ struct Scenario {
 
 class ClosedLoop : public ::testing::TestWithParam<Scenario> {
  protected:
-  static void SetUpTestSuite() { mpc_ = new TubeMpc(MpcConfig{}, DynamicsConfig{}); }
+  static void SetUpTestSuite() { mpc_ = new TubeMpc(MpcConfig::PaperFormulation(), DynamicsConfig{}); }
   static void TearDownTestSuite() { delete mpc_; }
   static TubeMpc* mpc_;
 };
@@ -124,7 +124,7 @@ void ExpectBitwiseEqual(const std::vector<std::vector<CertifyResult>>& a,
 }
 
 TEST(Certifier, ResultsAreBitwiseIdenticalForOneAndTwoThreads) {
-  auto mpc = std::make_shared<const TubeMpc>(MpcConfig{}, DynamicsConfig{});
+  auto mpc = std::make_shared<const TubeMpc>(MpcConfig::PaperFormulation(), DynamicsConfig{});
   Certifier one(mpc, 8, 1), two(mpc, 8, 2);
   EXPECT_EQ(two.threads(), 2);
   const auto a = RunBatch(one, 40);
@@ -136,7 +136,7 @@ TEST(Certifier, ResultsAreBitwiseIdenticalForOneAndTwoThreads) {
 }
 
 TEST(Certifier, SaveLoadResumesExactly) {
-  auto mpc = std::make_shared<const TubeMpc>(MpcConfig{}, DynamicsConfig{});
+  auto mpc = std::make_shared<const TubeMpc>(MpcConfig::PaperFormulation(), DynamicsConfig{});
   Certifier full(mpc, 4, 2);
   std::vector<Eigen::Vector2d> xf;
   RunBatch(full, 20, 0, &xf);

@@ -95,6 +95,7 @@ TEST_F(TubeMpcTest, SlackConstraintsGiveTheUnconstrainedLqSolution) {
     // Pure RMPC with ā = 0 and x ∈ Z: x̄₀ = 0, ū = 0, u_s = K x.
     CertifyRequest pure;
     pure.x = Eigen::Vector2d(0.3, -0.2);
+    st.Reset();  // an unrelated request, not the next step (the preview memory would shift)
     const CertifyResult rp = mpc_->Certify(pure, st, ws);
     EXPECT_NEAR(rp.xbar0.norm(), 0.0, 1e-9);
     EXPECT_NEAR(rp.u_safe, s.lqr.K * pure.x, 1e-9);
@@ -139,7 +140,7 @@ TEST_F(TubeMpcTest, KktConditionsHoldWithActiveConstraints) {
     ++certified;
     const CondensedQp& qp = mpc_->qp(req.u_rl.has_value());
     QpInstance inst;
-    MakeQpInstance(qp, req.x, req.predicted_ap, req.u_rl.value_or(0.0), &inst);
+    MakeQpInstance(qp, req.x, req.predicted_ap, req.u_rl.value_or(0.0), kStopRowInactiveSpeed, &inst);
     Eigen::VectorXd z(qp.n);
     z << r.xbar0, r.plan.ubar;
     const Eigen::VectorXd slack = inst.h - qp.G * z;
@@ -166,8 +167,15 @@ TEST_F(TubeMpcTest, StateOutsideXIsInfeasibleAndNeverCrashes) {
   req.x = Eigen::Vector2d(-3.0, 0.0);  // x1 < −2
   req.u_rl = 2.5;
   CertifyResult r = mpc_->Certify(req, st, ws);
-  EXPECT_EQ(r.status, CertificationStatus::kInfeasible);
+  EXPECT_EQ(r.status, CertificationStatus::kBackupBrake);  // safe formulation: brake backup
   EXPECT_EQ(r.qp, QpOutcome::kInfeasible);
+  EXPECT_EQ(r.u_safe, -3.0);  // speed unknown: the limit
+  MpcConfig paper;
+  paper.backup = "linear_feedback";
+  const TubeMpc paper_mpc(paper, DynamicsConfig{});
+  st.Reset();
+  r = paper_mpc.Certify(req, st, ws);
+  EXPECT_EQ(r.status, CertificationStatus::kInfeasible);
   EXPECT_NEAR(r.u_safe, std::clamp(double(mpc_->K() * req.x), -3.0, 3.0), 1e-12);
   req.x(0) = std::nan("");
   r = mpc_->Certify(req, st, ws);
@@ -201,6 +209,10 @@ TEST_F(TubeMpcTest, HugeRlActionCertifiesLikeTheBoundOfU) {
 }
 
 TEST_F(TubeMpcTest, FallbackFollowsTheShiftedPlanThenLinearFeedback) {
+  MpcConfig paper;  // the paper's backup
+  paper.backup = "linear_feedback";
+  const TubeMpc paper_mpc(paper, DynamicsConfig{});
+  const TubeMpc* mpc_ = &paper_mpc;
   const int N = mpc_->horizon();
   TubeMpcState st;
   TubeMpcWorkspace ws;

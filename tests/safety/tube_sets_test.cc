@@ -10,7 +10,7 @@ namespace {
 
 class DefaultSets : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { sets_ = new TubeSets(ComputeTubeSets(MpcConfig{}, DynamicsConfig{})); }
+  static void SetUpTestSuite() { sets_ = new TubeSets(ComputeTubeSets(MpcConfig::PaperFormulation(), DynamicsConfig{})); }  // SPEC §9 values
   static void TearDownTestSuite() { delete sets_; }
   static TubeSets* sets_;
 };
@@ -82,7 +82,7 @@ TEST_F(DefaultSets, TightenedBoundsAreBoundsMinusSupportOfZ) {
     for (const auto& p : v) m = std::max(m, d.dot(p));
     return m;
   };
-  const MpcConfig c;
+  const MpcConfig c = MpcConfig::PaperFormulation();
   const Polyhedron2d& Xb = sets_->Xbar;
   EXPECT_NEAR(-Xb.Support({-1, 0}), c.x1_min + hz({-1, 0}), 1e-9);
   EXPECT_NEAR(Xb.Support({0, 1}), c.x2_max - hz({0, 1}), 1e-9);
@@ -126,6 +126,7 @@ TEST(TubeSets, TooLargeDisturbanceNamesTheSetAndTheShortfall) {
     EXPECT_NE(m.find("short by"), std::string::npos) << m;
   }
   MpcConfig d;
+  d.x2_max_hard = true;       // the paper's X, bounded in x2
   d.disturbance_bound = 1.5;  // x2 extent of Z ≈ 6 > 10/2
   try {
     ComputeTubeSets(d, DynamicsConfig{});
