@@ -36,6 +36,10 @@ void VisitFields(Row& r, F&& f) {
   f(r.collisions);
   f(r.collisions_ch);
   f(r.fallbacks);
+  f(r.fallbacks_shifted_plan);
+  f(r.fallbacks_backup_brake);
+  f(r.fallbacks_linear_feedback);
+  f(r.fallbacks_invalid_input);
   f(r.tube_flags);
   f(r.max_w_excess);
   f(r.decision_ms_mean);

@@ -48,7 +48,7 @@ def test_certifier_equals_the_cli(ecodrive_bin, tmp_path, overrides):
     u_safe, status, info = certifier.certify(x, u, ap, pure_rmpc=pure)
     assert list(status) == [r["status"] for r in rows]
     assert list(info["qp"]) == [r["qp"] for r in rows]
-    assert set(status) >= {"certified", "infeasible"}  # the sample covers both
+    assert set(status) >= {"certified", "backup_brake"}  # the sample covers both (infeasible rows: brake backup)
     cli = {k: np.array([cli_number(r[k]) for r in rows]) for k in ("u_safe", "u_rl", "ubar0", "cost", "xbar0_1", "xbar0_2")}
     np.testing.assert_allclose(u_safe, cli["u_safe"], rtol=1e-10, atol=1e-11)  # the CLI writes 12 digits
     np.testing.assert_allclose(info["u_rl"], cli["u_rl"], rtol=1e-10, atol=1e-11)
@@ -85,12 +85,13 @@ def test_stateful_certifier_keeps_each_rows_plan():
     certifier = ecodrive.Certifier(QUICK_CONFIG, num_envs=2)
     x = np.array([[1.0, 0.5], [2.0, -0.5]])
     certifier.certify(x, np.array([0.5, -0.5]))
-    # A state outside the tube region: the QP is infeasible; row 0 falls back on its plan.
+    # A state outside the tube region: the QP is infeasible; row 0 falls back on its plan,
+    # row 1 (no plan) on the brake backup of the safe formulation.
     far = np.array([[-30.0, 0.0], [-30.0, 0.0]])
     certifier.reset(1)
     _, status, info = certifier.certify(far, np.zeros(2))
     assert status[0] == "fallback_shifted_plan" and info["plan_age"][0] == 1
-    assert status[1] == "infeasible"
+    assert status[1] == "backup_brake"
     with pytest.raises(ValueError, match="2 envs"):
         certifier.certify(np.zeros((3, 2)), np.zeros(3))
 

@@ -299,9 +299,12 @@ TEST(EvaluationMetrics, HandMadeTrace) {
   EXPECT_EQ(r.collisions, 1);
   EXPECT_DOUBLE_EQ(r.min_gap_pc, -0.5);
   EXPECT_DOUBLE_EQ(r.min_gap_ch, 10.0);  // rows: s_c − s_h = 10; final 35.5 − 5
-  EXPECT_EQ(r.state_violations, 2);  // x(1) and x(2); x(3) = x_final is inside
+  // x(1) only: x(2) has x2 = 6, inside the safe formulation's X (no x2_max); x(3) = x_final is inside
+  EXPECT_EQ(r.state_violations, 1);
   EXPECT_EQ(r.input_violations, 1);
-  EXPECT_EQ(r.constraint_violations(), 3);
+  EXPECT_EQ(r.constraint_violations(), 2);
+  c.mpc.x2_max_hard = true;  // the paper's X counts x2 > 5 too
+  EXPECT_EQ(ComputeCaseMetrics(tr, Eigen::Vector2d(0.0, 0.0), final_state, {}, ctx).state_violations, 2);
   EXPECT_EQ(r.fallbacks, 1);
   EXPECT_DOUBLE_EQ(r.min_ttc, 19.0 / 4.0);
   EXPECT_DOUBLE_EQ(r.mean_abs_rl_correction, 1.0);
