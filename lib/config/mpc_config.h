@@ -75,9 +75,10 @@ struct MpcConfig {
   /// lib/safety/README.md) or "linear_feedback" (paper: K x clipped to U, no guarantee).
   std::string backup = "brake";
   /// Stated bound on the leader's deceleration (m/s², > 0) behind which the brake backup's
-  /// guarantee holds; a measured or previewed leader acceleration below −leader_decel_max
-  /// switches to the backup and is labelled.
-  double leader_decel_max = 3.0;
+  /// guarantee holds; a previewed leader acceleration ā_p(0|k) below −leader_decel_max
+  /// switches to the backup and is labelled. 4.5 covers every EPA cycle (LA92: −3.93 m/s² at
+  /// 0.5 s) with the preview noise; NGSIM platoon leaders reach −5.8.
+  double leader_decel_max = 4.5;
   int threads = 2;              ///< certification worker threads (batch calls)
   IpoptConfig ipopt;
 

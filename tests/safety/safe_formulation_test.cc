@@ -127,8 +127,11 @@ TEST_F(SafeFormulationTest, LeaderBeyondTheStatedDecelerationGetsTheBrakeBackup)
   EXPECT_EQ(res.status, CertificationStatus::kBackupBrake);
   EXPECT_TRUE(res.leader_outside_bounds);
   EXPECT_DOUBLE_EQ(res.u_safe, -3.0);
-  // gap = x1 + h v_c + d0 = 13 m at equal speeds: the worst case (leader at 3 m/s²) keeps it.
-  EXPECT_TRUE(res.backup_guaranteed);
+  // gap = x1 + h v_c + d0 = 13 m at equal speeds; the condition is the worst case's gap.
+  const double b_L = safe_->config().leader_decel_max;
+  EXPECT_EQ(res.backup_guaranteed, BrakeBackupMinGap(13.0 - 0.3, 20.0, 20.0 - 0.3, -3.0, b_L, 0.5) > 0.0);
+  r.x = {60.0, 0.0};  // 73 m: enough even against a leader braking at b_L
+  EXPECT_TRUE(Once(*safe_, r).backup_guaranteed);
   r.v_c = 1.0;
   EXPECT_DOUBLE_EQ(Once(*safe_, r).u_safe, -2.0);  // brakes to a stop, never reverses
 }
@@ -148,9 +151,10 @@ TEST_F(SafeFormulationTest, ExhaustedPlanEndsInTheBrakeBackupNotLinearFeedback) 
   const CertifyResult last = safe_->Certify(bad, st, ws);
   EXPECT_EQ(last.status, CertificationStatus::kBackupBrake);
   EXPECT_DOUBLE_EQ(last.u_safe, -3.0);
-  // gap = −2.5 + 10 + 3 = 10.5 m, leader 0.5 m/s faster: guaranteed against a 3 m/s² leader.
+  // gap = −2.5 + 10 + 3 = 10.5 m, leader 0.5 m/s faster.
   const double gap = -2.5 + 0.5 * 20.0 + 3.0;
-  EXPECT_EQ(last.backup_guaranteed, BrakeBackupMinGap(gap - 0.3, 20.0, 20.5 - 0.3, -3.0, 3.0, 0.5) > 0.0);
+  EXPECT_EQ(last.backup_guaranteed, BrakeBackupMinGap(gap - 0.3, 20.0, 20.5 - 0.3, -3.0,
+                                                      safe_->config().leader_decel_max, 0.5) > 0.0);
 }
 
 }  // namespace
