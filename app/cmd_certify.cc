@@ -1,5 +1,5 @@
 // `ecodrive certify CONFIG --in states.csv --out certified.csv`: one independent tube-MPC
-// certification per row (columns x1,x2,u_rl[,ap_0..]).
+// certification per row (columns x1,x2,u_rl[,v_c][,ap_0..]).
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -20,7 +20,7 @@ void RegisterCertifyCommand(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand("certify", "Certify RL actions (or pure RMPC) for the states of a CSV file");
   options->AddTo(cmd);
-  cmd->add_option("--in", *in, "input CSV: x1,x2,u_rl[,ap_0,...,ap_{N-1}] (empty u_rl: pure RMPC)")
+  cmd->add_option("--in", *in, "input CSV: x1,x2,u_rl[,v_c][,ap_0,...,ap_{N-1}] (empty u_rl: pure RMPC; v_c: CAV speed in m/s, enables the stop row and the brake backup check)")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", *out, "output CSV (default: stdout)");

@@ -79,7 +79,7 @@ CertifyCsvSummary CertifyCsv(const TubeMpc& mpc, std::istream& in, const std::st
   std::string line;
   if (!std::getline(in, line)) Fail(name, kHeader, "", "empty file (expected a header x1,x2,u_rl[,ap_0,...])");
   const std::vector<std::string> header = SplitCsv(line);
-  int c_x1 = -1, c_x2 = -1, c_u = -1;
+  int c_x1 = -1, c_x2 = -1, c_u = -1, c_v = -1;
   std::vector<int> c_ap;
   for (int c = 0; c < static_cast<int>(header.size()); ++c) {
     const std::string& h = header[c];
@@ -93,20 +93,23 @@ CertifyCsvSummary CertifyCsv(const TubeMpc& mpc, std::istream& in, const std::st
       take(&c_x2);
     } else if (h == "u_rl") {
       take(&c_u);
+    } else if (h == "v_c") {
+      take(&c_v);
     } else if (h.rfind("ap_", 0) == 0) {
       const std::string expect = "ap_" + std::to_string(c_ap.size());
       if (h != expect) Fail(name, kHeader, h, "prediction columns must be ap_0, ap_1, ... in order (expected " + expect + ")");
       if (static_cast<int>(c_ap.size()) >= N) Fail(name, kHeader, h, "more prediction columns than the horizon N = " + std::to_string(N));
       c_ap.push_back(c);
     } else {
-      Fail(name, kHeader, h, "unknown column (expected x1, x2, u_rl, ap_0..ap_" + std::to_string(N - 1) + ")");
+      Fail(name, kHeader, h, "unknown column (expected x1, x2, u_rl, v_c, ap_0..ap_" + std::to_string(N - 1) + ")");
     }
   }
   if (c_x1 < 0) Fail(name, kHeader, "x1", "missing required column");
   if (c_x2 < 0) Fail(name, kHeader, "x2", "missing required column");
   if (c_u < 0) Fail(name, kHeader, "u_rl", "missing required column (cells may be empty: pure RMPC)");
 
-  out << "row,x1,x2,u_rl,u_safe,status,qp,xbar0_1,xbar0_2,ubar0,cost,iterations,fast_path,solve_us\n";
+  out << "row,x1,x2,u_rl,u_safe,status,qp,xbar0_1,xbar0_2,ubar0,cost,iterations,fast_path,solve_us,v_c,"
+         "leader_outside_bounds,backup_guaranteed\n";
   CertifyCsvSummary sum;
   TubeMpcWorkspace ws;
   int line_number = 1, row = 0;
@@ -122,6 +125,7 @@ CertifyCsvSummary CertifyCsv(const TubeMpc& mpc, std::istream& in, const std::st
     CertifyRequest req;
     req.x = Eigen::Vector2d(ParseCell(cells[c_x1], name, where, "x1"), ParseCell(cells[c_x2], name, where, "x2"));
     if (!cells[c_u].empty()) req.u_rl = ParseCell(cells[c_u], name, where, "u_rl");
+    if (c_v >= 0 && !cells[c_v].empty()) req.v_c = ParseCell(cells[c_v], name, where, "v_c");
     req.predicted_ap.resize(c_ap.size());
     for (std::size_t i = 0; i < c_ap.size(); ++i) req.predicted_ap(i) = ParseCell(cells[c_ap[i]], name, where, header[c_ap[i]]);
     TubeMpcState state;  // independent certification per row
@@ -138,7 +142,8 @@ CertifyCsvSummary CertifyCsv(const TubeMpc& mpc, std::istream& in, const std::st
         << OptionalCell(r.u_safe) << "," << ToString(r.status) << "," << ToString(r.qp) << ","
         << OptionalCell(r.xbar0(0)) << "," << OptionalCell(r.xbar0(1)) << "," << OptionalCell(r.ubar0) << ","
         << OptionalCell(r.cost) << "," << r.iterations << "," << (r.fast_path ? 1 : 0) << ","
-        << OptionalCell(r.solve_time_us) << "\n";
+        << OptionalCell(r.solve_time_us) << "," << (req.v_c ? Cell(*req.v_c) : "") << ","
+        << (r.leader_outside_bounds ? 1 : 0) << "," << (r.backup_guaranteed ? 1 : 0) << "\n";
   }
   return sum;
 }

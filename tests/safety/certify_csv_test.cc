@@ -53,6 +53,44 @@ TEST(CertifyCsv, CertifiesRowsAndReportsInfeasibleStates) {
   EXPECT_NEAR(std::stod(cell), kx, 1e-9);
 }
 
+// Splits one output line into its cells.
+std::vector<std::string> Cells(const std::string& line) {
+  std::vector<std::string> c;
+  std::istringstream s(line);
+  std::string cell;
+  while (std::getline(s, cell, ',')) c.push_back(cell);
+  if (!line.empty() && line.back() == ',') c.push_back("");
+  return c;
+}
+
+TEST(CertifyCsv, SpeedColumnEnablesTheStopRowAndTheBrakeBackup) {
+  // Row 1: standing, 0.5 m short of the spacing policy, RL asks −3: the stop row keeps u_s ≥ 0.
+  // Row 2: no speed given. Row 3: leader braking at −9.6 now, CAV at 1 m/s: brake backup, stops.
+  std::istringstream in("x1,x2,u_rl,v_c,ap_0\n-0.5,0,-3,0,0\n-0.5,0,-3,,0\n0,0,1,1,-9.6\n");
+  std::ostringstream out;
+  CertifyCsv(Mpc(), in, "states.csv", out);
+  std::istringstream lines(out.str());
+  std::string header, r1, r2, r3;
+  std::getline(lines, header);
+  std::getline(lines, r1);
+  std::getline(lines, r2);
+  std::getline(lines, r3);
+  const auto h = Cells(header), a = Cells(r1), b = Cells(r2), c = Cells(r3);
+  ASSERT_EQ(h.size(), 17u);
+  EXPECT_EQ(h[14], "v_c");
+  EXPECT_EQ(h[15], "leader_outside_bounds");
+  EXPECT_EQ(h[16], "backup_guaranteed");
+  ASSERT_EQ(a.size(), h.size());
+  EXPECT_EQ(a[5], "certified");
+  EXPECT_GE(std::stod(a[4]), -1e-9);
+  EXPECT_EQ(a[14], "0");
+  EXPECT_EQ(b[14], "");
+  EXPECT_LT(std::stod(b[4]), -0.1);  // without the speed the stop row is inactive
+  EXPECT_EQ(c[5], "backup_brake");
+  EXPECT_EQ(c[15], "1");
+  EXPECT_DOUBLE_EQ(std::stod(c[4]), -2.0);  // −v_c/τ: stops, never reverses
+}
+
 TEST(CertifyCsv, MalformedInputNamesRowAndColumn) {
   EXPECT_NE(ErrorOf("x1,x2,u_rl\n1,abc,0\n").find("row 1 (line 2), column x2: 'abc' is not a number"), std::string::npos);
   EXPECT_NE(ErrorOf("x1,x2,u_rl\n1,0x1p3,0\n").find("is not a number"), std::string::npos);  // no hex
