@@ -341,6 +341,17 @@ void WriteTimingCsv(const EvaluationResult& result, const std::string& path) {
   WriteFileAtomically(path, o.str());
 }
 
+std::vector<std::size_t> JobsOfRank(std::size_t num_jobs, std::size_t runs_per_case, int rank, int num_ranks) {
+  // Rotating by case gives every rank each (controller, d0) equally often, so no rank gets all
+  // the expensive controllers or one d0 (the runs' costs differ by controller: a QP per step
+  // against none).
+  std::vector<std::size_t> mine;
+  const std::size_t k = static_cast<std::size_t>(num_ranks), r = static_cast<std::size_t>(rank);
+  for (std::size_t i = 0; i < num_jobs; ++i)
+    if ((i % runs_per_case + i / runs_per_case) % k == r) mine.push_back(i);
+  return mine;
+}
+
 EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationOptions& options) {
   namespace fs = std::filesystem;
   if (options.out_dir.empty()) throw std::invalid_argument("evaluate: no output directory");
@@ -415,15 +426,8 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
     for (int j = 0; j < static_cast<int>(specs.size()); ++j)
       for (int d = 0; d < static_cast<int>(d0s.size()); ++d) jobs.push_back({c, j, d});
   result.rows.resize(jobs.size());
-  // This rank's share: the jobs dealt out in rounds of `size`, the direction reversed every
-  // round, which mixes cases, controllers and d0 evenly (plain i mod size would give one rank
-  // every d0 = 0 run when a case has an even number of runs).
-  std::vector<std::size_t> mine;
-  const std::size_t k = static_cast<std::size_t>(comm.size());
-  for (std::size_t i = 0; i < jobs.size(); ++i) {
-    const std::size_t pos = i % k, dealt = (i / k) % 2 == 0 ? pos : k - 1 - pos;
-    if (dealt == static_cast<std::size_t>(comm.rank())) mine.push_back(i);
-  }
+  const std::vector<std::size_t> mine =
+      JobsOfRank(jobs.size(), specs.size() * d0s.size(), comm.rank(), comm.size());
 
   const int threads = std::max(1, std::min<int>(config.eval.threads, static_cast<int>(std::max<std::size_t>(1, mine.size()))));
   result.threads = threads;

@@ -99,9 +99,8 @@ struct EvaluationOptions {
   std::ostream* progress = nullptr;    ///< progress bar (nullptr: none)
   bool live_progress = false;
   bool write_trajectories = true;      ///< for the cases nearest eval.trajectory_time_headways
-  /// The ranks sharing this evaluation (nullptr: this process alone). The jobs are dealt to
-  /// the ranks in rounds (direction reversed every round); the rows are gathered on every
-  /// rank; rank 0 writes the files.
+  /// The ranks sharing this evaluation (nullptr: this process alone). Run r of case c goes
+  /// to rank (r + c) mod K; the rows are gathered on every rank; rank 0 writes the files.
   distributed::Communicator* communicator = nullptr;
 };
 
@@ -123,6 +122,10 @@ struct EvaluationResult {
 
 /// A number as written in the CSV files: 10 significant digits, "nan", "inf", "-inf".
 std::string CsvNumber(double v);
+
+/// The jobs (case-major, `runs_per_case` controller x d0 runs per case) that rank `rank` of
+/// `num_ranks` runs in a sharded evaluation: run r of case c goes to rank (r + c) mod K.
+std::vector<std::size_t> JobsOfRank(std::size_t num_jobs, std::size_t runs_per_case, int rank, int num_ranks);
 
 /// Runs the evaluation `config.eval` describes and writes OUT/cases.csv, OUT/timing.csv,
 /// OUT/trajectories/*.csv, OUT/tube_sets.json (the safety room's format), OUT/calibration.csv (cache) and
