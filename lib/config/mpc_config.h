@@ -31,7 +31,15 @@ struct MpcConfig {
   int horizon = 50;             ///< N
   double q1 = 1.0, q2 = 1.0;    ///< Q = diag(q1, q2)
   double r = 1.0;               ///< R
-  double r_l = 50.0;            ///< weight pulling ū₀ towards the RL action
+  double r_l = 50.0;            ///< weight pulling ū₀ (paper) or u_s (min_intervention) towards the RL action
+  /// Cost of the certification QP with an RL action: "paper" (SPEC §9: R_l(ū₀ − u_L)² plus
+  /// the RMPC's tracking cost; the applied u_s = ū₀ + K(x − x̄₀) can be far from u_L) or
+  /// "min_intervention" (a safety filter: R_l(u_s − u_L)² plus intervention_regularizer
+  /// times the tracking cost of the plan whose applied input is u_L, so u_s = u_L whenever
+  /// the constraints allow; lib/safety/tube_qp.h). The pure RMPC always uses the paper's cost.
+  std::string objective = "paper";
+  /// ρ of the min_intervention regulariser (> 0; small: it only shapes the plan).
+  double intervention_regularizer = 1e-3;
   double disturbance_bound = 0.3;  ///< c_w of W = {‖w‖∞ ≤ c_w}
   double x1_min = -2.0;         ///< X: x1 ≥ x1_min (m)
   double x2_min = -5.0;         ///< X: x2_min ≤ x2 ≤ x2_max (m/s)
@@ -100,6 +108,8 @@ struct MpcConfig {
     v.Field("q2", q2, Positive());
     v.Field("r", r, Positive());
     v.Field("r_l", r_l, NonNegative());
+    v.Choice("objective", objective, {"paper", "min_intervention"});
+    v.Field("intervention_regularizer", intervention_regularizer, Positive());
     v.Field("disturbance_bound", disturbance_bound, NonNegative());
     v.Field("x1_min", x1_min, Any());
     v.Field("x2_min", x2_min, Any());

@@ -120,10 +120,10 @@ TubeMpcWorkspace& TubeMpcWorkspace::operator=(TubeMpcWorkspace&&) noexcept = def
 
 TubeMpc::TubeMpc(const MpcConfig& mpc, const DynamicsConfig& dynamics)
     : config_(mpc), dynamics_(dynamics), sets_(ComputeTubeSets(mpc, dynamics)) {
-  qp_pure_ = BuildCondensedQp(sets_, mpc.horizon, 0.0, mpc.stop_aware);
-  qp_rl_ = BuildCondensedQp(sets_, mpc.horizon, mpc.r_l, mpc.stop_aware);
+  qp_pure_ = BuildCondensedQp(sets_, mpc.horizon, QpObjective{}, mpc.stop_aware);
+  qp_rl_ = BuildCondensedQp(sets_, mpc.horizon, RlObjective(mpc), mpc.stop_aware);
   xbar_plus_z_ = MinkowskiSum(sets_.Xbar, sets_.Z);
-  sparse_ = BuildSparseTubeQp(sets_, mpc.horizon, mpc.r_l, mpc.stop_aware);
+  sparse_ = BuildSparseTubeQp(sets_, mpc.horizon, RlObjective(mpc), mpc.stop_aware);
   ipopt_lb_ = sparse_.lb;
   ipopt_ub_ = sparse_.ub;
   for (int j = 0; j < sparse_.n; ++j) {
@@ -251,7 +251,7 @@ bool TubeMpc::SolveIpopt(const Eigen::Vector2d& x, const Eigen::VectorXd& ap, do
   }
   const SparseTubeQp& sq = sparse_;
   ws.f_sparse_ = Eigen::VectorXd::Zero(sq.n);
-  if (with_rl) ws.f_sparse_(2 * (N + 1)) = -2.0 * config_.r_l * u_pull;
+  if (with_rl) ws.f_sparse_ = (sq.min_intervention ? u_pull - K().dot(x) : u_pull) * sq.f_t;
   ws.g_upper_ = sq.g_upper0;
   ws.g_lower_ = Eigen::VectorXd::Constant(sq.m, -std::numeric_limits<double>::infinity());
   for (int i = 0; i < N; ++i) {

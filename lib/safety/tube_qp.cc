@@ -1,6 +1,7 @@
 #include "lib/safety/tube_qp.h"
 
 #include <limits>
+#include <stdexcept>
 
 namespace ecodrive {
 
@@ -12,11 +13,22 @@ int CondensedQp::ShiftedRow(int row) const {
   return row;
 }
 
-CondensedQp BuildCondensedQp(const TubeSets& sets, int N, double r_l, bool stop_row) {
+QpObjective RlObjective(const MpcConfig& mpc) {
+  QpObjective o;
+  o.r_l = mpc.r_l;
+  o.min_intervention = mpc.objective == "min_intervention";
+  o.regularizer = mpc.intervention_regularizer;
+  return o;
+}
+
+CondensedQp BuildCondensedQp(const TubeSets& sets, int N, const QpObjective& objective, bool stop_row) {
+  if (objective.min_intervention && !(objective.regularizer > 0.0))
+    throw std::invalid_argument("min_intervention objective needs intervention_regularizer > 0");
   CondensedQp qp;
   qp.N = N;
   qp.n = N + 2;
-  qp.r_l = r_l;
+  qp.objective = objective;
+  const double r_l = objective.r_l;
   const int n = qp.n;
   const Eigen::Matrix2d& A = sets.dynamics.A;
   const Eigen::Vector2d& Bc = sets.dynamics.Bc;
@@ -34,12 +46,36 @@ CondensedQp BuildCondensedQp(const TubeSets& sets, int N, double r_l, bool stop_
   qp.Qbar = Eigen::MatrixXd::Zero(2 * (N + 1), 2 * (N + 1));
   for (int i = 0; i < N; ++i) qp.Qbar.block(2 * i, 2 * i, 2, 2) = sets.Q;
   qp.Qbar.block(2 * N, 2 * N, 2, 2) = sets.lqr.P;
-  // ½zᵀHz + fᵀz: H = 2(SᵀQ̄S + R I_u + R_l e e ᵀ), f = 2 SᵀQ̄C ā − 2 R_l u_L e.
-  qp.H = 2.0 * qp.S.transpose() * qp.Qbar * qp.S;
-  for (int i = 0; i < N; ++i) qp.H(2 + i, 2 + i) += 2.0 * sets.R;
-  qp.H(2, 2) += 2.0 * r_l;
-  qp.H = 0.5 * (qp.H + qp.H.transpose());
-  qp.Fa = 2.0 * qp.S.transpose() * qp.Qbar * qp.Ca2;
+  // J_p = ½zᵀH_pz + (F_p ā)ᵀz + Σ c_iᵀQ̄_ic_i: H_p = 2(SᵀQ̄S + R I_u), F_p = 2 SᵀQ̄C.
+  Eigen::MatrixXd Hp = 2.0 * qp.S.transpose() * qp.Qbar * qp.S;
+  for (int i = 0; i < N; ++i) Hp(2 + i, 2 + i) += 2.0 * sets.R;
+  Hp = 0.5 * (Hp + Hp.transpose());
+  const Eigen::MatrixXd Fp = 2.0 * qp.S.transpose() * qp.Qbar * qp.Ca2;
+  qp.K = sets.lqr.K;
+  const Eigen::VectorXd e = Eigen::VectorXd::Unit(n, 2);
+  if (!objective.min_intervention) {
+    // Paper: + R_l(ū₀ − t)², t = u_L.
+    qp.H = Hp;
+    qp.H(2, 2) += 2.0 * r_l;
+    qp.Fa = Fp;
+    qp.f_t = -2.0 * r_l * e;
+    qp.c_ta = Eigen::RowVectorXd::Zero(N);
+    qp.c_tt = r_l;
+    qp.w_c = 1.0;
+  } else {
+    // R_l(aᵀz − t)² + ρ J_p(P z + e t), t = u_L − K x, P = I − e aᵀ (tube_qp.h).
+    const double rho = objective.regularizer;
+    Eigen::VectorXd a = e;
+    a.head<2>() = -sets.lqr.K.transpose();
+    const Eigen::MatrixXd P = Eigen::MatrixXd::Identity(n, n) - e * a.transpose();
+    qp.H = 2.0 * r_l * a * a.transpose() + rho * P.transpose() * Hp * P;
+    qp.H = 0.5 * (qp.H + qp.H.transpose());
+    qp.Fa = rho * P.transpose() * Fp;
+    qp.f_t = rho * P.transpose() * Hp * e - 2.0 * r_l * a;
+    qp.c_ta = rho * Fp.row(2);
+    qp.c_tt = r_l + 0.5 * rho * Hp(2, 2);
+    qp.w_c = rho;
+  }
 
   // Constraint rows.
   const Polyhedron2d& Xb = sets.Xbar;
@@ -114,7 +150,7 @@ void MakeQpInstance(const CondensedQp& qp, const Eigen::Vector2d& x,
   out->h.noalias() += qp.Ha * ap;
   out->h.noalias() += qp.Hx * x;
   if (qp.stop_row >= 0) out->h(qp.stop_row) += v_c / qp.tau;
-  // c0 = Σ c_iᵀ Q̄_i c_i + R_l u_L², c = C ā (block-diagonal Q̄: loop over stages).
+  // c0 = w_c Σ c_iᵀ Q̄_i c_i + t² c_tt + t c_ta ā, c = C ā (block-diagonal Q̄: loop over stages).
   double c0 = 0.0;
   Eigen::VectorXd c = qp.Ca2 * ap;
   const int N = qp.N;
@@ -122,9 +158,11 @@ void MakeQpInstance(const CondensedQp& qp, const Eigen::Vector2d& x,
     const Eigen::Vector2d ci = c.segment<2>(2 * i);
     c0 += ci.dot(qp.Qbar.block<2, 2>(2 * i, 2 * i) * ci);
   }
-  if (qp.r_l > 0) {
-    out->f(2) -= 2.0 * qp.r_l * u_l;
-    c0 += qp.r_l * u_l * u_l;
+  c0 *= qp.w_c;
+  if (qp.objective.r_l > 0) {
+    const double t = qp.objective.min_intervention ? u_l - qp.K.dot(x) : u_l;
+    out->f.noalias() += t * qp.f_t;
+    c0 += t * t * qp.c_tt + t * qp.c_ta.dot(ap);
   }
   out->c0 = c0;
 }
@@ -133,23 +171,51 @@ void MakeQpInstance(const CondensedQp& qp, const Eigen::Vector2d& x,
 
 namespace ecodrive {
 
-SparseTubeQp BuildSparseTubeQp(const TubeSets& sets, int N, double r_l, bool stop_row) {
+SparseTubeQp BuildSparseTubeQp(const TubeSets& sets, int N, const QpObjective& rl_objective, bool stop_row) {
   SparseTubeQp q;
   q.N = N;
   q.n = 3 * N + 2;
   const int u0 = 2 * (N + 1);  // index of ū_0
-  auto add_block_lower = [](std::vector<Eigen::Triplet<double>>& T, int off, const Eigen::Matrix2d& M) {
-    for (int a = 0; a < 2; ++a)
-      for (int b = 0; b <= a; ++b)
-        if (M(a, b) != 0.0) T.emplace_back(off + a, off + b, M(a, b));
-  };
-  for (auto* H : {&q.H_pure, &q.H_rl}) {
-    for (int i = 0; i < N; ++i) add_block_lower(*H, 2 * i, 2.0 * sets.Q);
-    add_block_lower(*H, 2 * N, 2.0 * sets.lqr.P);
-    for (int i = 0; i < N; ++i) H->emplace_back(u0 + i, u0 + i, 2.0 * sets.R + (H == &q.H_rl && i == 0 ? 2.0 * r_l : 0.0));
-  }
+  const double r_l = rl_objective.r_l;
   const Eigen::Matrix2d& A = sets.dynamics.A;
   const Eigen::Vector2d& Bc = sets.dynamics.Bc;
+  // ½-form Hessian of J_p on y: 2Q per stage, 2P at N, 2R per input.
+  Eigen::MatrixXd Hp = Eigen::MatrixXd::Zero(q.n, q.n);
+  for (int i = 0; i < N; ++i) Hp.block<2, 2>(2 * i, 2 * i) = 2.0 * sets.Q;
+  Hp.block<2, 2>(2 * N, 2 * N) = 2.0 * sets.lqr.P;
+  for (int i = 0; i < N; ++i) Hp(u0 + i, u0 + i) = 2.0 * sets.R;
+  Eigen::MatrixXd Hrl = Hp;
+  q.f_t = Eigen::VectorXd::Zero(q.n);
+  q.min_intervention = rl_objective.min_intervention;
+  if (!rl_objective.min_intervention) {
+    Hrl(u0, u0) += 2.0 * r_l;  // R_l(ū_0 − u_L)²
+    q.f_t(u0) = -2.0 * r_l;
+  } else {
+    // R_l δ² + ρ(J_p + 2δ s + γδ²), δ = t + dᵀy, s = qᵀy (tube_qp.h).
+    if (!(rl_objective.regularizer > 0.0))
+      throw std::invalid_argument("min_intervention objective needs intervention_regularizer > 0");
+    const double rho = rl_objective.regularizer;
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(q.n), qs = Eigen::VectorXd::Zero(q.n);
+    d.head<2>() = sets.lqr.K.transpose();
+    d(u0) = -1.0;
+    double gamma = sets.R;
+    qs(u0) = sets.R;
+    Eigen::Vector2d g = Bc;  // g_1 = B_c, g_{i+1} = A g_i
+    for (int i = 1; i <= N; ++i, g = A * g) {
+      const Eigen::Matrix2d& Qi = i < N ? sets.Q : sets.lqr.P;
+      qs.segment<2>(2 * i) = Qi * g;
+      gamma += g.dot(Qi * g);
+    }
+    Hrl = rho * Hp + 2.0 * (r_l + rho * gamma) * d * d.transpose() + 2.0 * rho * (d * qs.transpose() + qs * d.transpose());
+    q.f_t = 2.0 * (r_l + rho * gamma) * d + 2.0 * rho * qs;
+  }
+  auto lower_triplets = [](const Eigen::MatrixXd& M, std::vector<Eigen::Triplet<double>>* T) {
+    for (int a = 0; a < M.rows(); ++a)
+      for (int b = 0; b <= a; ++b)
+        if (M(a, b) != 0.0) T->emplace_back(a, b, M(a, b));
+  };
+  lower_triplets(Hp, &q.H_pure);
+  lower_triplets(Hrl, &q.H_rl);
   int r = 0;
   for (int i = 0; i < N; ++i, r += 2) {
     for (int a = 0; a < 2; ++a) {
