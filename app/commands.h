@@ -14,6 +14,9 @@ void RegisterCertifyCommand(CLI::App& app);
 void RegisterTrainCommand(CLI::App& app);
 void RegisterExportCommand(CLI::App& app);
 void RegisterSweepCommand(CLI::App& app);
+#ifdef ECODRIVE_HAVE_SUMO
+void RegisterCosimCommand(CLI::App& app);
+#endif
 
 /// Thrown by a command to end the process with `code` after the normal clean-up (MPI
 /// finalised on every rank), where std::exit would skip it.

@@ -26,6 +26,9 @@ int main(int argc, char** argv) {
   ecodrive::app::RegisterTrainCommand(app);
   ecodrive::app::RegisterExportCommand(app);
   ecodrive::app::RegisterSweepCommand(app);
+#ifdef ECODRIVE_HAVE_SUMO
+  ecodrive::app::RegisterCosimCommand(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -9,7 +9,7 @@ build=${1:-$root/build}
 packages=(build-essential cmake pkg-config libtorch-dev coinor-libipopt-dev libeigen3-dev
   libyaml-cpp-dev libgtest-dev libcli11-dev libbenchmark-dev libopenblas0-pthread
   python3-matplotlib python3-torch openmpi-bin libopenmpi-dev python3-dev python3-numpy python3-pytest
-  pybind11-dev python3-pybind11)
+  pybind11-dev python3-pybind11 sumo)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

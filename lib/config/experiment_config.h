@@ -5,6 +5,7 @@
 #include <string>
 
 #include "lib/config/bounds.h"
+#include "lib/config/cosim_config.h"
 #include "lib/config/eval_config.h"
 #include "lib/config/mpc_config.h"
 #include "lib/config/td3_config.h"
@@ -24,6 +25,7 @@ struct ExperimentConfig {
   Td3Config td3;
   TrainConfig train;
   EvalConfig eval;  ///< `ecodrive evaluate`
+  CosimConfig cosim;  ///< `ecodrive cosim` (SUMO co-simulation)
 
   template <class V>
   void Visit(V& v) {
@@ -35,6 +37,7 @@ struct ExperimentConfig {
     v.Field("td3", td3);
     v.Field("train", train);
     v.Field("eval", eval);
+    v.Field("cosim", cosim);
   }
 };
 

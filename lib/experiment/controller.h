@@ -54,10 +54,14 @@ class Controller {
   virtual int PredictionHorizon() const { return 0; }
   /// Names of the controller-specific trajectory columns (ControllerOutput::extra).
   virtual std::vector<std::string> ExtraColumns() const { return {}; }
-  /// A new episode of `env` starts in `world`.
+  /// Forgets everything learnt about the current leader (plan, warm start, monitor): a new
+  /// episode, or in the SUMO co-simulation a new CAV or a new leader (cut-in, cut-out).
+  virtual void ResetMemory() {}
+  /// A new episode of `env` starts in `world` (controllers that need no world: ResetMemory).
   virtual void Reset(const VecWorld& world, int env) {
     (void)world;
     (void)env;
+    ResetMemory();
   }
   /// The decision at step k.
   virtual ControllerOutput Act(const ControllerInput& input) = 0;

@@ -19,9 +19,7 @@ PolicyController::PolicyController(const std::string& policy_path, int observati
 
 std::vector<std::string> PolicyController::ExtraColumns() const { return {"xbar1", "xbar2", "ubar0", "fast_path"}; }
 
-void PolicyController::Reset(const VecWorld& world, int env) {
-  (void)world;
-  (void)env;
+void PolicyController::ResetMemory() {
   state_.Reset();
 }
 

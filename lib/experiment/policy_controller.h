@@ -26,7 +26,7 @@ class PolicyController : public Controller {
   std::string Name() const override { return mpc_ ? "rmpc_rl" : "rl"; }
   int PredictionHorizon() const override { return mpc_ ? mpc_->horizon() : 0; }
   std::vector<std::string> ExtraColumns() const override;
-  void Reset(const VecWorld& world, int env) override;
+  void ResetMemory() override;
   ControllerOutput Act(const ControllerInput& input) override;
 
  private:

@@ -12,9 +12,7 @@ std::vector<std::string> RmpcController::ExtraColumns() const {
   return {"xbar1", "xbar2", "ubar0", "fast_path", "plan_age", "tube_w_in_W"};
 }
 
-void RmpcController::Reset(const VecWorld& world, int env) {
-  (void)world;
-  (void)env;
+void RmpcController::ResetMemory() {
   state_.Reset();
   monitor_.Reset();
   has_last_ = false;

@@ -22,7 +22,7 @@ class RmpcController : public Controller {
   std::string Name() const override { return "rmpc"; }
   int PredictionHorizon() const override { return mpc_->horizon(); }
   std::vector<std::string> ExtraColumns() const override;
-  void Reset(const VecWorld& world, int env) override;
+  void ResetMemory() override;
   ControllerOutput Act(const ControllerInput& input) override;
 
   const TubeMonitor& monitor() const { return monitor_; }

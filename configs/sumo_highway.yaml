@@ -1,0 +1,24 @@
+# SUMO co-simulation, the results/cosim_* runs: 20 minutes of traffic on a 2-lane highway
+# (1 km, a 250 m acceleration lane for the on-ramp that ends, 1.2 km after it), the committed
+# certified policy against rmpc and idm. Penetration and demand are set per run with --set
+# (see results/README.md "SUMO co-simulation").
+#   ecodrive cosim configs/sumo_highway.yaml --policy rmpc_rl=results/policies/paper_rmpc_rl_s1.best.pt --out runs/cosim
+name: sumo_highway
+world:
+  scenario: C
+mpc:
+  horizon: 50
+  threads: 1
+cosim:
+  scenario: traffic
+  controllers: [idm, rmpc, rmpc_rl]
+  duration_s: 1200
+  seed: 1
+  main_flow: 2400
+  ramp_flow: 500
+  cav_penetration: 0.1
+  network:
+    main_length: 1000
+    ramp_length: 300
+    merge_length: 250
+    out_length: 1200

@@ -1,0 +1,21 @@
+# SUMO co-simulation benchmark (benchmarks/cosim_hour.sh): one hour of traffic on a 3 km
+# 2-lane highway with an on-ramp, > 100 vehicles at once, 15 % certified CAVs (rmpc).
+name: sumo_hour
+world:
+  scenario: C
+mpc:
+  horizon: 50
+  threads: 1
+cosim:
+  scenario: traffic
+  controllers: [rmpc]
+  duration_s: 3600
+  seed: 1
+  main_flow: 2800
+  ramp_flow: 500
+  cav_penetration: 0.15
+  network:
+    main_length: 1500
+    ramp_length: 300
+    merge_length: 250
+    out_length: 1500

@@ -1,0 +1,139 @@
+#pragma once
+/// @file Config of `ecodrive cosim`: ecodrive CAVs driven among SUMO's own traffic (issue 12).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lib/config/bounds.h"
+
+namespace ecodrive {
+
+/// The highway stretch the project generates (plain nodes/edges → netconvert): `main_lanes`
+/// lanes in, an on-ramp joining an acceleration lane of `merge_length` that ends (a lane
+/// drop), then `main_lanes` lanes out. Ramp vehicles must merge: the cut-ins.
+struct CosimNetworkConfig {
+  int main_lanes = 2;
+  double main_length = 1000.0;   ///< m before the merge
+  double ramp_length = 300.0;    ///< m
+  double merge_length = 300.0;   ///< m of the acceleration lane (main_lanes + 1 lanes)
+  double out_length = 1200.0;    ///< m after the lane drop
+  double speed_limit = 30.0;     ///< m/s on the main road
+  double ramp_speed_limit = 25.0;
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("main_lanes", main_lanes, Between(1, 5));
+    v.Field("main_length", main_length, AtLeast(100.0));
+    v.Field("ramp_length", ramp_length, AtLeast(50.0));
+    v.Field("merge_length", merge_length, AtLeast(50.0));
+    v.Field("out_length", out_length, AtLeast(100.0));
+    v.Field("speed_limit", speed_limit, Between(5.0, 60.0));
+    v.Field("ramp_speed_limit", ramp_speed_limit, Between(5.0, 60.0));
+  }
+};
+
+/// SUMO's human drivers (one vType). decel is also their emergency deceleration, so a
+/// human leader never brakes harder than `decel`: the brake backup's guarantee needs
+/// decel <= mpc.leader_decel_max (checked when the run starts).
+struct CosimHumanConfig {
+  std::string car_follow_model = "Krauss";  ///< SUMO carFollowModel
+  double accel = 2.6;      ///< m/s²
+  double decel = 4.5;      ///< m/s² (= emergencyDecel)
+  double sigma = 0.5;      ///< driver imperfection (Krauss dawdling)
+  double tau = 1.0;        ///< SUMO's desired time headway, s
+  double min_gap = 2.5;    ///< m
+  double length = 5.0;     ///< m
+  double speed_factor = 1.0;
+  double speed_dev = 0.1;  ///< spread of the desired speed (SUMO speedDev)
+  double lc_assertive = 1.0;  ///< SUMO lcAssertive (> 1: smaller gaps accepted when cutting in)
+
+  template <class V>
+  void Visit(V& v) {
+    v.Choice("car_follow_model", car_follow_model, {"Krauss", "IDM", "EIDM"});
+    v.Field("accel", accel, Positive());
+    v.Field("decel", decel, Positive());
+    v.Field("sigma", sigma, Between(0.0, 1.0));
+    v.Field("tau", tau, Positive());
+    v.Field("min_gap", min_gap, NonNegative());
+    v.Field("length", length, Positive());
+    v.Field("speed_factor", speed_factor, Positive());
+    v.Field("speed_dev", speed_dev, Between(0.0, 1.0));
+    v.Field("lc_assertive", lc_assertive, Positive());
+  }
+};
+
+/// The scripted cut-in (scenario `scripted_cut_in`): a leader, the CAV and a follower in one
+/// lane, an intruder beside the CAV that is moved into the CAV's lane at `time_s`, `gap_m`
+/// bumper to bumper ahead of the CAV, `speed_delta` slower than the CAV.
+struct CosimScriptedCutInConfig {
+  double time_s = 20.0;
+  double gap_m = 8.0;
+  double speed_delta = 2.0;  ///< m/s
+  double speed = 20.0;       ///< every vehicle's departure speed, m/s
+  double leader_gap_m = 40.0;  ///< initial leader gap, m
+  double follower_gap_m = 25.0;
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("time_s", time_s, Positive());
+    v.Field("gap_m", gap_m, Positive());
+    v.Field("speed_delta", speed_delta, Any());
+    v.Field("speed", speed, Between(0.0, 40.0));
+    v.Field("leader_gap_m", leader_gap_m, Positive());
+    v.Field("follower_gap_m", follower_gap_m, Positive());
+  }
+};
+
+struct CosimConfig {
+  /// `traffic`: flows on the generated highway; `scripted_cut_in`: CosimScriptedCutInConfig.
+  std::string scenario = "traffic";
+  /// Controllers of the CAVs, one SUMO run each, "LABEL" or "LABEL:FACTORY" (as eval.controllers).
+  std::vector<std::string> controllers = {"idm", "rmpc"};
+  std::vector<std::string> policies;  ///< "LABEL=path/policy.pt" (`--policy` adds to these)
+  double duration_s = 600.0;          ///< simulated time, s
+  std::int64_t seed = 1;              ///< SUMO's --seed (flows, departures, dawdling)
+  CosimNetworkConfig network;
+  double main_flow = 1800.0;          ///< veh/h entering the main road (CAVs included)
+  double ramp_flow = 400.0;           ///< veh/h of (human) ramp traffic
+  double cav_penetration = 0.1;       ///< share of the main flow that is a CAV
+  CosimHumanConfig human;
+  double cav_length = 5.0;            ///< m
+  /// ā_p over the horizon without preview: "constant_speed" (0) or "constant_accel" (the
+  /// leader's last realised acceleration, held).
+  std::string predictor = "constant_speed";
+  /// Leaders farther than this count as none (free road: a phantom leader driving at the
+  /// speed limit at the equilibrium gap d0 + h max(v_c, v_limit)); also the follower look-back, m.
+  double lookahead_m = 150.0;
+  /// A new leader closer than the old one's gap (or lookahead_m) minus this is a cut-in; a
+  /// new leader (or none) farther than the old gap plus this is a cut-out, m.
+  double event_margin_m = 1.0;
+  /// Seconds before / after each cut-in written to cut_in_traces.csv.
+  double trace_before_s = 5.0;
+  double trace_after_s = 20.0;
+  CosimScriptedCutInConfig scripted_cut_in;
+
+  template <class V>
+  void Visit(V& v) {
+    v.Choice("scenario", scenario, {"traffic", "scripted_cut_in"});
+    v.Field("controllers", controllers);
+    v.Field("policies", policies);
+    v.Field("duration_s", duration_s, Positive());
+    v.Field("seed", seed, NonNegative());
+    v.Field("network", network);
+    v.Field("main_flow", main_flow, Between(0.0, 10000.0));
+    v.Field("ramp_flow", ramp_flow, Between(0.0, 5000.0));
+    v.Field("cav_penetration", cav_penetration, Between(0.0, 1.0));
+    v.Field("human", human);
+    v.Field("cav_length", cav_length, Positive());
+    v.Choice("predictor", predictor, {"constant_speed", "constant_accel"});
+    v.Field("lookahead_m", lookahead_m, Between(10.0, 1000.0));
+    v.Field("event_margin_m", event_margin_m, NonNegative());
+    v.Field("trace_before_s", trace_before_s, NonNegative());
+    v.Field("trace_after_s", trace_after_s, NonNegative());
+    v.Field("scripted_cut_in", scripted_cut_in);
+    v.Check(!controllers.empty(), "controllers", "at least one controller");
+  }
+};
+
+}  // namespace ecodrive

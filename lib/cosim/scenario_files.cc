@@ -1,0 +1,154 @@
+#include "lib/cosim/scenario_files.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "lib/experiment/atomic_file.h"
+
+extern char** environ;
+
+namespace ecodrive::cosim {
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream o;
+  o << std::setprecision(10) << v;
+  return o.str();
+}
+
+// Runs `args` (args[0] looked up in PATH) with stdout and stderr appended to `log`;
+// throws with the log's content when it cannot start or exits non-zero.
+void RunTool(const std::vector<std::string>& args, const std::string& log) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0)
+    throw std::runtime_error(args[0] + ": cannot start (" + std::string(std::strerror(rc)) +
+                             "); is SUMO installed (scripts/setup.sh)?");
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::ifstream in(log);
+    std::stringstream text;
+    text << in.rdbuf();
+    throw std::runtime_error(args[0] + " failed (log " + log + "):\n" + text.str());
+  }
+}
+
+}  // namespace
+
+std::string WriteHighwayNetwork(const CosimNetworkConfig& n, const std::string& dir) {
+  const double x_b = n.main_length, x_c = x_b + n.merge_length, x_d = x_c + n.out_length;
+  // The ramp meets the main road at B from below at 10°.
+  const double angle = 10.0 * M_PI / 180.0;
+  std::ostringstream nodes;
+  nodes << "<nodes>\n"
+        << "  <node id=\"A\" x=\"0\" y=\"0\"/>\n"
+        << "  <node id=\"R\" x=\"" << Num(x_b - n.ramp_length * std::cos(angle)) << "\" y=\""
+        << Num(-n.ramp_length * std::sin(angle)) << "\"/>\n"
+        << "  <node id=\"B\" x=\"" << Num(x_b) << "\" y=\"0\"/>\n"
+        << "  <node id=\"C\" x=\"" << Num(x_c) << "\" y=\"0\"/>\n"
+        << "  <node id=\"D\" x=\"" << Num(x_d) << "\" y=\"0\"/>\n"
+        << "</nodes>\n";
+  std::ostringstream edges;
+  edges << "<edges>\n"
+        << "  <edge id=\"" << kEdgeIn << "\" from=\"A\" to=\"B\" numLanes=\"" << n.main_lanes << "\" speed=\""
+        << Num(n.speed_limit) << "\"/>\n"
+        << "  <edge id=\"" << kEdgeRamp << "\" from=\"R\" to=\"B\" numLanes=\"1\" speed=\"" << Num(n.ramp_speed_limit)
+        << "\"/>\n"
+        << "  <edge id=\"" << kEdgeMerge << "\" from=\"B\" to=\"C\" numLanes=\"" << n.main_lanes + 1 << "\" speed=\""
+        << Num(n.speed_limit) << "\"/>\n"
+        << "  <edge id=\"" << kEdgeOut << "\" from=\"C\" to=\"D\" numLanes=\"" << n.main_lanes << "\" speed=\""
+        << Num(n.speed_limit) << "\"/>\n"
+        << "</edges>\n";
+  std::ostringstream connections;
+  connections << "<connections>\n";
+  connections << "  <connection from=\"" << kEdgeRamp << "\" to=\"" << kEdgeMerge << "\" fromLane=\"0\" toLane=\"0\"/>\n";
+  for (int i = 0; i < n.main_lanes; ++i) {
+    connections << "  <connection from=\"" << kEdgeIn << "\" to=\"" << kEdgeMerge << "\" fromLane=\"" << i
+                << "\" toLane=\"" << i + 1 << "\"/>\n";
+    connections << "  <connection from=\"" << kEdgeMerge << "\" to=\"" << kEdgeOut << "\" fromLane=\"" << i + 1
+                << "\" toLane=\"" << i << "\"/>\n";
+  }
+  connections << "</connections>\n";
+  WriteFileAtomically(dir + "/net.nod.xml", nodes.str());
+  WriteFileAtomically(dir + "/net.edg.xml", edges.str());
+  WriteFileAtomically(dir + "/net.con.xml", connections.str());
+  const std::string net = dir + "/net.net.xml";
+  RunTool({"netconvert", "--node-files", dir + "/net.nod.xml", "--edge-files", dir + "/net.edg.xml",
+           "--connection-files", dir + "/net.con.xml", "--no-turnarounds", "true", "--output-file", net},
+          dir + "/netconvert.log");
+  return net;
+}
+
+std::string WriteDemand(const CosimConfig& c, const CavLimits& cav, const std::string& dir) {
+  const CosimHumanConfig& h = c.human;
+  std::ostringstream o;
+  o << "<routes>\n";
+  // decel = emergencyDecel: a human never brakes harder than `decel` (the backup's bound).
+  o << "  <vType id=\"" << kHumanType << "\" carFollowModel=\"" << h.car_follow_model << "\" accel=\"" << Num(h.accel)
+    << "\" decel=\"" << Num(h.decel) << "\" emergencyDecel=\"" << Num(h.decel) << "\" sigma=\"" << Num(h.sigma)
+    << "\" tau=\"" << Num(h.tau) << "\" minGap=\"" << Num(h.min_gap) << "\" length=\"" << Num(h.length)
+    << "\" speedFactor=\"" << Num(h.speed_factor) << "\" speedDev=\"" << Num(h.speed_dev) << "\" lcAssertive=\""
+    << Num(h.lc_assertive) << "\"/>\n";
+  // The CAV's SUMO model only inserts it (speed mode 0 afterwards); its decel/accel are U.
+  o << "  <vType id=\"" << kCavType << "\" accel=\"" << Num(cav.accel) << "\" decel=\"" << Num(cav.decel)
+    << "\" emergencyDecel=\"" << Num(cav.decel) << "\" sigma=\"0\" tau=\"1\" minGap=\"2.5\" length=\""
+    << Num(c.cav_length) << "\" maxSpeed=\"60\" speedFactor=\"1\" speedDev=\"0\" color=\"1,0,0\"/>\n";
+  o << "  <route id=\"main\" edges=\"" << kEdgeIn << " " << kEdgeMerge << " " << kEdgeOut << "\"/>\n";
+  o << "  <route id=\"onramp\" edges=\"" << kEdgeRamp << " " << kEdgeMerge << " " << kEdgeOut << "\"/>\n";
+  const std::string end = Num(c.duration_s);
+  if (c.scenario == "traffic") {
+    const double human_main = c.main_flow * (1.0 - c.cav_penetration), cavs = c.main_flow * c.cav_penetration;
+    auto flow = [&](const char* id, const char* type, const char* route, double veh_h, const char* lane) {
+      if (veh_h <= 0.0) return;
+      o << "  <flow id=\"" << id << "\" type=\"" << type << "\" route=\"" << route << "\" begin=\"0\" end=\"" << end
+        << "\" probability=\"" << Num(std::min(1.0, veh_h / 3600.0)) << "\" departLane=\"" << lane
+        << "\" departSpeed=\"max\" departPos=\"base\"/>\n";
+    };
+    flow("h", kHumanType, "main", human_main, "random");
+    flow(kCavType, kCavType, "main", cavs, "random");
+    flow("r", kHumanType, "onramp", c.ramp_flow, "0");
+  } else {
+    const CosimScriptedCutInConfig& s = c.scripted_cut_in;
+    // All in the leftmost lane except the intruder, which starts beside the CAV.
+    const int lane = c.network.main_lanes - 1, side = lane > 0 ? lane - 1 : -1;
+    if (side < 0) throw std::invalid_argument("cosim.scripted_cut_in needs cosim.network.main_lanes >= 2");
+    const double s_cav = 10.0 + s.follower_gap_m + h.length;
+    const double s_lead = s_cav + s.leader_gap_m + h.length;
+    auto vehicle = [&](const std::string& id, const char* type, int l, double pos) {
+      o << "  <vehicle id=\"" << id << "\" type=\"" << type << "\" route=\"main\" depart=\"0\" departLane=\"" << l
+        << "\" departPos=\"" << Num(pos) << "\" departSpeed=\"" << Num(s.speed) << "\"/>\n";
+    };
+    // The leader keeps to the scripted speed (its own vType) so that the string stays together.
+    o << "  <vType id=\"lead\" carFollowModel=\"" << h.car_follow_model << "\" accel=\"" << Num(h.accel)
+      << "\" decel=\"" << Num(h.decel) << "\" emergencyDecel=\"" << Num(h.decel) << "\" sigma=\"" << Num(h.sigma)
+      << "\" tau=\"" << Num(h.tau) << "\" minGap=\"" << Num(h.min_gap) << "\" length=\"" << Num(h.length)
+      << "\" maxSpeed=\"" << Num(s.speed) << "\" speedDev=\"0\"/>\n";
+    vehicle("lead", "lead", lane, s_lead);
+    vehicle(kScriptedCav, kCavType, lane, s_cav);
+    vehicle(kScriptedCutter, kHumanType, side, s_cav);
+    vehicle("follow", kHumanType, lane, 10.0);
+  }
+  o << "</routes>\n";
+  const std::string path = dir + "/routes.rou.xml";
+  WriteFileAtomically(path, o.str());
+  return path;
+}
+
+}  // namespace ecodrive::cosim

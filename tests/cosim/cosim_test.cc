@@ -1,0 +1,163 @@
+// Real SUMO (libsumo, headless): the scripted cut-in in front of a certified CAV, the exact
+// double integrator, determinism for a seed, and the safety counts of a certified controller
+// in traffic. Each run is a few hundred steps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "lib/config/config_error.h"
+#include "lib/config/config_loader.h"
+#include "lib/cosim/cosim_outputs.h"
+#include "lib/cosim/cosim_run.h"
+#include "lib/cosim/scenario_files.h"
+#include "lib/cosim/sumo_simulation.h"
+#include "lib/experiment/atomic_file.h"
+
+namespace ecodrive::cosim {
+namespace {
+
+const std::string kConfigs = std::string(ECODRIVE_SOURCE_DIR) + "/configs/";
+
+std::string FreshDir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "cosim_" + name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+CosimRunResult RunOne(const ExperimentConfig& config, const std::string& label, const std::string& dir) {
+  const CosimInputs inputs = PrepareCosimInputs(config, dir);
+  for (const auto& spec : ParseCosimControllers(config, {}))
+    if (spec.label == label) return RunCosimulation(config, spec, inputs);
+  ADD_FAILURE() << "no controller " << label;
+  return {};
+}
+
+TEST(Cosim, ScriptedCutInInFrontOfACertifiedCav) {
+  const ExperimentConfig config = LoadExperimentConfig(kConfigs + "sumo_cut_in.yaml");
+  const CosimScriptedCutInConfig& s = config.cosim.scripted_cut_in;
+  const CosimRunResult r = RunOne(config, "rmpc", FreshDir("cut_in"));
+  ASSERT_EQ(r.cases.size(), 1u);
+  const CavCase& c = r.cases[0];
+  // Exactly one cut-in, by the scripted intruder, at the scripted time and gap (bumper to
+  // bumper: SUMO's minGap added back; without it the gap would read 6 − 2.5).
+  int cut_ins = 0;
+  const CavEvent* cut = nullptr;
+  for (const auto& e : r.events)
+    if (e.kind == "cut_in") {
+      ++cut_ins;
+      cut = &e;
+    }
+  ASSERT_EQ(cut_ins, 1);
+  EXPECT_EQ(c.cut_ins, 1);
+  EXPECT_EQ(cut->new_id, kScriptedCutter);
+  EXPECT_EQ(cut->old_id, "lead");
+  EXPECT_NEAR(cut->t_s, s.time_s, 1e-9);
+  EXPECT_NEAR(cut->new_gap, s.gap_m, 1e-6);
+  // The intruder was set to v_c − speed_delta one step earlier; the CAV's speed moved since by
+  // at most τ max|u|.
+  EXPECT_NEAR(cut->v_new, cut->v_c - s.speed_delta, config.world.dynamics.tau * config.mpc.u_max);
+  // x1 = s_pc − h v_c − d0 computed here from the event's own gap and speed.
+  const auto& dyn = config.world.dynamics;
+  EXPECT_NEAR(cut->x1, s.gap_m - dyn.headway * cut->v_c - dyn.standstill_distance, 1e-9);
+  // x1 < x1_min: no input in U certifies the state; the brake backup is applied and labelled.
+  EXPECT_FALSE(cut->in_X);
+  EXPECT_EQ(cut->status, "backup_brake");
+  EXPECT_DOUBLE_EQ(cut->u, config.mpc.u_min);
+  EXPECT_EQ(cut->reset, "plan+warm_start");
+  EXPECT_GE(c.backup_brakes, 1);
+  EXPECT_EQ(c.cut_ins_backup, 1);
+  // Braking at u_min saved it: no collision in SUMO and a positive gap throughout.
+  EXPECT_EQ(c.collisions, 0);
+  EXPECT_EQ(c.collisions_hit, 0);
+  EXPECT_EQ(r.traffic.collisions, 0);
+  EXPECT_GT(c.min_gap, 0.0);
+  EXPECT_EQ(cut->collisions_after, 0);
+  // The trace around the cut-in is recorded, starting trace_before_s earlier.
+  ASSERT_FALSE(r.traces.empty());
+  EXPECT_NEAR(r.traces.front().t_rel, -config.cosim.trace_before_s, 1e-9);
+  // SUMO's ballistic update realised exactly the commanded accelerations.
+  EXPECT_LT(c.max_accel_error, 1e-9);
+  EXPECT_EQ(c.input_violations, 0);
+}
+
+TEST(Cosim, UncertifiedIdmMeetsTheSameCutIn) {
+  // The same cut-in without certification: reported too, and IDM's braking leaves U.
+  const ExperimentConfig config = LoadExperimentConfig(kConfigs + "sumo_cut_in.yaml");
+  const CosimRunResult r = RunOne(config, "idm", FreshDir("cut_in_idm"));
+  ASSERT_EQ(r.cases.size(), 1u);
+  EXPECT_EQ(r.cases[0].cut_ins, 1);
+  EXPECT_EQ(r.cases[0].backup_brakes, 0);
+  EXPECT_GT(r.cases[0].input_violations, 0);
+}
+
+ExperimentConfig ShortTraffic() {
+  return LoadExperimentConfig(kConfigs + "sumo_quick.yaml",
+                              {"cosim.duration_s=150", "cosim.controllers=[rmpc]"});
+}
+
+TEST(Cosim, SameSeedGivesByteIdenticalCases) {
+  const ExperimentConfig config = ShortTraffic();
+  const std::string a = FreshDir("det_a"), b = FreshDir("det_b");
+  WriteCosimOutputs({RunOne(config, "rmpc", a)}, config, a);
+  WriteCosimOutputs({RunOne(config, "rmpc", b)}, config, b);
+  for (const char* f : {"cases.csv", "events.csv", "cut_in_traces.csv", "traffic.csv", "summary.md"})
+    EXPECT_EQ(ReadFileBytes(a + "/" + f), ReadFileBytes(b + "/" + f)) << f;
+  // Another seed is another traffic.
+  ExperimentConfig other = config;
+  other.cosim.seed = 2;
+  const std::string d = FreshDir("det_c");
+  WriteCosimOutputs({RunOne(other, "rmpc", d)}, other, d);
+  EXPECT_NE(ReadFileBytes(a + "/cases.csv"), ReadFileBytes(d + "/cases.csv"));
+}
+
+TEST(Cosim, CertifiedControllerSafetyCountsInTraffic) {
+  const ExperimentConfig config = ShortTraffic();
+  const CosimRunResult r = RunOne(config, "rmpc", FreshDir("safety"));
+  ASSERT_GE(r.cases.size(), 5u);  // 2000 veh/h × 20 % over 150 s
+  EXPECT_GT(r.traffic.inserted, 30);
+  for (const auto& c : r.cases) {
+    EXPECT_EQ(c.collisions, 0) << c.cav;
+    EXPECT_EQ(c.violations_certified_in_W, 0) << c.cav;  // the tube guarantee where its assumption held
+    EXPECT_EQ(c.input_violations, 0) << c.cav;
+    EXPECT_LT(c.max_accel_error, 1e-9) << c.cav;
+    if (!std::isnan(c.min_gap)) {
+      EXPECT_GT(c.min_gap, 0.0) << c.cav;  // NaN: it never met a leader
+    }
+    EXPECT_GT(c.steps, 0) << c.cav;
+  }
+  for (const auto& e : r.events) EXPECT_FALSE(e.status.empty()) << e.cav << " " << e.kind << " at " << e.t_s;
+}
+
+TEST(Cosim, OneLibsumoSimulationAtATime) {
+  const ExperimentConfig config = LoadExperimentConfig(kConfigs + "sumo_cut_in.yaml");
+  const CosimInputs in = PrepareCosimInputs(config, FreshDir("one"));
+  SumoStartOptions o;
+  o.network = in.network;
+  o.routes = in.routes;
+  {
+    SumoSimulation first(o);
+    EXPECT_THROW(SumoSimulation second(o), std::runtime_error);
+  }
+  SumoSimulation again(o);  // after a close, libsumo starts again
+  again.Step();
+  EXPECT_NEAR(again.Time(), o.step_length, 1e-12);
+}
+
+TEST(Cosim, BadControllersAreConfigErrors) {
+  ExperimentConfig config = LoadExperimentConfig(kConfigs + "sumo_cut_in.yaml");
+  config.cosim.controllers = {"rmpc_rl"};
+  EXPECT_THROW(ParseCosimControllers(config, {}), ConfigError);  // no policy
+  config.cosim.controllers = {"a:nope"};
+  EXPECT_THROW(ParseCosimControllers(config, {}), ConfigError);
+  config.cosim.controllers = {"rmpc", "rmpc"};
+  EXPECT_THROW(ParseCosimControllers(config, {}), ConfigError);
+  config.cosim.controllers = {"rmpc"};
+  config.cosim.human.decel = config.mpc.leader_decel_max + 1.0;  // beyond the backup's bound
+  EXPECT_THROW(ParseCosimControllers(config, {}), ConfigError);
+}
+
+}  // namespace
+}  // namespace ecodrive::cosim
