@@ -5,6 +5,7 @@ add_library(ecodrive_safety
   lqr.cc
   tube_sets.cc
   tube_qp.cc
+  staged_rows.cc
   dual_active_set.cc
   ipopt_qp_solver.cc
   tube_mpc.cc

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "lib/safety/staged_rows.h"
+
 namespace ecodrive {
 namespace {
 
@@ -19,6 +21,7 @@ class WorkingFactor {
  public:
   WorkingFactor(const CondensedQp& qp, DualActiveSetWorkspace* ws) : qp_(qp), ws_(ws) {
     if (ws_->L.rows() < qp.n + 1) ws_->L.resize(qp.n + 1, qp.n + 1);
+    if (ws_->w.size() < qp.n + 1) ws_->w.resize(qp.n + 1);
     ws_->k = 0;
   }
   int k() const { return ws_->k; }
@@ -41,6 +44,7 @@ class WorkingFactor {
     }
     ws_->L.row(k).head(k) = l.transpose();
     ws_->L(k, k) = std::sqrt(s2);
+    ws_->w(k) = (ws_->s0(j) - l.dot(ws_->w.head(k))) / ws_->L(k, k);
     if (static_cast<int>(ws_->rows.size()) <= k) ws_->rows.resize(k + 1);
     ws_->rows[k] = j;
     ws_->k = k + 1;
@@ -65,24 +69,29 @@ class WorkingFactor {
         L(i, c) = cs * u + sn * v;
         L(i, c + 1) = -sn * u + cs * v;
       }
+      // L ← L G keeps L w = s0_P with w ← Gᵀ w.
+      const double u = ws_->w(c), v = ws_->w(c + 1);
+      ws_->w(c) = cs * u + sn * v;
+      ws_->w(c + 1) = -sn * u + cs * v;
     }
     ws_->k = k - 1;
   }
 
-  // μ = M_PP⁻¹ s0_P.
-  void Solve(const Eigen::VectorXd& s0, Eigen::VectorXd* mu) const {
+  // μ = M_PP⁻¹ s0_P = L⁻ᵀ w: one back substitution, w = L⁻¹ s0_P being kept up to date by
+  // Append (one new entry) and Remove (the same Givens rotations as L).
+  void Solve(Eigen::VectorXd* mu) const {
     const int k = ws_->k;
-    mu->resize(k);
-    for (int a = 0; a < k; ++a) (*mu)(a) = s0(ws_->rows[a]);
-    const auto L = ws_->L.topLeftCorner(k, k).triangularView<Eigen::Lower>();
-    L.solveInPlace(*mu);
-    L.transpose().solveInPlace(*mu);
+    *mu = ws_->w.head(k);
+    ws_->L.topLeftCorner(k, k).triangularView<Eigen::Lower>().transpose().solveInPlace(*mu);
   }
 
-  // Slacks h_b − G z(λ) = M_{:,P} λ − s0 of every row.
+  // Slacks h_b − G z(λ) (= M_{:,P} λ − s0) of every row, with z(λ) = z_u − H⁻¹G_Pᵀλ:
+  // O(n·k + m) through the stage recursion instead of O(m·k) through M.
   void Slacks(const Eigen::VectorXd& lam, Eigen::VectorXd* slack) const {
-    *slack = -ws_->s0;
-    for (int a = 0; a < ws_->k; ++a) *slack += qp_.M.col(ws_->rows[a]) * lam(a);
+    ws_->z = ws_->zu;
+    for (int a = 0; a < ws_->k; ++a) ws_->z.noalias() -= qp_.HinvGt.col(ws_->rows[a]) * lam(a);
+    ConstraintProduct(qp_, ws_->z, &ws_->xs, slack);
+    *slack = ws_->hb - *slack;
   }
 
  private:
@@ -93,13 +102,16 @@ class WorkingFactor {
 }  // namespace
 
 Eigen::VectorXd BackoffMargins(const CondensedQp& qp, const Eigen::VectorXd& h, double backoff) {
+  if (qp.G_row_l1.size() == qp.m) return backoff * (h.cwiseAbs() + qp.G_row_l1);
   return backoff * (h.cwiseAbs() + qp.G.cwiseAbs().rowwise().sum());
 }
 
 KktResiduals ComputeKkt(const CondensedQp& qp, const QpInstance& inst, const Eigen::VectorXd& beta,
                         const Eigen::VectorXd& z, const Eigen::VectorXd& lambda) {
   KktResiduals r;
-  const Eigen::VectorXd slack = inst.h - qp.G * z;  // original h
+  Eigen::VectorXd xs, gz;
+  ConstraintProduct(qp, z, &xs, &gz);
+  const Eigen::VectorXd slack = inst.h - gz;  // original h
   r.primal = std::max(0.0, -slack.minCoeff());
   const Eigen::VectorXd slack_b = slack - beta;     // h_b − G z
   r.primal_backed_off = std::max(0.0, (-slack_b - 0.5 * beta).maxCoeff());
@@ -146,9 +158,9 @@ void SolveDualActiveSet(const CondensedQp& qp, const QpInstance& inst, const std
   out->iterations = 0;
   ws->beta = BackoffMargins(qp, inst.h, opt.backoff);
   ws->zu = qp.H_llt.solve(-inst.f);
-  ws->s0.noalias() = qp.G * ws->zu;
-  ws->s0 -= inst.h;
-  ws->s0 += ws->beta;  // s0 = G z_u − h_b > 0: row violated by the unconstrained optimum
+  ws->hb = inst.h - ws->beta;
+  ConstraintProduct(qp, ws->zu, &ws->xs, &ws->s0);
+  ws->s0 -= ws->hb;  // s0 = G z_u − h_b > 0: row violated by the unconstrained optimum
   // A row counts as satisfied when its slack against h_b is ≥ −β_r/2: it then holds against
   // h with a margin of β_r/2, far above the rounding of G z.
   const auto violation = [&](int r, double slack) { return slack + 0.5 * ws->beta(r); };
@@ -160,7 +172,7 @@ void SolveDualActiveSet(const CondensedQp& qp, const QpInstance& inst, const std
   // dropping the blocking row at each step; true when λ = μ > 0 (working-set optimal).
   const auto descend = [&]() {
     while (F.k() > 0 && budget_left()) {
-      F.Solve(ws->s0, &ws->mu);
+      F.Solve(&ws->mu);
       if (ws->mu.minCoeff() > 0) {
         lam = ws->mu;
         return true;
@@ -204,7 +216,7 @@ void SolveDualActiveSet(const CondensedQp& qp, const QpInstance& inst, const std
   }
   lam.resize(0);
   while (F.k() > 0 && budget_left()) {
-    F.Solve(ws->s0, &ws->mu);
+    F.Solve(&ws->mu);
     Eigen::Index worst;
     if (ws->mu.minCoeff(&worst) > 0) {
       lam = ws->mu;

@@ -85,8 +85,9 @@ bool VerifyFarkas(const Eigen::MatrixXd& G, const Eigen::VectorXd& h, const Eige
 
 /// Scratch storage of the fast path (one per thread).
 struct DualActiveSetWorkspace {
-  Eigen::VectorXd zu, s0, beta, slack, lambda_p, mu, tmp, z;
+  Eigen::VectorXd zu, s0, beta, hb, slack, lambda_p, mu, tmp, z, xs;
   Eigen::MatrixXd L;      ///< Cholesky factor of M_PP (top-left k×k)
+  Eigen::VectorXd w;      ///< L⁻¹ s0_P (head k)
   int k = 0;              ///< working-set size
   std::vector<int> rows;  ///< working-set rows, in factor order
   std::vector<int> order;  ///< scratch (violated rows)

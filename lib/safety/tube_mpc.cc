@@ -11,6 +11,7 @@
 #include "lib/core/binary_io.h"
 #include "lib/safety/brake_backup.h"
 #include "lib/safety/ipopt_qp_solver.h"
+#include "lib/safety/staged_rows.h"
 
 namespace ecodrive {
 namespace {
@@ -389,7 +390,8 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
     res.cost = 0.5 * z.dot(qp.H * z) + inst.f.dot(z) + inst.c0;
     res.plan.ubar = z.tail(N);
     res.plan.xbar.resize(N + 1, 2);
-    const Eigen::VectorXd xs = qp.S * z + qp.Ca2 * ap;
+    Eigen::VectorXd xs;
+    NominalStates(qp, &z, &ap, &xs);
     for (int i = 0; i <= N; ++i) res.plan.xbar.row(i) = xs.segment<2>(2 * i).transpose();
     res.xbar0 = z.head<2>();
     res.ubar0 = z(2);

@@ -3,6 +3,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "lib/safety/staged_rows.h"
+
 namespace ecodrive {
 
 int CondensedQp::ShiftedRow(int row) const {
@@ -135,6 +137,24 @@ CondensedQp BuildCondensedQp(const TubeSets& sets, int N, const QpObjective& obj
     ++r;
   }
 
+  // Stage form of the rows (verified against the dense G and H_a below).
+  qp.A = A;
+  qp.Bc = Bc;
+  qp.B = B;
+  qp.row_a = Eigen::MatrixX2d::Zero(qp.m, 2);
+  qp.row_b = Eigen::VectorXd::Zero(qp.m);
+  for (int row = 0; row < qp.m; ++row) {
+    switch (qp.row_kind[row]) {
+      case QpRowKind::kState: qp.row_a.row(row) = Xb.A().row(row % nx); break;
+      case QpRowKind::kInput: qp.row_b(row) = qp.G(row, 2 + qp.row_stage[row]); break;
+      case QpRowKind::kTerminal: qp.row_a.row(row) = Xf.A().row(row - qp.terminal_offset); break;
+      case QpRowKind::kTube: qp.row_a.row(row) = -Z.A().row(row - qp.tube_offset); break;
+      case QpRowKind::kStop: qp.row_a.row(row) = sets.lqr.K; qp.row_b(row) = -1.0; break;
+    }
+  }
+  qp.G_row_l1 = qp.G.cwiseAbs().rowwise().sum();
+  VerifyStagedRows(qp);
+
   qp.H_llt.compute(qp.H);
   qp.Hinv = qp.H_llt.solve(Eigen::MatrixXd::Identity(n, n));
   qp.HinvGt = qp.H_llt.solve(qp.G.transpose());
@@ -146,13 +166,15 @@ CondensedQp BuildCondensedQp(const TubeSets& sets, int N, const QpObjective& obj
 void MakeQpInstance(const CondensedQp& qp, const Eigen::Vector2d& x,
                     const Eigen::VectorXd& ap, double u_l, double v_c, QpInstance* out) {
   out->f.noalias() = qp.Fa * ap;
-  out->h = qp.h0;
-  out->h.noalias() += qp.Ha * ap;
+  // h = h0 + H_a ā + H_x x, with H_a ā = −(rows of the states C ā of z = 0).
+  Eigen::VectorXd& c = out->free_states;  // C ā
+  NominalStates(qp, nullptr, &ap, &c);
+  StagedRowValues(qp, c, nullptr, &out->h);
+  out->h = qp.h0 - out->h;
   out->h.noalias() += qp.Hx * x;
   if (qp.stop_row >= 0) out->h(qp.stop_row) += v_c / qp.tau;
-  // c0 = w_c Σ c_iᵀ Q̄_i c_i + t² c_tt + t c_ta ā, c = C ā (block-diagonal Q̄: loop over stages).
+  // c0 = w_c Σ c_iᵀ Q̄_i c_i + t² c_tt + t c_ta ā (block-diagonal Q̄: loop over stages).
   double c0 = 0.0;
-  Eigen::VectorXd c = qp.Ca2 * ap;
   const int N = qp.N;
   for (int i = 0; i <= N; ++i) {
     const Eigen::Vector2d ci = c.segment<2>(2 * i);

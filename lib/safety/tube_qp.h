@@ -72,6 +72,14 @@ struct CondensedQp {
   int tube_offset = 0;              ///< first tube row
   int stop_row = -1;                ///< index of the stop row (−1: none)
   double tau = 0.0;                 ///< τ (the stop row's v_c/τ)
+  // The rows in stage form, for products in O(m + N) instead of O(m·n) (staged_rows.h):
+  // row r of G z + (−H_a ā) is row_a_r·x̄_{s} + row_b_r·ū_{s}, s = row_stage[r], with x̄ the
+  // nominal states of (z, ā) by x̄_{i+1} = A x̄_i + B_c ū_i + B ā_i.
+  Eigen::Matrix2d A;
+  Eigen::Vector2d Bc, B;
+  Eigen::MatrixX2d row_a;           ///< m×2 (0 for input rows)
+  Eigen::VectorXd row_b;            ///< m (±1 for input rows, −1 for the stop row, else 0)
+  Eigen::VectorXd G_row_l1;         ///< ‖G_r‖₁ (the back-off margins' scale)
   // Factorisations shared by every solve (the fast path).
   Eigen::LLT<Eigen::MatrixXd> H_llt;
   Eigen::MatrixXd Hinv;      ///< H⁻¹
@@ -100,6 +108,7 @@ struct QpInstance {
   Eigen::VectorXd f;
   Eigen::VectorXd h;
   double c0 = 0.0;
+  Eigen::VectorXd free_states;  ///< C ā: the nominal states of z = 0 (2(N+1))
 };
 
 /// Fills `out` (reusing its storage) for one request; v_c (m/s, ≥ 0) is the CAV's speed
