@@ -276,12 +276,13 @@ void BM_IpoptStraightforward(benchmark::State& st) {
   st.counters["ipopt_inexact"] = static_cast<double>(inexact);   // G z ≤ h violated: not accepted
 }
 
-// The training call: E = 8 envs per batch on mpc.threads = 2 (each env its own stretch of
-// the recorded run), time per batch.
+// The training call: E envs per batch (range 1: 8 as in training, 64 as in the Python
+// API's Certifier benchmark) on range 0 = mpc.threads (each env its own stretch of the
+// recorded run, warm-started along it), time per batch.
 void BM_CertifierBatch(benchmark::State& st) {
   const auto& reqs = Recorded(kCycles[0]);
   auto mpc = std::shared_ptr<const TubeMpc>(&Mpc(true), [](const TubeMpc*) {});
-  const int E = 8;
+  const int E = static_cast<int>(st.range(1));
   Certifier cert(mpc, E, static_cast<int>(st.range(0)));
   const std::size_t stride = reqs.size() / E;
   std::vector<CertifyRequest> batch(E);
@@ -300,7 +301,7 @@ BENCHMARK(BM_IpoptStraightforward)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmar
 BENCHMARK(BM_FastPathCold)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FastPathWarm)->Arg(0)->Arg(1)->Iterations(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FastPathSynthetic)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CertifierBatch)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_CertifierBatch)->Args({1, 8})->Args({2, 8})->Args({1, 64})->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 }  // namespace
 }  // namespace ecodrive
