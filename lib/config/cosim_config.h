@@ -111,6 +111,8 @@ struct CosimConfig {
   /// Seconds before / after each cut-in written to cut_in_traces.csv.
   double trace_before_s = 5.0;
   double trace_after_s = 20.0;
+  /// Also trace the windows around cut-outs and follower changes (cut_in_traces.csv).
+  bool trace_all_events = false;
   CosimScriptedCutInConfig scripted_cut_in;
 
   template <class V>
@@ -131,6 +133,7 @@ struct CosimConfig {
     v.Field("event_margin_m", event_margin_m, NonNegative());
     v.Field("trace_before_s", trace_before_s, NonNegative());
     v.Field("trace_after_s", trace_after_s, NonNegative());
+    v.Field("trace_all_events", trace_all_events);
     v.Field("scripted_cut_in", scripted_cut_in);
     v.Check(!controllers.empty(), "controllers", "at least one controller");
   }

@@ -249,7 +249,7 @@ CosimRunResult RunCosimulation(const ExperimentConfig& config, const CosimContro
     result.cases.push_back(finished[id]);
     const auto& trace = finished_traces[id];
     for (auto& e : finished_events[id]) {
-      if (e.kind == "cut_in") {
+      if (e.kind == "cut_in" || c.trace_all_events) {
         for (const auto& r : trace) {
           if (r.t_s < e.t_s - c.trace_before_s || r.t_s > e.t_s + c.trace_after_s) continue;
           result.traces.push_back({spec.label, id, event_index, r.t_s - e.t_s, r});
