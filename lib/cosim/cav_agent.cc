@@ -60,6 +60,27 @@ void CavAgent::AccountTransition(const CavObservation& now, const Eigen::Vector2
   }
 }
 
+CavEvent CavAgent::NewEvent(const CavObservation& now, const Eigen::Vector2d& x_now, std::string kind,
+                            std::string old_id, std::string new_id, double old_gap, double new_gap, double v_new,
+                            std::string reset) const {
+  CavEvent e;
+  e.run = ctx_->run;
+  e.cav = id_;
+  e.t_s = now.t_s;
+  e.kind = std::move(kind);
+  e.old_id = std::move(old_id);
+  e.new_id = std::move(new_id);
+  e.old_gap = old_gap;
+  e.new_gap = new_gap;
+  e.v_c = now.v_c;
+  e.v_new = v_new;
+  e.x1 = x_now(0);
+  e.x2 = x_now(1);
+  e.in_X = InStateSet(ctx_->config->mpc, x_now);
+  e.reset = std::move(reset);
+  return e;
+}
+
 void CavAgent::DetectChanges(const CavObservation& now, const Eigen::Vector2d& x_now, double gap_now) {
   const CosimConfig& c = ctx_->config->cosim;
   const double tau = ctx_->model.tau;
@@ -69,21 +90,8 @@ void CavAgent::DetectChanges(const CavObservation& now, const Eigen::Vector2d& x
                                                (now.v_c - now.v_p) * tau, c.event_margin_m);
   if (lc != LeaderChange::kNone) controller_->ResetMemory();  // the plan and warm start were for another leader
   if (lc == LeaderChange::kCutIn || lc == LeaderChange::kCutOut) {
-    CavEvent e;
-    e.run = ctx_->run;
-    e.cav = id_;
-    e.t_s = now.t_s;
-    e.kind = ToString(lc);
-    e.old_id = p.leader.id;
-    e.new_id = now.leader.id;
-    e.old_gap = old_gap;
-    e.new_gap = gap_now;
-    e.v_c = now.v_c;
-    e.v_new = now.leader.id.empty() ? now.speed_limit : now.v_p;
-    e.x1 = x_now(0);
-    e.x2 = x_now(1);
-    e.in_X = InStateSet(ctx_->config->mpc, x_now);
-    e.reset = "plan+warm_start";
+    CavEvent e = NewEvent(now, x_now, ToString(lc), p.leader.id, now.leader.id, old_gap, gap_now,
+                          now.leader.id.empty() ? now.speed_limit : now.v_p, "plan+warm_start");
     const auto& mpc = ctx_->config->mpc;
     e.brake_saves = BrakeBackupMinGap(gap_now, now.v_c, e.v_new, mpc.u_min, mpc.leader_decel_max, tau) >
                     ctx_->config->world.dynamics.collision_gap;
@@ -103,21 +111,8 @@ void CavAgent::DetectChanges(const CavObservation& now, const Eigen::Vector2d& x
     const LeaderChange fc = ClassifyLeaderChange(p.follower.id, old_f, now.follower.id, new_f, c.lookahead_m,
                                                  (now.v_h - now.v_c) * tau, c.event_margin_m);
     if (fc == LeaderChange::kCutIn || fc == LeaderChange::kCutOut) {
-      CavEvent e;
-      e.run = ctx_->run;
-      e.cav = id_;
-      e.t_s = now.t_s;
-      e.kind = "follower_change";
-      e.old_id = p.follower.id;
-      e.new_id = now.follower.id;
-      e.old_gap = old_f;
-      e.new_gap = new_f;
-      e.v_c = now.v_c;
-      e.v_new = now.follower.id.empty() ? now.v_c : now.v_h;
-      e.x1 = x_now(0);
-      e.x2 = x_now(1);
-      e.in_X = InStateSet(ctx_->config->mpc, x_now);
-      e.reset = "T_hat";
+      CavEvent e = NewEvent(now, x_now, "follower_change", p.follower.id, now.follower.id, old_f, new_f,
+                            now.follower.id.empty() ? now.v_c : now.v_h, "T_hat");
       ++case_.follower_changes;
       pending_event_steps_.push_back(events_.size());
       events_.push_back(std::move(e));

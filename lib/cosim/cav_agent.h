@@ -128,6 +128,9 @@ class CavAgent {
   void AccountTransition(const CavObservation& now, const Eigen::Vector2d& x_now);
   void DetectChanges(const CavObservation& now, const Eigen::Vector2d& x_now, double gap_now);
   void FillEventOutcomes();
+  /// An event of this CAV at `now` with the state x_now right after the change.
+  CavEvent NewEvent(const CavObservation& now, const Eigen::Vector2d& x_now, std::string kind, std::string old_id,
+                    std::string new_id, double old_gap, double new_gap, double v_new, std::string reset) const;
 
   std::string id_;
   const CavContext* ctx_;

@@ -1,3 +1,4 @@
+#include "lib/cosim/number_text.h"
 #include "lib/cosim/cosim_outputs.h"
 
 #include <algorithm>
@@ -11,12 +12,6 @@
 
 namespace ecodrive::cosim {
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream o;
-  o << std::setprecision(10) << v;
-  return o.str();
-}
 
 std::string Fixed(double v, int digits) {
   if (!std::isfinite(v)) return Num(v);

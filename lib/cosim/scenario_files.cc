@@ -1,3 +1,4 @@
+#include "lib/cosim/number_text.h"
 #include "lib/cosim/scenario_files.h"
 
 #include <fcntl.h>
@@ -18,12 +19,6 @@ extern char** environ;
 
 namespace ecodrive::cosim {
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream o;
-  o << std::setprecision(10) << v;
-  return o.str();
-}
 
 // Runs `args` (args[0] looked up in PATH) with stdout and stderr appended to `log`;
 // throws with the log's content when it cannot start or exits non-zero.

@@ -2,21 +2,13 @@
 
 #include <libsumo/libsumo.h>
 
-#include <iomanip>
-#include <sstream>
+#include "lib/cosim/number_text.h"
+
 #include <stdexcept>
 
 namespace ecodrive::cosim {
 
 bool SumoSimulation::alive_ = false;
-
-namespace {
-std::string Num(double v) {
-  std::ostringstream o;
-  o << std::setprecision(10) << v;
-  return o.str();
-}
-}  // namespace
 
 SumoSimulation::SumoSimulation(const SumoStartOptions& o) {
   if (alive_) throw std::runtime_error("libsumo hosts one simulation per process: close the running one first");
