@@ -44,6 +44,18 @@ add_library(ecodrive_torch INTERFACE)
 target_link_libraries(ecodrive_torch INTERFACE ${TORCH_LIBRARIES})
 target_include_directories(ecodrive_torch SYSTEM INTERFACE ${TORCH_INCLUDE_DIRS})
 
+# CBLAS for the TD3 networks' hand-written passes (lib/rl/dense_layer.cc): the header and link
+# library come from libblas-dev; at run time Debian's libblas.so.3 alternative is OpenBLAS
+# (libopenblas0-pthread), the library LibTorch's own matrix products go through.
+find_path(ECODRIVE_CBLAS_INCLUDE_DIR cblas.h)
+find_library(ECODRIVE_CBLAS_LIBRARY NAMES blas)
+if(NOT ECODRIVE_CBLAS_INCLUDE_DIR OR NOT ECODRIVE_CBLAS_LIBRARY)
+  ecodrive_missing("CBLAS (cblas.h, libblas.so)" libblas-dev)
+endif()
+add_library(ecodrive_cblas INTERFACE)
+target_link_libraries(ecodrive_cblas INTERFACE ${ECODRIVE_CBLAS_LIBRARY})
+target_include_directories(ecodrive_cblas SYSTEM INTERFACE ${ECODRIVE_CBLAS_INCLUDE_DIR})
+
 if(ECODRIVE_BUILD_TESTS)
   find_package(GTest QUIET)
   if(NOT GTest_FOUND)

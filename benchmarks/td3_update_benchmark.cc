@@ -115,7 +115,7 @@ void BM_Act(benchmark::State& state) {
     benchmark::DoNotOptimize(u.data());
   }
 }
-BENCHMARK(BM_Act)->Arg(8)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Act)->Arg(1)->Arg(8)->Unit(benchmark::kMicrosecond);
 
 /// Module forward (torch::nn::Linear) with normalisation as tensor ops, NoGradGuard vs InferenceMode.
 template <bool kInference>

@@ -7,7 +7,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build}
 
 packages=(build-essential cmake pkg-config libtorch-dev coinor-libipopt-dev libeigen3-dev
-  libyaml-cpp-dev libgtest-dev libcli11-dev libbenchmark-dev libopenblas0-pthread
+  libyaml-cpp-dev libgtest-dev libcli11-dev libbenchmark-dev libblas-dev libopenblas0-pthread
   python3-matplotlib python3-torch openmpi-bin libopenmpi-dev python3-dev python3-numpy python3-pytest
   pybind11-dev python3-pybind11 sumo)
 missing=()

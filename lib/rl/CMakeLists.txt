@@ -2,6 +2,7 @@
 add_library(ecodrive_rl
   binary_io.cc
   observation_normalizer.cc
+  dense_layer.cc
   actor.cc
   twin_critic.cc
   flat_parameters.cc
@@ -12,6 +13,6 @@ add_library(ecodrive_rl
   math_threads.cc
 )
 target_include_directories(ecodrive_rl PUBLIC ${ECODRIVE_ROOT})
-target_link_libraries(ecodrive_rl PUBLIC ecodrive_core ecodrive_config ecodrive_torch PRIVATE ecodrive_warnings ${CMAKE_DL_LIBS})
+target_link_libraries(ecodrive_rl PUBLIC ecodrive_core ecodrive_config ecodrive_torch PRIVATE ecodrive_cblas ecodrive_warnings ${CMAKE_DL_LIBS})
 # Lets the fused Adam loop vectorise std::sqrt (no errno side effect needed).
 set_source_files_properties(flat_adam.cc flat_parameters.cc PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

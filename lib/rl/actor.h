@@ -6,6 +6,8 @@
 
 #include <torch/torch.h>
 
+#include "lib/rl/dense_layer.h"
+
 namespace ecodrive {
 
 /// Result of the actor's forward pass.
@@ -18,14 +20,13 @@ struct ActorOutput {
 /// so the hot loop allocates nothing.
 struct ActorTape {
   std::vector<torch::Tensor> hidden;  ///< post-ReLU activations, [B, hidden[l]]
-  torch::Tensor pre_tanh;             ///< [B, 1]
-  torch::Tensor tanh;                 ///< [B, 1]
+  torch::Tensor tanh;                 ///< [B, 1] tanh of the output layer
   torch::Tensor action;               ///< [B, 1] = tanh × action_max
   torch::Tensor input;                ///< the normalised observations of the pass (not owned)
   // Backward scratch, allocated with the forward buffers: dL/dz of the output layer and
-  // dL/dh (pre- and post-ReLU mask) of each hidden layer.
-  torch::Tensor grad_scaled, grad_out;
-  std::vector<torch::Tensor> grad_hidden, grad_tmp;
+  // dL/dh (before the ReLU) of each hidden layer.
+  torch::Tensor grad_out;
+  std::vector<torch::Tensor> grad_hidden;
 };
 
 /// Deterministic policy network. Layer l is a torch::nn::Linear "fc<l>" (the output layer is
@@ -44,7 +45,8 @@ class ActorImpl : public torch::nn::Module {
   /// U(−1/√fan_in, 1/√fan_in), drawn from `rng` (no torch global RNG).
   void ResetParameters(std::mt19937_64& rng);
 
-  /// Same maths as forward() without autograd, into the reusable `tape`; returns tape.action.
+  /// Same maths as forward() without autograd (one BLAS product per layer on the parameters'
+  /// storage), into the reusable `tape`; returns tape.action. obs_n: contiguous float32.
   const torch::Tensor& ForwardTape(const torch::Tensor& obs_normalized, ActorTape& tape) const;
   /// Gradients of L with respect to the parameters given dL/da = `grad_action` [B, 1], for the
   /// pass recorded in `tape`; written (overwritten, not accumulated) into `grads`, which are
@@ -58,6 +60,9 @@ class ActorImpl : public torch::nn::Module {
   const std::vector<torch::nn::Linear>& layers() const { return layers_; }
 
  private:
+  /// Layer l's parameters as raw storage for lib/rl/dense_layer.h.
+  dense::LayerParams Layer(std::size_t l) const;
+
   int obs_dim_;
   std::vector<int> hidden_;
   double action_max_;

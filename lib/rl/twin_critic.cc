@@ -45,78 +45,115 @@ TwinCriticOutput TwinCriticImpl::forward(const torch::Tensor& obs_normalized, co
   return {q[0], q[1]};
 }
 
+dense::LayerParams TwinCriticImpl::Layer(std::size_t l, int k) const {
+  const auto in = static_cast<int>(weights_[l].size(1)), out = static_cast<int>(weights_[l].size(2));
+  return {weights_[l].data_ptr<float>() + static_cast<int64_t>(k) * in * out,
+          biases_[l].data_ptr<float>() + static_cast<int64_t>(k) * out, in, out, dense::WeightLayout::kInOut};
+}
+
+namespace {
+
+void CheckInput(const torch::Tensor& input, int obs_dim) {
+  TORCH_CHECK(input.dim() == 2 && input.size(1) == obs_dim + 1 && input.is_contiguous() &&
+                  input.scalar_type() == torch::kFloat32,
+              "TwinCritic: contiguous float32 [B, ", obs_dim + 1, "] input expected");
+}
+
+/// Per-critic slice k of a stacked [2, B, n] buffer.
+float* Slice(const torch::Tensor& t, int k) { return t.data_ptr<float>() + k * t.size(1) * t.size(2); }
+
+}  // namespace
+
 const torch::Tensor& TwinCriticImpl::ForwardTape(const torch::Tensor& input, TwinCriticTape& tape) const {
+  CheckInput(input, obs_dim_);
   const int64_t batch = input.size(0);
   if (tape.hidden.size() != hidden_.size() || !tape.q.defined() || tape.q.size(1) != batch) {
     tape.hidden.clear();
     tape.grad_hidden.clear();
-    tape.grad_tmp.clear();
     for (int h : hidden_) {
       tape.hidden.push_back(torch::empty({2, batch, h}, input.options()));
       tape.grad_hidden.push_back(torch::empty({2, batch, h}, input.options()));
-      tape.grad_tmp.push_back(torch::empty({2, batch, h}, input.options()));
     }
     tape.q = torch::empty({2, batch, 1}, input.options());
   }
-  tape.input = input.unsqueeze(0).expand({2, batch, input.size(1)});
-  const torch::Tensor* cur = &tape.input;
-  for (std::size_t l = 0; l < hidden_.size(); ++l) {
-    at::baddbmm_out(tape.hidden[l], biases_[l], *cur, weights_[l]);
-    tape.hidden[l].relu_();
-    cur = &tape.hidden[l];
+  tape.input = input;
+  const int b = static_cast<int>(batch);
+  for (int k = 0; k < 2; ++k) {
+    const float* cur = input.data_ptr<float>();
+    for (std::size_t l = 0; l < hidden_.size(); ++l) {
+      float* h = Slice(tape.hidden[l], k);
+      dense::Forward(Layer(l, k), cur, b, /*relu=*/true, h);
+      cur = h;
+    }
+    dense::Forward(Layer(hidden_.size(), k), cur, b, /*relu=*/false, Slice(tape.q, k));
   }
-  at::baddbmm_out(tape.q, biases_.back(), *cur, weights_.back());
   return tape.q;
 }
 
 void TwinCriticImpl::BackwardTape(TwinCriticTape& tape, const torch::Tensor& grad_q,
                                   std::vector<torch::Tensor>& grads) const {
-  const torch::Tensor* delta = &grad_q;
-  for (std::size_t l = weights_.size(); l-- > 0;) {
-    const torch::Tensor& input = l == 0 ? tape.input : tape.hidden[l - 1];
-    at::bmm_out(grads[2 * l], input.transpose(1, 2), *delta);  // dW = xᵀ δ, [2, in, out]
-    at::sum_out(grads[2 * l + 1], *delta, {1}, /*keepdim=*/true);
-    if (l > 0) {
-      at::bmm_out(tape.grad_tmp[l - 1], *delta, weights_[l].transpose(1, 2));
-      at::threshold_backward_out(tape.grad_hidden[l - 1], tape.grad_tmp[l - 1], tape.hidden[l - 1], 0);
-      delta = &tape.grad_hidden[l - 1];
+  const int b = static_cast<int>(tape.q.size(1));
+  TORCH_CHECK(grad_q.is_contiguous() && grad_q.numel() == 2 * b && grads.size() == 2 * weights_.size(),
+              "TwinCritic::BackwardTape: dL/dq [2, B, 1] and one gradient per parameter expected");
+  for (const auto& g : grads) TORCH_CHECK(g.is_contiguous(), "TwinCritic::BackwardTape: contiguous gradients expected");
+  for (int k = 0; k < 2; ++k) {
+    const float* delta = grad_q.data_ptr<float>() + k * b;
+    for (std::size_t l = weights_.size(); l-- > 0;) {
+      const dense::LayerParams layer = Layer(l, k);
+      const float* input = l == 0 ? tape.input.data_ptr<float>() : Slice(tape.hidden[l - 1], k);
+      dense::ParameterGradients(layer, input, delta, b, grads[2 * l].data_ptr<float>() + k * layer.in * layer.out,
+                                grads[2 * l + 1].data_ptr<float>() + k * layer.out);
+      if (l > 0) {
+        float* grad_in = Slice(tape.grad_hidden[l - 1], k);
+        dense::InputGradient(layer, delta, b, Slice(tape.hidden[l - 1], k), grad_in);
+        delta = grad_in;
+      }
     }
   }
 }
 
 const torch::Tensor& TwinCriticImpl::ForwardQ1Tape(const torch::Tensor& input, CriticInputGradTape& tape) const {
+  CheckInput(input, obs_dim_);
   const int64_t batch = input.size(0);
   if (tape.hidden.size() != hidden_.size() || !tape.q1.defined() || tape.q1.size(0) != batch) {
     tape.hidden.clear();
     tape.grad_hidden.clear();
-    tape.grad_tmp.clear();
     for (int h : hidden_) {
       tape.hidden.push_back(torch::empty({batch, h}, input.options()));
       tape.grad_hidden.push_back(torch::empty({batch, h}, input.options()));
-      tape.grad_tmp.push_back(torch::empty({batch, h}, input.options()));
     }
     tape.q1 = torch::empty({batch, 1}, input.options());
     tape.grad_action = torch::empty({batch, 1}, input.options());
   }
-  const torch::Tensor* cur = &input;
+  const int b = static_cast<int>(batch);
+  const float* cur = input.data_ptr<float>();
   for (std::size_t l = 0; l < hidden_.size(); ++l) {
-    at::addmm_out(tape.hidden[l], biases_[l][0], *cur, weights_[l][0]);
-    tape.hidden[l].relu_();
-    cur = &tape.hidden[l];
+    float* h = tape.hidden[l].data_ptr<float>();
+    dense::Forward(Layer(l, 0), cur, b, /*relu=*/true, h);
+    cur = h;
   }
-  at::addmm_out(tape.q1, biases_.back()[0], *cur, weights_.back()[0]);
+  dense::Forward(Layer(hidden_.size(), 0), cur, b, /*relu=*/false, tape.q1.data_ptr<float>());
   return tape.q1;
 }
 
 const torch::Tensor& TwinCriticImpl::BackwardQ1ToAction(CriticInputGradTape& tape, const torch::Tensor& grad_q1) const {
-  const torch::Tensor* delta = &grad_q1;
+  const int b = static_cast<int>(tape.q1.size(0));
+  TORCH_CHECK(grad_q1.is_contiguous() && grad_q1.numel() == b, "TwinCritic::BackwardQ1ToAction: [B, 1] expected");
+  const float* delta = grad_q1.data_ptr<float>();
   for (std::size_t l = weights_.size(); l-- > 1;) {
-    at::mm_out(tape.grad_tmp[l - 1], *delta, weights_[l][0].t());
-    at::threshold_backward_out(tape.grad_hidden[l - 1], tape.grad_tmp[l - 1], tape.hidden[l - 1], 0);
-    delta = &tape.grad_hidden[l - 1];
+    float* grad_in = tape.grad_hidden[l - 1].data_ptr<float>();
+    dense::InputGradient(Layer(l, 0), delta, b, tape.hidden[l - 1].data_ptr<float>(), grad_in);
+    delta = grad_in;
   }
-  // dQ1/da uses the action row (index obs_dim) of the first layer's [in, out] weights.
-  at::mm_out(tape.grad_action, *delta, weights_[0][0].narrow(0, obs_dim_, 1).t());
+  // dQ1/da_i = Σ_j δ_ij W0[obs_dim, j]: the action row of the first layer's [in, out] weights.
+  const dense::LayerParams first = Layer(0, 0);
+  const float* w_action = first.weight + static_cast<int64_t>(obs_dim_) * first.out;
+  float* ga = tape.grad_action.data_ptr<float>();
+  for (int i = 0; i < b; ++i) {
+    float sum = 0.0f;
+    for (int j = 0; j < first.out; ++j) sum += delta[static_cast<int64_t>(i) * first.out + j] * w_action[j];
+    ga[i] = sum;
+  }
   return tape.grad_action;
 }
 

@@ -1,11 +1,14 @@
 #pragma once
-/// @file TD3's twin critics Q1, Q2 fused into one module with stacked weights, so each
-/// layer of both critics is a single batched matrix product (baddbmm / bmm).
+/// @file TD3's twin critics Q1, Q2 in one module with stacked weights (one parameter per layer
+/// for both critics; the autograd forward is one baddbmm per layer, the hand-written passes one
+/// BLAS product per layer and critic on the parameters' storage).
 
 #include <random>
 #include <vector>
 
 #include <torch/torch.h>
+
+#include "lib/rl/dense_layer.h"
 
 namespace ecodrive {
 
@@ -17,10 +20,10 @@ struct TwinCriticOutput {
 
 /// Activations of one stacked forward pass, kept for the hand-written backward pass.
 struct TwinCriticTape {
-  torch::Tensor input;                ///< [2, B, obs_dim + 1] (expanded view, not owned)
+  torch::Tensor input;                ///< [B, obs_dim + 1], shared by both critics (not owned)
   std::vector<torch::Tensor> hidden;  ///< post-ReLU, [2, B, hidden[l]]
   torch::Tensor q;                    ///< [2, B, 1]
-  std::vector<torch::Tensor> grad_hidden, grad_tmp;  ///< backward scratch, [2, B, hidden[l]]
+  std::vector<torch::Tensor> grad_hidden;  ///< backward scratch, [2, B, hidden[l]]
 };
 
 /// Activations of a pass through critic 1 alone (for the actor's gradient dQ1/da).
@@ -28,7 +31,7 @@ struct CriticInputGradTape {
   std::vector<torch::Tensor> hidden;  ///< [B, hidden[l]]
   torch::Tensor q1;                   ///< [B, 1]
   torch::Tensor grad_action;          ///< [B, 1] dL/da of the last backward
-  std::vector<torch::Tensor> grad_hidden, grad_tmp;  ///< backward scratch, [B, hidden[l]]
+  std::vector<torch::Tensor> grad_hidden;  ///< backward scratch, [B, hidden[l]]
 };
 
 /// Two independent critics Q_k(s, a) = W_L relu(… relu(W_0 [obs_n, a] + b_0) …) + b_L, k = 1, 2,
@@ -48,7 +51,8 @@ class TwinCriticImpl : public torch::nn::Module {
   /// Each critic's layer as PyTorch's Linear default: U(−1/√fan_in, 1/√fan_in) from `rng`.
   void ResetParameters(std::mt19937_64& rng);
 
-  /// Stacked forward without autograd; input [B, obs_dim + 1]; returns tape.q [2, B, 1].
+  /// Stacked forward without autograd; input contiguous float32 [B, obs_dim + 1]; returns
+  /// tape.q [2, B, 1].
   const torch::Tensor& ForwardTape(const torch::Tensor& input, TwinCriticTape& tape) const;
   /// Parameter gradients given dL/dq = `grad_q` [2, B, 1], overwriting `grads`
   /// (shaped like parameters(), same order).
@@ -65,6 +69,9 @@ class TwinCriticImpl : public torch::nn::Module {
   const std::vector<torch::Tensor>& biases() const { return biases_; }
 
  private:
+  /// Layer l of critic k (0 = Q1) as raw storage for lib/rl/dense_layer.h.
+  dense::LayerParams Layer(std::size_t l, int k) const;
+
   int obs_dim_;
   std::vector<int> hidden_;
   std::vector<torch::Tensor> weights_;  // [2, in, out]

@@ -129,6 +129,33 @@ TEST_P(ModulesTest, CriticHandBackwardMatchesAutograd) {
   EXPECT_LT(MaxAbsDiff(critic->BackwardQ1ToAction(t1, w1), a.grad()), 1e-5);
 }
 
+// One observation (acting with E = 1) takes the matrix-vector path of lib/rl/dense_layer.cc;
+// it must agree with the module's autograd forward, row by row of a batch.
+TEST_P(ModulesTest, SingleRowPassesMatchTheModules) {
+  const int d = GetParam();
+  Actor actor(d, std::vector<int>{256, 128}, 3.0);
+  TwinCritic critic(d, std::vector<int>{256, 128});
+  std::mt19937_64 rng(5);
+  actor->ResetParameters(rng);
+  critic->ResetParameters(rng);
+  const torch::Tensor x = torch::randn({4, d + 1});
+  torch::NoGradGuard g;
+  const torch::Tensor a_ref = actor->forward(x.narrow(1, 0, d).contiguous()).action;
+  const torch::Tensor q_ref = critic->ForwardStacked(x);
+  EXPECT_GT(MaxAbsDiff(a_ref[0], a_ref[1]), 1e-4);  // rows differ, so a row mix-up would show
+  for (int64_t i = 0; i < 4; ++i) {
+    ActorTape at;
+    TwinCriticTape ct;
+    CriticInputGradTape q1t;
+    const torch::Tensor row = x.narrow(0, i, 1).contiguous();
+    EXPECT_LT(MaxAbsDiff(actor->ForwardTape(row.narrow(1, 0, d).contiguous(), at), a_ref[i]), 1e-6) << i;
+    const torch::Tensor q = critic->ForwardTape(row, ct);
+    EXPECT_LT(MaxAbsDiff(q[0][0], q_ref[0][i]), 1e-5) << i;
+    EXPECT_LT(MaxAbsDiff(q[1][0], q_ref[1][i]), 1e-5) << i;
+    EXPECT_LT(MaxAbsDiff(critic->ForwardQ1Tape(row, q1t)[0], q_ref[0][i]), 1e-5) << i;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(ObsDims, ModulesTest, ::testing::Values(5, 3));
 
 TEST(FlatParametersTest, AliasesModuleParametersAndKeepsValues) {
