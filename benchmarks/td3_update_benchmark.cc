@@ -1,8 +1,9 @@
-// Speed of the TD3 agent (SPEC §8 sizes): one update at batch 16 (paper) and 256 (reference),
+// Speed of the TD3 agent (SPEC §8 sizes): one update at batch 16 (paper) and 256 (reference)
+// with one and two update threads,
 // a straightforward autograd + torch::optim::Adam implementation of the same update for
 // comparison, and acting for E = 8 observations.
-// Run single-threaded, as training does:
-//   OPENBLAS_NUM_THREADS=1 build-rl/bin/td3_update_benchmark
+// OpenBLAS single-threaded, as training runs it:
+//   OPENBLAS_NUM_THREADS=1 build/bin/td3_update_benchmark
 
 #include <benchmark/benchmark.h>
 
@@ -28,15 +29,27 @@ void FillReplay(ReplayBuffer& buf, std::uint64_t seed) {
   }
 }
 
+/// Args: batch, td3.update_threads. The CPU column is the calling thread's CPU time;
+/// side_cpu_us is the side thread's per update (with 2 threads; both include their spin waits).
 void BM_Td3Update(benchmark::State& state) {
   Td3Config c;
   c.batch_size = static_cast<int>(state.range(0));
+  c.update_threads = static_cast<int>(state.range(1));
   Td3Agent agent(c, 5, 1);
   FillReplay(agent.mutable_replay(), 2);
+  const double side0 = agent.SideThreadCpuSeconds();
   for (auto _ : state) benchmark::DoNotOptimize(agent.Update());
+  state.counters["side_cpu_us"] =
+      1e6 * (agent.SideThreadCpuSeconds() - side0) / static_cast<double>(state.iterations());
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_Td3Update)->Arg(16)->Arg(256)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Td3Update)
+    ->ArgNames({"batch", "threads"})
+    ->Args({16, 1})
+    ->Args({16, 2})
+    ->Args({256, 1})
+    ->Args({256, 2})
+    ->Unit(benchmark::kMicrosecond);
 
 /// The same TD3 update written the straightforward way (autograd, torch::optim::Adam,
 /// per-tensor soft updates) with the same fused twin-critic module, as the "before" figure.

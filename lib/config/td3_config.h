@@ -24,6 +24,12 @@ struct Td3Config {
   double action_max = 3.0;         ///< u_L ∈ [−action_max, action_max], m/s²
   int warmup_transitions = 16;     ///< updates start once the buffer holds this many
   int updates_per_transition = 1;
+  /// Threads of one TD3 update: 2 runs critic Q2's passes and Adam slice (and the critic's
+  /// soft target update) on a second thread beside Q1's. Every element is computed by the same
+  /// operations either way, so 1 and 2 give bitwise equal runs. 2 pays off only with a core to
+  /// spare per run (not for sweeps with one rank per core, nor on a loaded machine, where the
+  /// lanes wait for each other), hence the default 1.
+  int update_threads = 1;
   /// Observation normalisation: obs_n = (obs − offset) / scale, SPEC §7 order
   /// [s_pc, s_ch, v_p − v_c, v_c, v_h] (scenario B uses entries 0, 2, 3).
   std::vector<double> observation_offset = {20.0, 20.0, 0.0, 10.0, 10.0};
@@ -47,6 +53,7 @@ struct Td3Config {
     v.Field("action_max", action_max, Positive());
     v.Field("warmup_transitions", warmup_transitions, AtLeast(1));
     v.Field("updates_per_transition", updates_per_transition, AtLeast(0));
+    v.Field("update_threads", update_threads, Between(1, 2));
     v.Field("observation_offset", observation_offset, Any());
     v.Field("observation_scale", observation_scale, Positive());
     v.Check(observation_offset.size() == 5, "observation_offset", "a list of 5 numbers");

@@ -11,8 +11,10 @@ add_library(ecodrive_rl
   td3_agent.cc
   torchscript_policy.cc
   math_threads.cc
+  side_thread.cc
 )
 target_include_directories(ecodrive_rl PUBLIC ${ECODRIVE_ROOT})
-target_link_libraries(ecodrive_rl PUBLIC ecodrive_core ecodrive_config ecodrive_torch PRIVATE ecodrive_cblas ecodrive_warnings ${CMAKE_DL_LIBS})
+find_package(Threads REQUIRED)
+target_link_libraries(ecodrive_rl PUBLIC ecodrive_core ecodrive_config ecodrive_torch PRIVATE ecodrive_cblas Threads::Threads ecodrive_warnings ${CMAKE_DL_LIBS})
 # Lets the fused Adam loop vectorise std::sqrt (no errno side effect needed).
 set_source_files_properties(flat_adam.cc flat_parameters.cc PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

@@ -28,22 +28,30 @@ FlatAdam::FlatAdam(int64_t numel, AdamOptions options)
     : options_(options), exp_avg_(torch::zeros({numel})), exp_avg_sq_(torch::zeros({numel})) {}
 
 void FlatAdam::Step(const torch::Tensor& param_flat, const torch::Tensor& grad_flat) {
-  TORCH_CHECK(param_flat.is_contiguous() && grad_flat.is_contiguous() && param_flat.numel() == exp_avg_.numel() &&
-                  grad_flat.numel() == exp_avg_.numel(),
-              "FlatAdam::Step: contiguous buffers of the optimiser's size expected");
+  Apply(BeginStep(), param_flat, grad_flat, 0, exp_avg_.numel());
+}
+
+FlatAdam::StepConstants FlatAdam::BeginStep() {
   ++step_;
   const double bias1 = 1.0 - std::pow(options_.beta1, static_cast<double>(step_));
   const double bias2 = 1.0 - std::pow(options_.beta2, static_cast<double>(step_));
-  const float b1 = static_cast<float>(options_.beta1);
-  const float b2 = static_cast<float>(options_.beta2);
-  const float one_minus_b1 = static_cast<float>(1.0 - options_.beta1);
-  const float one_minus_b2 = static_cast<float>(1.0 - options_.beta2);
-  const float step_size = static_cast<float>(options_.lr / bias1);
-  const float inv_sqrt_bias2 = static_cast<float>(1.0 / std::sqrt(bias2));
-  const float eps = static_cast<float>(options_.eps);
-  AdamKernel(param_flat.data_ptr<float>(), grad_flat.data_ptr<float>(), exp_avg_.data_ptr<float>(),
-             exp_avg_sq_.data_ptr<float>(), exp_avg_.numel(), b1, b2, one_minus_b1, one_minus_b2, step_size,
-             inv_sqrt_bias2, eps);
+  return {static_cast<float>(options_.beta1),
+          static_cast<float>(options_.beta2),
+          static_cast<float>(1.0 - options_.beta1),
+          static_cast<float>(1.0 - options_.beta2),
+          static_cast<float>(options_.lr / bias1),
+          static_cast<float>(1.0 / std::sqrt(bias2)),
+          static_cast<float>(options_.eps)};
+}
+
+void FlatAdam::Apply(const StepConstants& c, const torch::Tensor& param_flat, const torch::Tensor& grad_flat,
+                     int64_t begin, int64_t end) {
+  TORCH_CHECK(param_flat.is_contiguous() && grad_flat.is_contiguous() && param_flat.numel() == exp_avg_.numel() &&
+                  grad_flat.numel() == exp_avg_.numel() && 0 <= begin && begin <= end && end <= exp_avg_.numel(),
+              "FlatAdam: contiguous buffers of the optimiser's size and a range inside them expected");
+  AdamKernel(param_flat.data_ptr<float>() + begin, grad_flat.data_ptr<float>() + begin,
+             exp_avg_.data_ptr<float>() + begin, exp_avg_sq_.data_ptr<float>() + begin, end - begin, c.b1, c.b2,
+             c.one_minus_b1, c.one_minus_b2, c.step_size, c.inv_sqrt_bias2, c.eps);
 }
 
 void FlatAdam::Save(std::ostream& os) const {

@@ -21,12 +21,26 @@ struct AdamOptions {
 ///   t ← t + 1, m ← β1 m + (1 − β1) g, v ← β2 v + (1 − β2) g²,
 ///   θ ← θ − (lr / (1 − β1^t)) · m / (√v / √(1 − β2^t) + ε).
 /// The first step therefore moves each θ_i by exactly −lr · g_i / (|g_i| + ε).
+/// The update is elementwise, so a step may also be applied range by range (e.g. by two
+/// threads): BeginStep, then Apply over ranges covering [0, n) once each; the result is
+/// bitwise that of Step.
 class FlatAdam {
  public:
   FlatAdam(int64_t numel, AdamOptions options);
 
   /// In-place update of `param_flat` (contiguous float32 [n]) with `grad_flat` [n].
   void Step(const torch::Tensor& param_flat, const torch::Tensor& grad_flat);
+
+  /// The float constants of one step t (bias corrections included).
+  struct StepConstants {
+    float b1, b2, one_minus_b1, one_minus_b2, step_size, inv_sqrt_bias2, eps;
+  };
+  /// t ← t + 1; returns step t's constants for Apply.
+  StepConstants BeginStep();
+  /// Step t on elements [begin, end) of `param_flat` with `grad_flat` (as Step's buffers).
+  /// Thread-safe for disjoint ranges.
+  void Apply(const StepConstants& step, const torch::Tensor& param_flat, const torch::Tensor& grad_flat,
+             int64_t begin, int64_t end);
 
   int64_t step_count() const { return step_; }
   const torch::Tensor& exp_avg() const { return exp_avg_; }

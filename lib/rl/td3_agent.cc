@@ -27,6 +27,7 @@ const Td3Config& Checked(const Td3Config& c) {
   if (c.batch_size < 1 || c.replay_capacity < 1 || c.policy_delay < 1) {
     throw std::invalid_argument("td3: batch_size, replay_capacity and policy_delay must be >= 1");
   }
+  if (c.update_threads != 1 && c.update_threads != 2) throw std::invalid_argument("td3.update_threads: 1 or 2");
   return c;
 }
 
@@ -102,6 +103,8 @@ Td3Agent::Td3Agent(const Td3Config& config, int obs_dim, std::uint64_t seed)
   torch::NoGradGuard no_grad;
   actor_target_flat_->flat().copy_(actor_flat_->flat());
   critic_target_flat_->flat().copy_(critic_flat_->flat());
+  for (int k = 0; k < 2; ++k) critic_ranges_[k] = critic_->ParameterRanges(k);
+  if (config_.update_threads == 2) side_ = std::make_unique<SideThread>();
 }
 
 Td3Agent::~Td3Agent() = default;
@@ -198,17 +201,24 @@ std::vector<MetricRecord> Td3Agent::UpdateFromWorkspace(int b) {
   } else {
     for (int k = 0; k < b; ++k) ti[k * (d + 1) + d] = std::clamp(an[k], -amax, amax);
   }
-  const torch::Tensor& tq = critic_target_->ForwardTape(w.target_in, w.target_critic_tape);
-  const float* tqp = tq.data_ptr<float>();
+  // Q'_k(s', a') and Q_k(s, a): critic k on lane k (two threads with update_threads = 2).
+  critic_target_->BeginTape(w.target_in, w.target_critic_tape);
+  critic_->BeginTape(w.critic_in, w.critic_tape);
+  auto forward = [&](int k) {
+    critic_target_->ForwardOne(k, w.target_critic_tape);
+    critic_->ForwardOne(k, w.critic_tape);
+  };
+  SideThread::RunLanes(side_.get(), forward);
+  const float* tqp = w.target_critic_tape.q.data_ptr<float>();
   double target_sum = 0.0;
   for (int k = 0; k < b; ++k) {
     w.target[k] = w.reward[k] + gamma * (1.0f - w.done[k]) * std::min(tqp[k], tqp[b + k]);
     target_sum += w.target[k];
   }
 
-  // Critic step on L_Q = Σ_k mean_i (Q_k − y)², dL/dQ_k,i = 2 (Q_k,i − y_i) / B.
-  const torch::Tensor& q = critic_->ForwardTape(w.critic_in, w.critic_tape);
-  const float* qp = q.data_ptr<float>();
+  // Critic step on L_Q = Σ_k mean_i (Q_k − y)², dL/dQ_k,i = 2 (Q_k,i − y_i) / B; critic k's
+  // backward pass and its slice of the Adam step on lane k.
+  const float* qp = w.critic_tape.q.data_ptr<float>();
   float* gq = w.grad_q.data_ptr<float>();
   double loss = 0.0, q_sum = 0.0;
   for (int j = 0; j < 2 * b; ++j) {
@@ -217,30 +227,41 @@ std::vector<MetricRecord> Td3Agent::UpdateFromWorkspace(int b) {
     q_sum += qp[j];
     gq[j] = 2.0f * diff / static_cast<float>(b);
   }
-  critic_->BackwardTape(w.critic_tape, w.grad_q, critic_flat_->grads());
-  critic_adam_.Step(critic_flat_->flat(), critic_flat_->grad_flat());
+  const FlatAdam::StepConstants critic_step = critic_adam_.BeginStep();
+  auto backward = [&](int k) {
+    critic_->BackwardOne(k, w.critic_tape, w.grad_q, critic_flat_->grads());
+    for (const auto& [begin, end] : critic_ranges_[k]) {
+      critic_adam_.Apply(critic_step, critic_flat_->flat(), critic_flat_->grad_flat(), begin, end);
+    }
+  };
+  SideThread::RunLanes(side_.get(), backward);
   ++update_count_;
 
   std::vector<MetricRecord> metrics{{"critic_loss", loss / b}, {"q_mean", q_sum / (2.0 * b)},
                                     {"target_mean", target_sum / b}};
   if (update_count_ % config_.policy_delay != 0) return metrics;
 
-  // Delayed policy step on L_π = −mean_i Q1(s_i, π(s_i)) with the just-updated critic.
-  const torch::Tensor& a = actor_->ForwardTape(w.obs_n, w.actor_tape);
-  const float* ap = a.data_ptr<float>();
-  float* pi = w.pi_in.data_ptr<float>();
-  for (int k = 0; k < b; ++k) pi[k * (d + 1) + d] = ap[k];
-  const torch::Tensor& q1 = critic_->ForwardQ1Tape(w.pi_in, w.q1_tape);
-  double q1_sum = 0.0;
-  for (int k = 0; k < b; ++k) q1_sum += q1.data_ptr<float>()[k];
-  const torch::Tensor& grad_a = critic_->BackwardQ1ToAction(w.q1_tape, w.grad_q1);
-  actor_->BackwardTape(w.actor_tape, grad_a, actor_flat_->grads());
-  actor_adam_.Step(actor_flat_->flat(), actor_flat_->grad_flat());
-
-  // Soft target update θ' ← θ' + τ (θ − θ') on the flat buffers.
+  // Delayed policy step on L_π = −mean_i Q1(s_i, π(s_i)) with the just-updated critic (lane 0),
+  // beside the critic's soft target update θ' ← θ' + τ (θ − θ') (lane 1).
   const double tau = config_.target_rate;
-  SoftUpdate(actor_target_flat_->flat(), actor_flat_->flat(), tau);
-  SoftUpdate(critic_target_flat_->flat(), critic_flat_->flat(), tau);
+  double q1_sum = 0.0;
+  auto policy_step = [&](int lane) {
+    if (lane == 1) {
+      SoftUpdate(critic_target_flat_->flat(), critic_flat_->flat(), tau);
+      return;
+    }
+    const torch::Tensor& a = actor_->ForwardTape(w.obs_n, w.actor_tape);
+    const float* ap = a.data_ptr<float>();
+    float* pi = w.pi_in.data_ptr<float>();
+    for (int k = 0; k < b; ++k) pi[k * (d + 1) + d] = ap[k];
+    const torch::Tensor& q1 = critic_->ForwardQ1Tape(w.pi_in, w.q1_tape);
+    for (int k = 0; k < b; ++k) q1_sum += q1.data_ptr<float>()[k];
+    const torch::Tensor& grad_a = critic_->BackwardQ1ToAction(w.q1_tape, w.grad_q1);
+    actor_->BackwardTape(w.actor_tape, grad_a, actor_flat_->grads());
+    actor_adam_.Step(actor_flat_->flat(), actor_flat_->grad_flat());
+    SoftUpdate(actor_target_flat_->flat(), actor_flat_->flat(), tau);
+  };
+  SideThread::RunLanes(side_.get(), policy_step);
   metrics.push_back({"actor_loss", -q1_sum / b});
   return metrics;
 }

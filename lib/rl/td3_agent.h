@@ -17,6 +17,7 @@
 #include "lib/rl/flat_parameters.h"
 #include "lib/rl/observation_normalizer.h"
 #include "lib/rl/replay_buffer.h"
+#include "lib/rl/side_thread.h"
 #include "lib/rl/twin_critic.h"
 
 namespace ecodrive {
@@ -43,7 +44,8 @@ struct MetricRecord {
 /// Randomness: four std::mt19937_64 streams derived from `seed` — weight init (used only in
 /// the constructor), exploration noise, target-policy noise, replay sampling. No torch global
 /// RNG is used, so equal seeds give bitwise equal runs; Save/Load restores all of them.
-/// Not thread-safe; one agent per thread.
+/// With td3.update_threads = 2 the agent owns a side thread that runs critic Q2's half of each
+/// update (results are bitwise those of one thread). Not thread-safe; one agent per thread.
 class Td3Agent {
  public:
   /// @param obs_dim 5 (scenario C) or 3 (scenario B)
@@ -107,6 +109,10 @@ class Td3Agent {
   /// True when every parameter of the online and target networks is finite (a diverged
   /// update, e.g. from a huge learning rate, leaves NaN or ±inf weights).
   bool ParametersFinite() const;
+  /// CPU time of the update's side thread so far, seconds (0 with update_threads = 1).
+  double SideThreadCpuSeconds() const { return side_ ? side_->CpuSeconds() : 0.0; }
+  /// True when the next Update also steps the actor (and the targets): every policy_delay-th.
+  bool NextUpdateIsPolicyUpdate() const { return (update_count_ + 1) % config_.policy_delay == 0; }
   /// Number of Update calls so far (critic steps); actor steps = update_count / policy_delay.
   int64_t update_count() const { return update_count_; }
 
@@ -124,6 +130,9 @@ class Td3Agent {
   std::mt19937_64 exploration_rng_, target_noise_rng_, replay_rng_;
   int64_t update_count_ = 0;
   std::unique_ptr<Workspace> ws_;
+  /// Critic k's element ranges in critic_flat_ (TwinCritic::ParameterRanges), for Adam by lane.
+  std::vector<std::pair<int64_t, int64_t>> critic_ranges_[2];
+  std::unique_ptr<SideThread> side_;  ///< null with update_threads = 1
 };
 
 }  // namespace ecodrive

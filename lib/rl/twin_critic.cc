@@ -64,7 +64,7 @@ float* Slice(const torch::Tensor& t, int k) { return t.data_ptr<float>() + k * t
 
 }  // namespace
 
-const torch::Tensor& TwinCriticImpl::ForwardTape(const torch::Tensor& input, TwinCriticTape& tape) const {
+void TwinCriticImpl::BeginTape(const torch::Tensor& input, TwinCriticTape& tape) const {
   CheckInput(input, obs_dim_);
   const int64_t batch = input.size(0);
   if (tape.hidden.size() != hidden_.size() || !tape.q.defined() || tape.q.size(1) != batch) {
@@ -77,39 +77,61 @@ const torch::Tensor& TwinCriticImpl::ForwardTape(const torch::Tensor& input, Twi
     tape.q = torch::empty({2, batch, 1}, input.options());
   }
   tape.input = input;
-  const int b = static_cast<int>(batch);
-  for (int k = 0; k < 2; ++k) {
-    const float* cur = input.data_ptr<float>();
-    for (std::size_t l = 0; l < hidden_.size(); ++l) {
-      float* h = Slice(tape.hidden[l], k);
-      dense::Forward(Layer(l, k), cur, b, /*relu=*/true, h);
-      cur = h;
-    }
-    dense::Forward(Layer(hidden_.size(), k), cur, b, /*relu=*/false, Slice(tape.q, k));
+}
+
+void TwinCriticImpl::ForwardOne(int k, TwinCriticTape& tape) const {
+  const int b = static_cast<int>(tape.q.size(1));
+  const float* cur = tape.input.data_ptr<float>();
+  for (std::size_t l = 0; l < hidden_.size(); ++l) {
+    float* h = Slice(tape.hidden[l], k);
+    dense::Forward(Layer(l, k), cur, b, /*relu=*/true, h);
+    cur = h;
   }
+  dense::Forward(Layer(hidden_.size(), k), cur, b, /*relu=*/false, Slice(tape.q, k));
+}
+
+void TwinCriticImpl::BackwardOne(int k, TwinCriticTape& tape, const torch::Tensor& grad_q,
+                                 std::vector<torch::Tensor>& grads) const {
+  const int b = static_cast<int>(tape.q.size(1));
+  TORCH_CHECK(grad_q.is_contiguous() && grad_q.numel() == 2 * b && grads.size() == 2 * weights_.size(),
+              "TwinCritic::BackwardTape: dL/dq [2, B, 1] and one gradient per parameter expected");
+  for (const auto& g : grads) TORCH_CHECK(g.is_contiguous(), "TwinCritic::BackwardTape: contiguous gradients expected");
+  const float* delta = grad_q.data_ptr<float>() + k * b;
+  for (std::size_t l = weights_.size(); l-- > 0;) {
+    const dense::LayerParams layer = Layer(l, k);
+    const float* input = l == 0 ? tape.input.data_ptr<float>() : Slice(tape.hidden[l - 1], k);
+    dense::ParameterGradients(layer, input, delta, b, grads[2 * l].data_ptr<float>() + k * layer.in * layer.out,
+                              grads[2 * l + 1].data_ptr<float>() + k * layer.out);
+    if (l > 0) {
+      float* grad_in = Slice(tape.grad_hidden[l - 1], k);
+      dense::InputGradient(layer, delta, b, Slice(tape.hidden[l - 1], k), grad_in);
+      delta = grad_in;
+    }
+  }
+}
+
+const torch::Tensor& TwinCriticImpl::ForwardTape(const torch::Tensor& input, TwinCriticTape& tape) const {
+  BeginTape(input, tape);
+  ForwardOne(0, tape);
+  ForwardOne(1, tape);
   return tape.q;
 }
 
 void TwinCriticImpl::BackwardTape(TwinCriticTape& tape, const torch::Tensor& grad_q,
                                   std::vector<torch::Tensor>& grads) const {
-  const int b = static_cast<int>(tape.q.size(1));
-  TORCH_CHECK(grad_q.is_contiguous() && grad_q.numel() == 2 * b && grads.size() == 2 * weights_.size(),
-              "TwinCritic::BackwardTape: dL/dq [2, B, 1] and one gradient per parameter expected");
-  for (const auto& g : grads) TORCH_CHECK(g.is_contiguous(), "TwinCritic::BackwardTape: contiguous gradients expected");
-  for (int k = 0; k < 2; ++k) {
-    const float* delta = grad_q.data_ptr<float>() + k * b;
-    for (std::size_t l = weights_.size(); l-- > 0;) {
-      const dense::LayerParams layer = Layer(l, k);
-      const float* input = l == 0 ? tape.input.data_ptr<float>() : Slice(tape.hidden[l - 1], k);
-      dense::ParameterGradients(layer, input, delta, b, grads[2 * l].data_ptr<float>() + k * layer.in * layer.out,
-                                grads[2 * l + 1].data_ptr<float>() + k * layer.out);
-      if (l > 0) {
-        float* grad_in = Slice(tape.grad_hidden[l - 1], k);
-        dense::InputGradient(layer, delta, b, Slice(tape.hidden[l - 1], k), grad_in);
-        delta = grad_in;
-      }
-    }
+  BackwardOne(0, tape, grad_q, grads);
+  BackwardOne(1, tape, grad_q, grads);
+}
+
+std::vector<std::pair<int64_t, int64_t>> TwinCriticImpl::ParameterRanges(int k) const {
+  std::vector<std::pair<int64_t, int64_t>> ranges;
+  int64_t offset = 0;
+  for (const auto& p : parameters()) {  // [2, ...] each, critic-major
+    const int64_t half = p.numel() / 2;
+    ranges.emplace_back(offset + k * half, offset + (k + 1) * half);
+    offset += p.numel();
   }
+  return ranges;
 }
 
 const torch::Tensor& TwinCriticImpl::ForwardQ1Tape(const torch::Tensor& input, CriticInputGradTape& tape) const {

@@ -3,7 +3,9 @@
 /// for both critics; the autograd forward is one baddbmm per layer, the hand-written passes one
 /// BLAS product per layer and critic on the parameters' storage).
 
+#include <cstdint>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include <torch/torch.h>
@@ -57,6 +59,17 @@ class TwinCriticImpl : public torch::nn::Module {
   /// Parameter gradients given dL/dq = `grad_q` [2, B, 1], overwriting `grads`
   /// (shaped like parameters(), same order).
   void BackwardTape(TwinCriticTape& tape, const torch::Tensor& grad_q, std::vector<torch::Tensor>& grads) const;
+
+  // ForwardTape / BackwardTape per critic, so that Q1 and Q2 can run on two threads:
+  // BeginTape (sizes the tape, on the owning thread), then ForwardOne(k) / BackwardOne(k) for
+  // k = 0, 1 in any order or at the same time. Critic k writes only its halves of the tape and
+  // of `grads`.
+  void BeginTape(const torch::Tensor& input, TwinCriticTape& tape) const;
+  void ForwardOne(int k, TwinCriticTape& tape) const;
+  void BackwardOne(int k, TwinCriticTape& tape, const torch::Tensor& grad_q, std::vector<torch::Tensor>& grads) const;
+  /// Element ranges [begin, end) of critic k's parameters in the concatenation of
+  /// parameters() (FlatParameters' layout): the k-th half of every stacked parameter.
+  std::vector<std::pair<int64_t, int64_t>> ParameterRanges(int k) const;
 
   /// Q1 alone on input [B, obs_dim + 1]; returns tape.q1 [B, 1].
   const torch::Tensor& ForwardQ1Tape(const torch::Tensor& input, CriticInputGradTape& tape) const;

@@ -291,6 +291,35 @@ TEST(Td3AgentTest, SameSeedIsBitwiseReproducibleAndSeedsDiffer) {
   ExpectSameState(a, b);
 }
 
+// The second update thread only moves critic Q2's passes, its Adam slice and the critic's soft
+// target update to another core: every element is computed by the same operations, so the
+// run is bitwise that of one thread (including the actor steps and the targets).
+TEST(Td3AgentTest, TwoUpdateThreadsAreBitwiseOneThread) {
+  Td3Config one, two;
+  one.update_threads = 1;
+  two.update_threads = 2;
+  Td3Agent a(one, 5, 31), b(two, 5, 31);
+  Fill(a, 300, 3);
+  Fill(b, 300, 3);
+  std::vector<torch::Tensor> critic_start;
+  for (const auto& w : b.critic()->weights()) critic_start.push_back(w.detach().clone());
+  const torch::Tensor actor_start = Flatten(*b.actor());
+  for (int k = 0; k < 11; ++k) {
+    const auto ma = a.Update(), mb = b.Update();
+    ASSERT_EQ(ma.size(), mb.size());
+    for (std::size_t i = 0; i < ma.size(); ++i) EXPECT_EQ(ma[i].value, mb[i].value) << ma[i].name;
+  }
+  ExpectSameState(a, b);
+  EXPECT_TRUE(torch::equal(a.critic_optimizer().exp_avg_sq(), b.critic_optimizer().exp_avg_sq()));
+  // Every layer of both critics and the actor moved, so a lane that skipped its half would show.
+  for (std::size_t l = 0; l < critic_start.size(); ++l) {
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_GT((b.critic()->weights()[l][k] - critic_start[l][k]).abs().max().item<double>(), 0.0) << l << k;
+    }
+  }
+  EXPECT_GT((Flatten(*b.actor()) - actor_start).abs().max().item<double>(), 0.0);
+}
+
 TEST(Td3AgentTest, SaveLoadResumesBitwise) {
   Td3Config c;
   Td3Agent a(c, 5, 21);
