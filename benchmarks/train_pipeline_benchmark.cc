@@ -4,12 +4,14 @@
 // (5000 episodes x 300 steps = 1.5 M certified transitions, one TD3 update each).
 //
 //   build/bin/train_pipeline_benchmark                      # E = 1, 2, 8 x 1 and 2 threads
+//   build/bin/train_pipeline_benchmark --benchmark_filter='E:1/'  # the paper's loop, 1 or 2 update threads
 //   build/bin/train_pipeline_benchmark --benchmark_filter='E:8'
 //
 // Each iteration runs `steps` vectorised steps of one Trainer (no checkpoints, no export),
 // continuing the same run, so the replay buffer fills and the actions evolve as in training.
 #include <benchmark/benchmark.h>
 
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -25,6 +27,12 @@ namespace {
 
 constexpr double kPaperTransitions = 5000.0 * 300.0;
 
+double CpuSeconds(clockid_t clock) {
+  timespec t{};
+  clock_gettime(clock, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 void BM_TrainPipeline(benchmark::State& state) {
   LimitMathThreads(1);
   const int E = static_cast<int>(state.range(0));
@@ -35,9 +43,11 @@ void BM_TrainPipeline(benchmark::State& state) {
   config.train.algorithm = algorithm;
   config.train.num_envs = E;
   config.mpc.threads = threads;
+  config.td3.update_threads = static_cast<int>(state.range(3));
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /
                                     ("ecodrive_train_bench_" + std::to_string(::getpid()) + "_" +
-                                     std::to_string(E) + "_" + std::to_string(threads) + algorithm);
+                                     std::to_string(E) + "_" + std::to_string(threads) + "_" +
+                                     std::to_string(state.range(3)) + algorithm);
   std::filesystem::remove_all(dir);
   TrainerOptions options;
   options.run_dir = dir;
@@ -47,6 +57,7 @@ void BM_TrainPipeline(benchmark::State& state) {
   Trainer trainer(config, options);
   TrainTimeSplit sum;
   double transitions = 0;
+  const double thread_cpu0 = CpuSeconds(CLOCK_THREAD_CPUTIME_ID), process_cpu0 = CpuSeconds(CLOCK_PROCESS_CPUTIME_ID);
   for (auto _ : state) {
     const TrainResult r = trainer.Run();
     transitions += static_cast<double>(r.session_transitions);
@@ -58,6 +69,11 @@ void BM_TrainPipeline(benchmark::State& state) {
     sum.total += r.time.total;
   }
   const double rate = transitions / sum.total;
+  // CPU time per transition of the loop's thread and of the whole process (all threads,
+  // spin waits included): the machine-load-independent figures.
+  state.counters["main_cpu_us_per_transition"] = 1e6 * (CpuSeconds(CLOCK_THREAD_CPUTIME_ID) - thread_cpu0) / transitions;
+  state.counters["process_cpu_us_per_transition"] =
+      1e6 * (CpuSeconds(CLOCK_PROCESS_CPUTIME_ID) - process_cpu0) / transitions;
   state.counters["transitions_per_s"] = rate;
   state.counters["act_pct"] = 100.0 * sum.act / sum.total;
   state.counters["certify_pct"] = 100.0 * sum.certify / sum.total;
@@ -68,14 +84,15 @@ void BM_TrainPipeline(benchmark::State& state) {
   std::filesystem::remove_all(dir);
 }
 
-// Args: E, certifier threads, certified (1) or unfiltered rl (0).
+// Args: E, certifier threads, certified (1) or unfiltered rl (0), td3.update_threads.
 BENCHMARK(BM_TrainPipeline)
-    ->ArgNames({"E", "threads", "certified"})
-    ->Args({1, 1, 1})
-    ->Args({2, 2, 1})
-    ->Args({8, 1, 1})
-    ->Args({8, 2, 1})
-    ->Args({8, 2, 0})
+    ->ArgNames({"E", "threads", "certified", "update_threads"})
+    ->Args({1, 1, 1, 1})
+    ->Args({1, 1, 1, 2})
+    ->Args({2, 2, 1, 1})
+    ->Args({8, 1, 1, 1})
+    ->Args({8, 2, 1, 1})
+    ->Args({8, 2, 0, 1})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
     ->UseRealTime();

@@ -26,6 +26,7 @@
 #include "lib/experiment/stop_signal.h"
 #include "lib/experiment/validation_tracker.h"
 #include "lib/rl/math_threads.h"
+#include "lib/rl/side_thread.h"
 #include "lib/rl/td3_agent.h"
 #include "lib/world/leader_loaders.h"
 #include "lib/world/random.h"
@@ -36,6 +37,14 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+/// Index of the last env running an episode (−1: none).
+int LastActive(const std::vector<std::uint8_t>& active) {
+  for (int e = static_cast<int>(active.size()); e-- > 0;) {
+    if (active[e]) return e;
+  }
+  return -1;
+}
 
 // Independent streams of one run, all derived from config.seed (world envs use
 // StreamSeed(seed, env) inside VecWorld; these indices are far from any env index).
@@ -136,7 +145,43 @@ struct Trainer::State {
     if (divergence.empty()) divergence = what + " after " + std::to_string(updates) + " updates (" +
                                          std::to_string(episodes_done) + " episodes done)";
   }
+  /// Adds one update's losses to the run sums (a non-finite one marks the divergence).
+  void CountUpdate(const std::vector<MetricRecord>& records);
+
+  // Overlapped learning (TrainerOptions::overlap_learning): the last update of a step, when it
+  // is a critic-only update (it leaves the actor as it is), runs on `learner` while the next
+  // step acts, certifies and steps the world; JoinUpdate before anything else reads the agent.
+  struct PendingUpdate {
+    State* s;
+    std::vector<MetricRecord> metrics;
+    void operator()() { metrics = s->agent->Update(); }
+  };
+  PendingUpdate pending{this, {}};
+  bool update_pending = false;
+  void JoinUpdate() {
+    if (!update_pending) return;
+    update_pending = false;
+    learner->Join();
+    CountUpdate(pending.metrics);
+  }
+  std::unique_ptr<SideThread> learner;  // last member: joined before the agent is destroyed
 };
+
+void Trainer::State::CountUpdate(const std::vector<MetricRecord>& records) {
+  for (const MetricRecord& m : records) {
+    if (!std::isfinite(m.value)) Diverged("TD3 " + m.name + " is " + std::to_string(m.value));
+    if (m.name == "critic_loss") {
+      critic_sum += m.value;
+      ++critic_n;
+    } else if (m.name == "actor_loss") {
+      actor_sum += m.value;
+      ++actor_n;
+    } else if (m.name == "q_mean") {
+      q_sum += m.value;
+    }
+  }
+  ++updates;
+}
 
 void Trainer::State::Build() {
   const auto& tc = config.train;
@@ -363,6 +408,7 @@ Trainer::Trainer(const ExperimentConfig& config, const TrainerOptions& options)
   // Everything that can fail on bad input (data files, sets of the MPC) is built before the
   // run directory is touched, so a bad config leaves no half-created run behind.
   s.Build();
+  if (options.overlap_learning) s.learner = std::make_unique<SideThread>();
   if (!options.resume) s.run = RunDirectory::Create(options.run_dir, s.config);
   s.config_hash = s.run->ConfigFileHash();
   s.store = std::make_unique<CheckpointStore>(s.run->checkpoints_dir(), s.config.train.checkpoint.keep);
@@ -418,6 +464,7 @@ TrainResult Trainer::Run() {
   }
   std::string summary;
   auto finish_result = [&](TrainResult::Outcome outcome) {
+    s.JoinUpdate();
     result.outcome = outcome;
     result.episodes_done = s.episodes_done;
     result.transitions = s.transitions;
@@ -433,6 +480,7 @@ TrainResult Trainer::Run() {
   };
   // The state is not finite: stop without writing it. Checkpoints hold finite states only.
   auto diverged = [&] {
+    s.JoinUpdate();
     result.divergence = "training diverged: " + s.divergence + ". Nothing of the diverged state was written";
     if (s.last_checkpoint_episodes > 0) {
       result.divergence += "; the newest checkpoint (" + std::to_string(s.last_checkpoint_episodes) +
@@ -454,6 +502,7 @@ TrainResult Trainer::Run() {
     }
     if (StopRequested() || (s.options.stop_after_steps >= 0 && result.session_steps >= s.options.stop_after_steps)) {
       result.stop_signal = StopSignalNumber();
+      s.JoinUpdate();
       result.last_checkpoint = s.WriteCheckpoint(&result.time);
       if (!s.divergence.empty()) return diverged();
       s.Note("stopped by request; checkpoint " + result.last_checkpoint + " (resume with --resume)");
@@ -537,6 +586,8 @@ TrainResult Trainer::Run() {
     result.time.world += Seconds(t2, t3);
 
     // 4. Store and learn: one update per stored transition (after warmup).
+    s.JoinUpdate();
+    const int last_active = LastActive(s.active);
     for (int e = 0; e < s.E; ++e) {
       if (!s.active[e]) continue;
       const StepInfo& info = s.batch.info[e];
@@ -547,19 +598,16 @@ TrainResult Trainer::Run() {
       ++result.session_transitions;
       if (!s.agent->CanUpdate()) continue;
       for (int u = 0; u < td3.updates_per_transition; ++u) {
-        for (const MetricRecord& m : s.agent->Update()) {
-          if (!std::isfinite(m.value)) s.Diverged("TD3 " + m.name + " is " + std::to_string(m.value));
-          if (m.name == "critic_loss") {
-            s.critic_sum += m.value;
-            ++s.critic_n;
-          } else if (m.name == "actor_loss") {
-            s.actor_sum += m.value;
-            ++s.actor_n;
-          } else if (m.name == "q_mean") {
-            s.q_sum += m.value;
-          }
+        // The step's last update may overlap the next step when the actor stays as it is and
+        // no episode ends (whose metrics row, validation or checkpoint would read the update).
+        if (s.learner && e == last_active && u + 1 == td3.updates_per_transition && s.batch.finished.empty() &&
+            !s.agent->NextUpdateIsPolicyUpdate() && s.divergence.empty()) {
+          s.learner->Start(s.pending);
+          s.update_pending = true;
+          ++result.overlapped_updates;
+        } else {
+          s.CountUpdate(s.agent->Update());
         }
-        ++s.updates;
       }
     }
     auto t4 = Clock::now();
@@ -583,6 +631,7 @@ TrainResult Trainer::Run() {
     // state is untouched, so a run with validation trains exactly as one without).
     const auto t5 = Clock::now();
     if (s.validation && s.validation->Due(s.episodes_done)) {
+      s.JoinUpdate();
       const ValidationResult v = s.validation->Validate(*s.agent, s.episodes_done, s.WallTime());
       char buf[160];
       std::snprintf(buf, sizeof buf, "  | validation %.1f (best %.1f at %lld)", v.score, s.validation->best_score(),
@@ -594,6 +643,7 @@ TrainResult Trainer::Run() {
     // 7. Periodic checkpoint.
     const int every = s.config.train.checkpoint.every_episodes;
     if (s.episodes_done / every > s.last_checkpoint_episodes / every && s.episodes_done < total) {
+      s.JoinUpdate();
       result.last_checkpoint = s.WriteCheckpoint(nullptr);  // timed just below
       if (!s.divergence.empty()) return diverged();
     }
@@ -601,6 +651,7 @@ TrainResult Trainer::Run() {
     if (progress) progress->Update(s.episodes_done, s.transitions, summary);
   }
 
+  s.JoinUpdate();
   result.last_checkpoint = s.WriteCheckpoint(&result.time);
   if (!s.divergence.empty() || (s.options.export_policy && !s.agent->ParametersFinite())) {
     s.Diverged("a network parameter is not finite");

@@ -33,6 +33,12 @@ struct TrainerOptions {
   std::int64_t max_steps = -1;
   /// false: no checkpoint is ever written (benchmarks).
   bool write_checkpoints = true;
+  /// Runs a step's last TD3 update on a second thread during the next step's acting,
+  /// certification and world step whenever the loop allows it: the update is critic-only
+  /// (the actor that acts next is the same either way) and no episode ends in the step. The
+  /// run is bitwise the one without overlap (the paper's loop); only a divergence in that
+  /// update is reported one step later.
+  bool overlap_learning = true;
 };
 
 /// Wall time of the phases of the loop, seconds (this session).
@@ -57,6 +63,7 @@ struct TrainResult {
   std::int64_t updates = 0;
   std::int64_t session_steps = 0;        ///< vectorised steps of this session
   std::int64_t session_transitions = 0;  ///< stored transitions of this session
+  std::int64_t overlapped_updates = 0;   ///< updates of this session run beside the next step
   TrainTimeSplit time;
   std::string last_checkpoint;    ///< path, empty if none was written
   /// train.validation: the best validated policy so far (episode −1: none).

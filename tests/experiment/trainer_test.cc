@@ -94,6 +94,32 @@ TEST_F(CertifiedResume, KilledAnywhereAndResumedEqualsUninterrupted) {
   fs::remove_all(b);
 }
 
+// The reference ran with the default overlap of learning and acting and one update thread.
+// Without the overlap (the plain sequential loop), and with two update threads, the run is
+// bitwise the same; the overlap did happen (a run where it never triggers would prove nothing).
+TEST_F(CertifiedResume, OverlappedLearningAndUpdateThreadsLeaveTheRunBitwiseUnchanged) {
+  ASSERT_EQ(SmallConfig("rmpc_rl").td3.update_threads, 1);
+  const fs::path b = TempRun("overlap");
+  for (const auto& [overlap, threads] : {std::pair{false, 1}, std::pair{false, 2}, std::pair{true, 2}}) {
+    fs::remove_all(b);
+    ExperimentConfig c = SmallConfig("rmpc_rl");
+    c.td3.update_threads = threads;
+    TrainerOptions o = Options(b);
+    o.overlap_learning = overlap;
+    Trainer t(c, o);
+    const TrainResult r = t.Run();
+    EXPECT_EQ(r.outcome, TrainResult::Outcome::kFinished);
+    if (overlap) {
+      EXPECT_GT(r.overlapped_updates, r.updates / 4) << "the overlap never ran";
+    } else {
+      EXPECT_EQ(r.overlapped_updates, 0);
+    }
+    EXPECT_TRUE(t.ActorParameterBytes() == ref_.actor) << "overlap " << overlap << ", threads " << threads;
+    EXPECT_EQ(MetricsWithoutWallTime(b), ref_.metrics) << "overlap " << overlap << ", threads " << threads;
+  }
+  fs::remove_all(b);
+}
+
 TEST_F(CertifiedResume, GracefulStopWritesACheckpointAndResumesExactly) {
   const ExperimentConfig c = SmallConfig("rmpc_rl");
   const fs::path b = TempRun("stop");
