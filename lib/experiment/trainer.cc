@@ -587,6 +587,7 @@ TrainResult Trainer::Run() {
 
     // 4. Store and learn: one update per stored transition (after warmup).
     s.JoinUpdate();
+    if (!s.divergence.empty()) return diverged();  // the overlapped update: nothing stored since
     const int last_active = LastActive(s.active);
     for (int e = 0; e < s.E; ++e) {
       if (!s.active[e]) continue;
