@@ -47,13 +47,14 @@ void BM_TrainPipeline(benchmark::State& state) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /
                                     ("ecodrive_train_bench_" + std::to_string(::getpid()) + "_" +
                                      std::to_string(E) + "_" + std::to_string(threads) + "_" +
-                                     std::to_string(state.range(3)) + algorithm);
+                                     std::to_string(state.range(3)) + std::to_string(state.range(4)) + algorithm);
   std::filesystem::remove_all(dir);
   TrainerOptions options;
   options.run_dir = dir;
   options.export_policy = false;
   options.write_checkpoints = false;
   options.max_steps = std::max(1, 1200 / E);  // ~1200 transitions per iteration
+  options.overlap_learning = state.range(4) != 0;
   Trainer trainer(config, options);
   TrainTimeSplit sum;
   double transitions = 0;
@@ -84,15 +85,18 @@ void BM_TrainPipeline(benchmark::State& state) {
   std::filesystem::remove_all(dir);
 }
 
-// Args: E, certifier threads, certified (1) or unfiltered rl (0), td3.update_threads.
+// Args: E, certifier threads, certified (1) or unfiltered rl (0), td3.update_threads,
+// TrainerOptions::overlap_learning. E = 1 without overlap and one update thread is the plain
+// sequential loop: its CPU time per transition is the single-core figure.
 BENCHMARK(BM_TrainPipeline)
-    ->ArgNames({"E", "threads", "certified", "update_threads"})
-    ->Args({1, 1, 1, 1})
-    ->Args({1, 1, 1, 2})
-    ->Args({2, 2, 1, 1})
-    ->Args({8, 1, 1, 1})
-    ->Args({8, 2, 1, 1})
-    ->Args({8, 2, 0, 1})
+    ->ArgNames({"E", "threads", "certified", "update_threads", "overlap"})
+    ->Args({1, 1, 1, 1, 0})
+    ->Args({1, 1, 1, 1, 1})
+    ->Args({1, 1, 1, 2, 1})
+    ->Args({2, 2, 1, 1, 1})
+    ->Args({8, 1, 1, 1, 1})
+    ->Args({8, 2, 1, 1, 1})
+    ->Args({8, 2, 0, 1, 1})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
     ->UseRealTime();
