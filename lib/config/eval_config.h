@@ -43,6 +43,8 @@ struct EvalConfig {
 
   /// Leader/follower pairs the drivers are calibrated from (relative to data_dir).
   std::string calibration_file = "ngsim_i80_events/events.csv";
+  /// per_event: only the events this split keeps (e.g. the held-out test events).
+  IdSplit event_split;
   double time_headway_min = 0.5;  ///< accepted calibrated T, s
   double time_headway_max = 3.0;
   /// Use at most this many cases (0: all), an evenly spaced subset in case order.
@@ -81,6 +83,7 @@ struct EvalConfig {
     v.Field("controllers", controllers);
     v.Field("policies", policies);
     v.Field("calibration_file", calibration_file);
+    v.Field("event_split", event_split);
     v.Field("time_headway_min", time_headway_min, Positive());
     v.Field("time_headway_max", time_headway_max, Positive());
     v.Field("max_cases", max_cases, NonNegative());

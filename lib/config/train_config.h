@@ -5,6 +5,7 @@
 #include <string>
 
 #include "lib/config/bounds.h"
+#include "lib/config/world_config.h"
 
 namespace ecodrive {
 
@@ -41,6 +42,10 @@ struct ValidationConfig {
   /// Also write every validated policy to RUN_DIR/validated/ep-<episodes>.pt (~140 kB each),
   /// e.g. to study a different selection rule afterwards without training again.
   bool keep_policies = false;
+  /// Validate behind `leader` instead of the training leader (e.g. the NGSIM validation
+  /// split of a leader-pool run; episode e uses profile e mod pool size).
+  bool own_leader = false;
+  LeaderConfig leader;
 
   bool enabled() const { return every_episodes > 0; }
 
@@ -52,6 +57,8 @@ struct ValidationConfig {
     v.Field("start_episode", start_episode, AtLeast(0));
     v.Field("seed", seed);
     v.Field("keep_policies", keep_policies);
+    v.Field("own_leader", own_leader);
+    v.Field("leader", leader);
   }
 };
 

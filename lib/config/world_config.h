@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "lib/config/bounds.h"
+#include "lib/config/id_split.h"
 
 namespace ecodrive {
 
@@ -199,7 +200,9 @@ struct SyntheticLeaderConfig {
 
 /// Where the PV's speed profiles come from.
 struct LeaderConfig {
-  /// "synthetic" (embedded, seeded), "ngsim_events", "ngsim_platoons", "drive_cycle".
+  /// "synthetic" (embedded, seeded), "ngsim_events", "ngsim_platoons", "drive_cycle", or
+  /// "pool": the profiles of every file in `pool_files` plus `pool_synthetic` synthetic
+  /// ones, each cut into consecutive pieces of `window_length` s (see LoadLeaderPool).
   std::string source = "synthetic";
   /// File, relative to the data directory (empty: the source's standard file).
   /// For drive_cycle, e.g. "drive_cycles/udds.csv".
@@ -214,10 +217,16 @@ struct LeaderConfig {
   bool stitch = false;
   double stitch_blend = 5.0;  ///< s
   SyntheticLeaderConfig synthetic;
+  /// NGSIM events (ngsim_events, and the events file of a pool): only ids the split keeps.
+  IdSplit split;
+  /// source pool: files relative to the data directory (the source follows from the path:
+  /// drive_cycles/…, ngsim_i80_platoons/…, ngsim_i80_events/…)
+  std::vector<std::string> pool_files;
+  int pool_synthetic = 0;  ///< source pool: synthetic profiles added (seeded from the run seed)
 
   template <class V>
   void Visit(V& v) {
-    v.Choice("source", source, {"synthetic", "ngsim_events", "ngsim_platoons", "drive_cycle"});
+    v.Choice("source", source, {"synthetic", "ngsim_events", "ngsim_platoons", "drive_cycle", "pool"});
     v.Field("file", file);
     v.Field("ids", ids, AtLeast(0));
     v.Field("window_start", window_start, NonNegative());
@@ -226,6 +235,12 @@ struct LeaderConfig {
     v.Field("stitch", stitch);
     v.Field("stitch_blend", stitch_blend, NonNegative());
     v.Field("synthetic", synthetic);
+    v.Field("split", split);
+    v.Field("pool_files", pool_files);
+    v.Field("pool_synthetic", pool_synthetic, NonNegative());
+    v.Check(source != "pool" || window_length > 0.0, "window_length", "window_length > 0 for source 'pool'");
+    v.Check(source != "pool" || !pool_files.empty() || pool_synthetic > 0, "pool_files",
+            "at least one file or pool_synthetic > 0 for source 'pool'");
   }
 };
 

@@ -24,6 +24,7 @@ add_library(ecodrive_experiment
   progress_reporter.cc
   stop_signal.cc
   episode_record.cc
+  intervention_stats.cc
   policy_export.cc
   policy_validation.cc
   validation_tracker.cc

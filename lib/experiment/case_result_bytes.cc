@@ -45,6 +45,8 @@ void VisitFields(Row& r, F&& f) {
   f(r.decision_ms_mean);
   f(r.decision_ms_max);
   f(r.mean_abs_rl_correction);
+  f(r.p95_abs_rl_correction);
+  f(r.frac_rl_correction_above);
   f(r.mean_abs_T_error);
   f(r.final_T_hat);
 }

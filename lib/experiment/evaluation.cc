@@ -22,6 +22,7 @@
 #include "lib/experiment/case_result_bytes.h"
 #include "lib/experiment/constraint_check.h"
 #include "lib/experiment/controller_factory.h"
+#include "lib/experiment/intervention_stats.h"
 #include "lib/experiment/model_assumptions.h"
 #include "lib/experiment/progress_reporter.h"
 #include "lib/rl/torchscript_policy.h"
@@ -182,6 +183,8 @@ std::vector<std::string> CaseResult::Columns() {
           "tube_flags",
           "max_w_excess",
           "mean_abs_rl_correction",
+          "p95_abs_rl_correction",
+          "frac_rl_correction_above_0.1",
           "mean_abs_T_error_s",
           "final_T_hat_s"};
 }
@@ -219,6 +222,8 @@ std::vector<std::string> CaseResult::Values() const {
           std::to_string(tube_flags),
           CsvNumber(max_w_excess),
           CsvNumber(mean_abs_rl_correction),
+          CsvNumber(p95_abs_rl_correction),
+          CsvNumber(frac_rl_correction_above),
           CsvNumber(mean_abs_T_error),
           CsvNumber(final_T_hat)};
 }
@@ -284,8 +289,9 @@ CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& 
   if (ctx.sets && !no_cav) monitor = std::make_unique<TubeMonitor>(*ctx.sets);
   r.min_ttc = std::numeric_limits<double>::infinity();
   r.max_w_excess = monitor ? -std::numeric_limits<double>::infinity() : kNaN;
-  double t_sum = 0.0, t_max = 0.0, corr_sum = 0.0;
-  int corr_n = 0;
+  double t_sum = 0.0, t_max = 0.0;
+  std::vector<double> corrections;
+  corrections.reserve(rows.size());
   for (int k = 0; k < n; ++k) {
     const TrajectoryRow& row = rows[k];
     const Eigen::Vector2d x_next =
@@ -299,10 +305,7 @@ CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& 
     if (IsFallbackStatus(row.status)) CountFallback(row.status, &r);
     t_sum += 1e3 * row.solve_time_s;
     t_max = std::max(t_max, 1e3 * row.solve_time_s);
-    if (std::isfinite(row.u_rl)) {
-      corr_sum += std::abs(row.u_cmd - row.u_rl);
-      ++corr_n;
-    }
+    if (std::isfinite(row.u_rl)) corrections.push_back(std::abs(row.u_cmd - row.u_rl));
     if (monitor) {
       const double ap = k < static_cast<int>(ap0.size()) && std::isfinite(ap0[k]) ? ap0[k] : row.a_p;
       const TubeMonitorStep st = monitor->Record(Eigen::Vector2d(row.x1, row.x2), row.u_c, ap, x_next);
@@ -312,7 +315,10 @@ CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& 
   }
   r.decision_ms_mean = n > 0 ? t_sum / n : 0.0;
   r.decision_ms_max = t_max;
-  r.mean_abs_rl_correction = corr_n > 0 ? corr_sum / corr_n : kNaN;
+  const InterventionStats iv = SummariseInterventions(std::move(corrections));
+  r.mean_abs_rl_correction = iv.mean;
+  r.p95_abs_rl_correction = iv.p95;
+  r.frac_rl_correction_above = iv.frac_above;
   return r;
 }
 

@@ -48,14 +48,6 @@ std::string CalibrationTrailer(const std::string& body, std::size_t rows) {
   return t;
 }
 
-std::string LeaderSourceOfPath(const std::string& rel) {
-  if (rel.find("drive_cycles") != std::string::npos) return "drive_cycle";
-  if (rel.find("platoons") != std::string::npos) return "ngsim_platoons";
-  if (rel.find("events") != std::string::npos) return "ngsim_events";
-  throw std::invalid_argument("eval.leader_files: cannot tell the source of '" + rel +
-                              "' (expected a path under drive_cycles/, ngsim_i80_platoons/ or ngsim_i80_events/)");
-}
-
 std::string Stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
 std::string FormatT(double T) {
@@ -212,6 +204,16 @@ EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std
     lc.file = e.calibration_file;
     pool->profiles = LoadLeaderPool(lc, data_dir, tau, 0).profiles;
     set.leader_description = "each NGSIM event's own recorded leader (" + e.calibration_file + ")";
+    if (e.event_split.modulus > 0) {
+      std::ostringstream d;
+      d << "; only events with event_id mod " << e.event_split.modulus << " in {";
+      for (std::size_t k = 0; k < e.event_split.residues.size(); ++k) d << (k ? ", " : "") << e.event_split.residues[k];
+      d << "}";
+      set.leader_description += d.str();
+      accepted.erase(std::remove_if(accepted.begin(), accepted.end(),
+                                    [&](const auto& r) { return !e.event_split.Keeps(r.event_id); }),
+                     accepted.end());
+    }
     const LeaderPool& p = *pool;
     for (int i : EvenlySpacedSubset(static_cast<int>(accepted.size()), e.max_cases)) {
       const auto& r = accepted[static_cast<std::size_t>(i)];

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "lib/experiment/atomic_file.h"
+#include "lib/experiment/intervention_stats.h"
 
 namespace ecodrive {
 namespace {
@@ -57,7 +58,8 @@ std::vector<ControllerSummary> SummariseCases(const std::vector<CaseResult>& row
       s.min_gap = std::numeric_limits<double>::infinity();
       s.min_ttc = std::numeric_limits<double>::infinity();
       double sum = 0.0, sum2 = 0.0, steady = 0.0, cav = 0.0, hdv = 0.0, cert = 0.0;
-      int n_steady = 0;
+      double corr = 0.0, corr_p95 = 0.0, corr_above = 0.0, corr_steps = 0.0;
+      int n_steady = 0, n_corr = 0;
       for (const auto& r : rows) {
         if (r.controller != spec.label || r.d0 != d0) continue;
         ++s.cases;
@@ -82,6 +84,13 @@ std::vector<ControllerSummary> SummariseCases(const std::vector<CaseResult>& row
         s.min_gap = std::min(s.min_gap, r.min_gap_pc);
         s.min_ttc = std::min(s.min_ttc, r.min_ttc);
         cert += r.decision_ms_mean;
+        if (std::isfinite(r.mean_abs_rl_correction)) {  // every step of such a case has an RL action
+          corr += r.mean_abs_rl_correction * r.steps;
+          corr_above += r.frac_rl_correction_above * r.steps;
+          corr_steps += r.steps;
+          corr_p95 += r.p95_abs_rl_correction;
+          ++n_corr;
+        }
         s.cert_ms_max = std::max(s.cert_ms_max, r.decision_ms_max);
       }
       if (s.cases == 0) continue;
@@ -91,6 +100,9 @@ std::vector<ControllerSummary> SummariseCases(const std::vector<CaseResult>& row
       s.mean_cav = cav / s.cases;
       s.mean_hdv = hdv / s.cases;
       s.cert_ms_mean = cert / s.cases;
+      s.rl_correction_mean = corr_steps > 0 ? corr / corr_steps : kNaN;
+      s.rl_correction_frac_above = corr_steps > 0 ? corr_above / corr_steps : kNaN;
+      s.rl_correction_p95 = n_corr > 0 ? corr_p95 / n_corr : kNaN;
       out.push_back(s);
     }
   }
@@ -101,13 +113,16 @@ void WriteSummaryCsv(const std::vector<ControllerSummary>& rows, const std::stri
   std::ostringstream o;
   o << "controller,scenario,d0_m,cases,least_kj_per_km,most_kj_per_km,mean_kj_per_km,std_kj_per_km,"
        "mean_steady_kj_per_km,mean_cav_kj_per_km,mean_hdv_kj_per_km,collision_steps,collision_cases,"
-       "collision_ch_steps,constraint_violations,violation_cases,fallbacks,tube_flags,min_gap_m,min_ttc_s\n";
+       "collision_ch_steps,constraint_violations,violation_cases,fallbacks,tube_flags,min_gap_m,min_ttc_s,"
+       "mean_abs_rl_correction,p95_abs_rl_correction,frac_rl_correction_above_0.1\n";
   for (const auto& r : rows)
     o << r.controller << "," << r.scenario << "," << CsvNumber(r.d0) << "," << r.cases << "," << CsvNumber(r.least) << ","
       << CsvNumber(r.most) << "," << CsvNumber(r.mean) << "," << CsvNumber(r.std_dev) << "," << CsvNumber(r.mean_steady) << ","
       << CsvNumber(r.mean_cav) << "," << CsvNumber(r.mean_hdv) << "," << r.collision_steps << "," << r.collision_cases << ","
       << r.collision_ch_steps << "," << r.constraint_violations << "," << r.violation_cases << "," << r.fallbacks
-      << "," << r.tube_flags << "," << CsvNumber(r.min_gap) << "," << CsvNumber(r.min_ttc) << "\n";
+      << "," << r.tube_flags << "," << CsvNumber(r.min_gap) << "," << CsvNumber(r.min_ttc) << ","
+      << CsvNumber(r.rl_correction_mean) << "," << CsvNumber(r.rl_correction_p95) << ","
+      << CsvNumber(r.rl_correction_frac_above) << "\n";
   WriteFileAtomically(path, o.str());
 }
 
@@ -178,6 +193,17 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
     if (a && b)
       o << "`rmpc_rl` vs `rl` (d0 = " << Fixed(d0, 1) << " m): mean holistic differs by "
         << Fixed(100.0 * (a->mean - b->mean) / b->mean) << " % (paper: −0.84 %; the issue asks |·| ≤ 2 %)\n\n";
+  }
+
+  if (std::any_of(rows.begin(), rows.end(), [](const ControllerSummary& r) { return std::isfinite(r.rl_correction_mean); })) {
+    o << "## Intervention: |u_s − u_L| (certified input vs the RL action), objective `" << config.mpc.objective
+      << "`\n\n| controller | d0 (m) | mean (m/s²) | p95 (m/s², mean over cases) | steps above "
+      << kInterventionThreshold << " m/s² |\n|---|---|---|---|---|\n";
+    for (const auto& r : rows)
+      if (std::isfinite(r.rl_correction_mean))
+        o << "| " << r.controller << " | " << Fixed(r.d0, 1) << " | " << Fixed(r.rl_correction_mean, 3) << " | "
+          << Fixed(r.rl_correction_p95, 3) << " | " << Fixed(100.0 * r.rl_correction_frac_above, 1) << " % |\n";
+    o << "\n";
   }
 
   o << "## Safety\n\n";

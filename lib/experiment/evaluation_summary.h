@@ -25,6 +25,9 @@ struct ControllerSummary {
   int fallbacks = 0, tube_flags = 0;
   double min_gap = 0.0, min_ttc = 0.0;         ///< over all cases, m / s
   double cert_ms_mean = 0.0, cert_ms_max = 0.0;  ///< mean over cases of the case mean; max of maxima
+  /// |u_s − u_L| (NaN: no RL action): mean over all steps, the cases' p95 averaged over
+  /// cases, share of all steps above kInterventionThreshold
+  double rl_correction_mean = 0.0, rl_correction_p95 = 0.0, rl_correction_frac_above = 0.0;
 };
 
 /// The paper's Table IV values (SPEC §10), for the comparison column.

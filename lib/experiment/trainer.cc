@@ -19,6 +19,7 @@
 #include "lib/experiment/checksum.h"
 #include "lib/experiment/constraint_check.h"
 #include "lib/experiment/episode_record.h"
+#include "lib/experiment/intervention_stats.h"
 #include "lib/experiment/metrics_log.h"
 #include "lib/experiment/policy_export.h"
 #include "lib/experiment/progress_reporter.h"
@@ -55,7 +56,7 @@ constexpr std::uint64_t kTrainerStream = 1000002;
 struct EnvAccumulator {
   double r_c = 0, r_h = 0, r_t = 0, r_s = 0;
   int violations = 0, fallbacks = 0, tube_flags = 0, steps = 0;
-  double correction_sum = 0, cert_ms_sum = 0, cert_ms_max = 0;
+  double cert_ms_sum = 0, cert_ms_max = 0;
   // Global loss sums when the episode started (the episode's mean is the difference).
   double critic_sum0 = 0, actor_sum0 = 0, q_sum0 = 0;
   std::int64_t critic_n0 = 0, actor_n0 = 0;
@@ -117,6 +118,7 @@ struct Trainer::State {
   std::vector<std::uint8_t> active;
   std::vector<std::int64_t> exploration_index;
   std::vector<EnvAccumulator> acc;
+  std::vector<std::vector<double>> corrections;  // per env: |u_s − u_L| of each step so far
 
   // Buffers reused by every step (no allocation in the loop).
   std::vector<float> obs, actions_f, next_obs_f;
@@ -218,6 +220,7 @@ void Trainer::State::Build() {
   active.assign(E, 0);
   exploration_index.assign(E, 0);
   acc.assign(E, EnvAccumulator{});
+  corrections.assign(E, {});
 }
 
 void Trainer::State::StartEpisode(int env) {
@@ -229,6 +232,7 @@ void Trainer::State::StartEpisode(int env) {
   active[e] = 1;
   exploration_index[e] = episodes_started++;
   acc[e] = EnvAccumulator{};
+  corrections[e].clear();
   acc[e].critic_sum0 = critic_sum;
   acc[e].critic_n0 = critic_n;
   acc[e].actor_sum0 = actor_sum;
@@ -269,7 +273,10 @@ void Trainer::State::FinishEpisode(int env, const EpisodeSummary& s) {
   r.constraint_violations = a.violations;
   r.fallbacks = a.fallbacks;
   r.tube_flags = a.tube_flags;
-  r.mean_abs_rl_correction = a.steps > 0 ? a.correction_sum / a.steps : 0.0;
+  const InterventionStats iv = SummariseInterventions(corrections[e]);
+  r.mean_abs_rl_correction = iv.mean;
+  r.p95_abs_rl_correction = iv.p95;
+  r.frac_rl_correction_above = iv.frac_above;
   r.cert_ms_mean = a.steps > 0 ? a.cert_ms_sum / a.steps : 0.0;
   r.cert_ms_max = a.cert_ms_max;
   const std::int64_t cn = critic_n - a.critic_n0, an = actor_n - a.actor_n0;
@@ -298,6 +305,7 @@ std::string Trainer::State::TrainerBytes() const {
   io::WriteVector(w, active);
   io::WriteVector(w, exploration_index);
   io::WriteVector(w, acc);
+  for (const auto& c : corrections) io::WriteVector(w, c);
   return w.str();
 }
 
@@ -318,6 +326,8 @@ void Trainer::State::LoadTrainerBytes(const std::string& bytes) {
   io::ReadVector(r, &active, kSection);
   io::ReadVector(r, &exploration_index, kSection);
   io::ReadVector(r, &acc, kSection);
+  corrections.assign(E, {});
+  for (auto& c : corrections) io::ReadVector(r, &c, kSection);
   if (active.size() != static_cast<std::size_t>(E) || exploration_index.size() != active.size() ||
       acc.size() != active.size() || !io::AtEnd(r)) {
     throw std::runtime_error("checkpoint section 'trainer' is inconsistent");
@@ -418,7 +428,12 @@ Trainer::Trainer(const ExperimentConfig& config, const TrainerOptions& options)
       std::vector<std::string>{"exploration_index", "env", "k", "status", "qp", "plan_age", "x1", "x2", "u_rl",
                                "u_safe", "x1_next", "x2_next", "violation", "tube_flag"});
   if (s.config.train.validation.enabled()) {
-    s.validation = std::make_unique<ValidationTracker>(s.config, s.pool, s.run->root());
+    const ValidationConfig& vc = s.config.train.validation;
+    LeaderPoolPtr pool = s.pool;
+    if (vc.own_leader)
+      pool = std::make_shared<const LeaderPool>(LoadLeaderPool(vc.leader, ResolveDataDir(s.config), s.config.world.dynamics.tau,
+                                                               static_cast<std::uint64_t>(s.config.seed)));
+    s.validation = std::make_unique<ValidationTracker>(s.config, pool, s.run->root());
   }
   if (!options.resume) {
     s.StartFresh();
@@ -558,7 +573,7 @@ TrainResult Trainer::Run() {
       const bool violation =
           !InStateSet(s.config.mpc, info.x_after) || !InInputSet(s.config.mpc, info.u_applied);
       if (violation) ++a.violations;
-      a.correction_sum += std::abs(s.u_safe[e] - s.u_rl[e]);
+      s.corrections[e].push_back(std::abs(s.u_safe[e] - s.u_rl[e]));
       if (s.certify) {
         const CertifiedAction& c = s.certified[e];
         a.fallbacks += c.fallback ? 1 : 0;

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
+#include <stdexcept>
 #include <sstream>
 
 #include "lib/world/random.h"
@@ -218,7 +220,7 @@ LeaderProfile GenerateSyntheticLeader(const SyntheticLeaderConfig& c, double tau
 }
 
 std::string LeaderFilePath(const LeaderConfig& c, const std::string& data_dir) {
-  if (c.source == "synthetic") return {};
+  if (c.source == "synthetic" || c.source == "pool") return {};
   std::string rel = c.file;
   if (rel.empty()) {
     if (c.source == "ngsim_events") rel = "ngsim_i80_events/events.csv";
@@ -229,14 +231,85 @@ std::string LeaderFilePath(const LeaderConfig& c, const std::string& data_dir) {
   return data_dir + "/" + rel;
 }
 
+std::string LeaderSourceOfPath(const std::string& rel) {
+  if (rel.find("drive_cycles") != std::string::npos) return "drive_cycle";
+  if (rel.find("platoons") != std::string::npos) return "ngsim_platoons";
+  if (rel.find("events") != std::string::npos) return "ngsim_events";
+  throw std::invalid_argument("cannot tell the leader source of '" + rel +
+                              "' (expected a path under drive_cycles/, ngsim_i80_platoons/ or ngsim_i80_events/)");
+}
+
+namespace {
+
+/// Consecutive pieces of `length` s of `p` from `start` (a shorter rest is dropped).
+std::vector<LeaderProfile> Pieces(const LeaderProfile& p, double start, double length) {
+  std::vector<LeaderProfile> out;
+  for (double t = start; t + length <= p.duration() + 1e-9; t += length) out.push_back(WindowProfile(p, t, length));
+  return out;
+}
+
+LeaderPool LoadMixedPool(const LeaderConfig& c, const std::string& data_dir, double tau, std::uint64_t seed) {
+  const double L = c.window_length;
+  std::vector<LeaderProfile> parts;
+  auto add = [&](std::vector<LeaderProfile> pieces, const std::string& what) {
+    for (std::size_t j = 0; j < pieces.size(); ++j) {
+      pieces[j].source = what + " part " + std::to_string(j);
+      parts.push_back(std::move(pieces[j]));
+    }
+  };
+  for (const std::string& file : c.pool_files) {
+    LeaderConfig one;
+    one.source = LeaderSourceOfPath(file);
+    one.file = file;
+    one.split = c.split;
+    LeaderPool loaded = LoadLeaderPool(one, data_dir, tau, seed);
+    const std::string name = std::filesystem::path(file).filename().string();
+    if (one.source == "ngsim_events") {
+      // Events are 15–50 s: stitch consecutive ones until a group lasts L s.
+      std::vector<LeaderProfile> group, stitched;
+      double length = 0.0;
+      std::string ids;
+      for (LeaderProfile& e : loaded.profiles) {
+        length += e.duration();
+        ids += (ids.empty() ? "" : ",") + std::to_string(e.id);
+        group.push_back(std::move(e));
+        if (length + 1e-9 < L) continue;
+        LeaderProfile s = WindowProfile(StitchProfiles(group, c.stitch_blend, 0), 0.0, L);
+        s.source = "ngsim_events:" + name + " events " + ids;
+        parts.push_back(std::move(s));
+        group.clear();
+        ids.clear();
+        length = 0.0;
+      }
+    } else {
+      for (const LeaderProfile& p : loaded.profiles)
+        add(Pieces(p, c.window_start, L), one.source + ":" + name + (loaded.size() > 1 ? " " + std::to_string(p.id) : ""));
+    }
+  }
+  for (int i = 0; i < c.pool_synthetic; ++i)
+    add(Pieces(GenerateSyntheticLeader(c.synthetic, tau, seed, i), c.window_start, L), "synthetic " + std::to_string(i));
+  if (parts.empty()) throw std::invalid_argument("world.leader: source 'pool' gave no profile of window_length " + std::to_string(L) + " s");
+  LeaderPool pool;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    parts[i].id = static_cast<int>(i);
+    pool.profiles.push_back(std::move(parts[i]));
+  }
+  return pool;
+}
+
+}  // namespace
+
 LeaderPool LoadLeaderPool(const LeaderConfig& c, const std::string& data_dir, double tau,
                           std::uint64_t seed) {
+  if (c.source == "pool") return LoadMixedPool(c, data_dir, tau, seed);
   std::vector<LeaderProfile> all;
   const std::string path = LeaderFilePath(c, data_dir);
   if (c.source == "synthetic") {
     for (int i = 0; i < c.pool_size; ++i) all.push_back(GenerateSyntheticLeader(c.synthetic, tau, seed, i));
   } else if (c.source == "ngsim_events") {
     all = LoadNgsimEventLeaders(path, tau);
+    all.erase(std::remove_if(all.begin(), all.end(), [&](const LeaderProfile& p) { return !c.split.Keeps(p.id); }),
+              all.end());
   } else if (c.source == "ngsim_platoons") {
     all = LoadNgsimPlatoonLeaders(path, tau);
   } else if (c.source == "drive_cycle") {

@@ -61,11 +61,23 @@ LeaderProfile GenerateSyntheticLeader(const SyntheticLeaderConfig& config, doubl
 /// The pool a world draws its leaders from, as LeaderConfig describes it: the source
 /// (synthetic: `pool_size` profiles seeded from `seed`, ids 0…), relative `file` under
 /// `data_dir` (empty: the source's standard file), id selection (`ids`, in that order;
-/// unknown ids throw) and the window [window_start, window_start + window_length].
+/// unknown ids throw; NGSIM events also by `split`) and the window [window_start,
+/// window_start + window_length].
+///
+/// Source "pool" (training over many leaders): L = window_length. NGSIM events (those the
+/// split keeps, in file order) are stitched, stitch_blend s at each junction, into
+/// consecutive groups of at least L s, each cut to L; every other profile (drive cycle,
+/// platoon leader, `pool_synthetic` synthetic profiles) is cut from window_start into
+/// consecutive pieces of L s. A rest shorter than L is dropped (an episode never runs past
+/// its leader). Profiles get ids 0, 1, … and a `source` naming file and part.
 LeaderPool LoadLeaderPool(const LeaderConfig& config, const std::string& data_dir, double tau,
                           std::uint64_t seed);
 
-/// The file LoadLeaderPool reads for this config (empty for synthetic).
+/// The leader source of a data file from its path: drive_cycles/… → "drive_cycle",
+/// …platoons… → "ngsim_platoons", …events… → "ngsim_events"; throws otherwise.
+std::string LeaderSourceOfPath(const std::string& relative_path);
+
+/// The file LoadLeaderPool reads for this config (empty for synthetic and pool).
 std::string LeaderFilePath(const LeaderConfig& config, const std::string& data_dir);
 
 }  // namespace ecodrive

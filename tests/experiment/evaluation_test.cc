@@ -21,6 +21,8 @@
 #include "lib/experiment/evaluation.h"
 #include "lib/experiment/evaluation_cases.h"
 #include "lib/experiment/evaluation_summary.h"
+#include "lib/experiment/intervention_stats.h"
+#include "lib/experiment/recorded_follower.h"
 #include "lib/experiment/trainer.h"
 
 namespace ecodrive {
@@ -308,16 +310,68 @@ TEST(EvaluationMetrics, HandMadeTrace) {
   EXPECT_EQ(r.fallbacks, 1);
   EXPECT_DOUBLE_EQ(r.min_ttc, 19.0 / 4.0);
   EXPECT_DOUBLE_EQ(r.mean_abs_rl_correction, 1.0);
+  EXPECT_DOUBLE_EQ(r.p95_abs_rl_correction, 1.0);
+  EXPECT_DOUBLE_EQ(r.frac_rl_correction_above, 1.0);
   // Steady part (k ≥ 1): CAV 2 steps × 1000 W × 0.5 s over 20 − (6 − 0) m; HDV 2 × 500 × 0.5 J
   // over 18 − (−4 − (−10)) m.
   EXPECT_DOUBLE_EQ(r.cav_kj_per_km_steady, 1000.0 / 14.0);
   EXPECT_DOUBLE_EQ(r.hdv_kj_per_km_steady, 500.0 / 12.0);
 }
 
+TEST(InterventionStats, HandComputedMeanPercentileAndShare) {
+  // Finite values 0, 0.05, 0.2, 0.3: mean 0.1375; two of four above 0.1; p95 at position
+  // 0.95·3 = 2.85 between 0.2 and 0.3: 0.285 (numpy.percentile gives the same).
+  const InterventionStats s = SummariseInterventions({0.3, std::nan(""), 0.0, 0.2, 0.05});
+  EXPECT_EQ(s.steps, 4);
+  EXPECT_DOUBLE_EQ(s.mean, 0.1375);
+  EXPECT_DOUBLE_EQ(s.frac_above, 0.5);
+  EXPECT_NEAR(s.p95, 0.285, 1e-15);
+  // Exactly at the threshold is not above it; one value is its own percentile.
+  const InterventionStats one = SummariseInterventions({kInterventionThreshold});
+  EXPECT_EQ(one.frac_above, 0.0);
+  EXPECT_EQ(one.p95, kInterventionThreshold);
+  EXPECT_TRUE(std::isnan(SummariseInterventions({std::nan("")}).mean));
+}
+
 /// Motor power of SPEC §4 (written out here independently of lib/world/energy).
 double SpecPower(double v, double a) {
   return 110.3 + 422.9 * v - 0.0279 * v * v + 0.3557 * v * v * v + 1213 * a + 2484 * v * a + 1.374 * v * v * a +
          2911 * a * a + 25.19 * v * a * a;
+}
+
+TEST(RecordedFollower, EnergyOfTheRecordThroughTheSpecModel) {
+  // 0.1 s record: 10 s at 10 m/s, then 0.5 m/s² for 10 s (to 15 m/s). At τ = 0.5 the
+  // resampled speeds are exact, a = 0 for k < 20 and 0.5 after; distance per step is the
+  // trapezoid. The steady part (transient 5 s) starts at k0 = 10.
+  CarFollowingPair pair;
+  for (int i = 0; i <= 200; ++i) {
+    const double t = 0.1 * i;
+    pair.t_s.push_back(t);
+    pair.v_follower.push_back(t <= 10.0 ? 10.0 : 10.0 + 0.5 * (t - 10.0));
+    pair.v_leader.push_back(12.0);
+    pair.gap_m.push_back(i == 0 ? 17.5 : 20.0);
+  }
+  const double tau = 0.5;
+  double e_all = 0.0, d_all = 0.0, e_st = 0.0, d_st = 0.0;
+  for (int k = 0; k < 40; ++k) {
+    const double v0 = k <= 20 ? 10.0 : 10.0 + 0.5 * tau * (k - 20), v1 = k + 1 <= 20 ? 10.0 : 10.0 + 0.5 * tau * (k - 19);
+    const double a = k < 20 ? 0.0 : 0.5;
+    e_all += SpecPower(v0, a) * tau;
+    d_all += 0.5 * (v0 + v1) * tau;
+    if (k >= 10) {
+      e_st += SpecPower(v0, a) * tau;
+      d_st += 0.5 * (v0 + v1) * tau;
+    }
+  }
+  const RecordedFollower r = MeasureRecordedFollower(pair, EnergyModel(), tau, 40, 5.0);
+  EXPECT_DOUBLE_EQ(r.gap0_m, 17.5);
+  EXPECT_DOUBLE_EQ(r.speed0, 10.0);
+  EXPECT_NEAR(r.kj_per_km, e_all / d_all, 1e-9 * e_all / d_all);
+  EXPECT_NEAR(r.kj_per_km_steady, e_st / d_st, 1e-9 * e_st / d_st);
+  // Fewer steps than the record: only those; a transient longer than the case: NaN.
+  const RecordedFollower first = MeasureRecordedFollower(pair, EnergyModel(), tau, 10, 20.0);
+  EXPECT_NEAR(first.kj_per_km, SpecPower(10.0, 0.0) / 10.0, 1e-9);
+  EXPECT_TRUE(std::isnan(first.kj_per_km_steady));
 }
 
 class EvaluationEndToEnd : public ::testing::Test {

@@ -221,6 +221,20 @@ TEST(Trainer, CertifiedTrainingHasNoConstraintViolationOrCollision) {
   }
   const auto corr = Column(out.metrics, "mean_abs_rl_correction");
   EXPECT_GT(*std::max_element(corr.begin(), corr.end()), 0.0) << "the certifier never changed an action";
+  // Per episode: some step is above 0.1 m/s² whenever p95 is, and none is when the mean
+  // exceeds 0.1 only if one does.
+  const auto p95 = Column(out.metrics, "p95_abs_rl_correction"), frac = Column(out.metrics, "frac_rl_correction_above_0.1");
+  ASSERT_EQ(p95.size(), corr.size());
+  for (std::size_t i = 0; i < corr.size(); ++i) {
+    EXPECT_GE(frac[i], 0.0);
+    EXPECT_LE(frac[i], 1.0);
+    if (p95[i] > 0.1) {
+      EXPECT_GT(frac[i], 0.0);
+    }
+    if (frac[i] == 0.0) {
+      EXPECT_LE(corr[i], 0.1);
+    }
+  }
   fs::remove_all(a);
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -104,6 +105,82 @@ TEST(Loaders, LeaderPoolSelectionAndWindow) {
   cycle.source = "drive_cycle";
   cycle.file = "drive_cycles/us06.csv";
   EXPECT_EQ(LoadLeaderPool(cycle, kData, 0.5, 1).size(), 1);
+}
+
+TEST(IdSplit, KeepsResiduesOnly) {
+  IdSplit s;
+  EXPECT_TRUE(s.Keeps(7));  // modulus 0: everything
+  s.modulus = 5;
+  s.residues = {0, 2};
+  EXPECT_TRUE(s.Keeps(10));
+  EXPECT_TRUE(s.Keeps(12));
+  EXPECT_FALSE(s.Keeps(13));
+  EXPECT_TRUE(s.Keeps(-3));  // −3 mod 5 = 2
+}
+
+// A data directory made for the test: 4 events of 4 s (ids 0..3, speeds 1, 2, 3, 4 m/s) and
+// a 10 s drive cycle at 5 m/s.
+std::string PoolDataDir() {
+  const std::string dir = std::string(ECODRIVE_BINARY_DIR) + "/world_test_pool";
+  std::filesystem::create_directories(dir + "/ngsim_i80_events");
+  std::filesystem::create_directories(dir + "/drive_cycles");
+  std::ofstream ev(dir + "/ngsim_i80_events/events.csv");
+  ev << "event_id,k,t_s,spacing_m,v_follower_mps,dv_mps,v_leader_mps\n";
+  for (int e = 0; e < 4; ++e)
+    for (int k = 0; k <= 40; ++k) ev << e << "," << k << "," << 0.1 * k << ",10,1,0," << (e + 1) << "\n";
+  std::ofstream cy(dir + "/drive_cycles/flat.csv");
+  cy << "time_s,speed_mps\n";
+  for (int t = 0; t <= 10; ++t) cy << t << ",5\n";
+  return dir;
+}
+
+TEST(Loaders, MixedPoolStitchesSplitEventsAndCutsPieces) {
+  const std::string dir = PoolDataDir();
+  LeaderConfig c;
+  c.source = "pool";
+  c.pool_files = {"ngsim_i80_events/events.csv", "drive_cycles/flat.csv"};
+  c.split.modulus = 2;
+  c.split.residues = {0};  // events 0 and 2
+  c.window_length = 3.0;
+  c.stitch_blend = 1.0;
+  c.pool_synthetic = 1;
+  c.synthetic.duration = 7.0;
+  const LeaderPool pool = LoadLeaderPool(c, dir, 0.5, 1);
+  // Events 0 and 2 each last 4 s ≥ 3 s: one group each, cut to 3 s (7 samples). The cycle
+  // (10 s) gives pieces [0, 3], [3, 6], [6, 9]; the synthetic leader (7 s) [0, 3], [3, 6].
+  ASSERT_EQ(pool.size(), 2 + 3 + 2);
+  for (int i = 0; i < pool.size(); ++i) {
+    EXPECT_EQ(pool.profiles[i].id, i);
+    EXPECT_EQ(pool.profiles[i].size(), 7);
+  }
+  EXPECT_DOUBLE_EQ(pool.profiles[0].speed[3], 1.0);  // event 0
+  EXPECT_DOUBLE_EQ(pool.profiles[1].speed[3], 3.0);  // event 2 (1 and 3 are not in the split)
+  EXPECT_NE(pool.profiles[1].source.find("events 2"), std::string::npos) << pool.profiles[1].source;
+  for (int i = 2; i < 5; ++i) EXPECT_DOUBLE_EQ(pool.profiles[i].speed[0], 5.0);
+  EXPECT_NE(pool.profiles[6].source.find("synthetic"), std::string::npos);
+  // Events shorter than the window are stitched: 3 events of 4 s for a 10 s window, with the
+  // speed continuous at each junction.
+  c.split = IdSplit{};
+  c.pool_files = {"ngsim_i80_events/events.csv"};
+  c.pool_synthetic = 0;
+  c.window_length = 10.0;
+  const LeaderPool stitched = LoadLeaderPool(c, dir, 0.5, 1);
+  ASSERT_EQ(stitched.size(), 1);  // events 0, 1, 2 (12 s) → one 10 s profile; event 3 alone is too short
+  EXPECT_EQ(stitched.profiles[0].size(), 21);
+  EXPECT_DOUBLE_EQ(stitched.profiles[0].speed[0], 1.0);
+  EXPECT_DOUBLE_EQ(stitched.profiles[0].speed[8], 1.0);  // t = 4 s: the junction keeps event 0's speed
+  EXPECT_DOUBLE_EQ(stitched.profiles[0].speed[11], 2.0);  // 1.5 s after it, past the 1 s blend
+  c.window_length = 100.0;
+  EXPECT_THROW(LoadLeaderPool(c, dir, 0.5, 1), std::invalid_argument);
+  // The plain ngsim_events source applies the split too.
+  LeaderConfig ev;
+  ev.source = "ngsim_events";
+  ev.file = "ngsim_i80_events/events.csv";
+  ev.split.modulus = 4;
+  ev.split.residues = {3};
+  const LeaderPool one = LoadLeaderPool(ev, dir, 0.5, 1);
+  ASSERT_EQ(one.size(), 1);
+  EXPECT_EQ(one.profiles[0].id, 3);
 }
 
 TEST(Loaders, BrokenFilesNameFileLineColumn) {
