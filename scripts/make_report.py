@@ -7,7 +7,7 @@
 
 Figures (PNG, in OUT/figures): tube trajectory in (x1, x2) with the constraint lines, the
 tightened set and the nominal plan; PV/CAV/HDV speeds per controller; RL action vs
-certified action; training reward curves (mean and spread over seeds); validation curves
+certified action; intervention |u_s - u_L| per evaluation; training reward curves (mean and spread over seeds); validation curves
 (train.validation) with the chosen policy; holistic energy
 distributions per controller; HDV energy distributions for scenarios A/B/C; calibrated T
 distribution; T-hat over time against the true T. OUT/report.md embeds them next to the
@@ -217,6 +217,37 @@ def fig_actions(ev, out_dir, made, notes):
         ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel("time (s)")
     savefig(fig, out_dir, "rl_vs_certified_action.png", made)
+
+
+def fig_intervention(evs, out_dir, made, notes):
+    """|u_s - u_L| per (evaluation, controller with an RL action): mean over all steps, the
+    cases' p95 averaged over cases, share of steps above 0.1 m/s^2 (summary.md's definition)."""
+    bars = []  # (label, mean, p95, frac)
+    for ev in evs:
+        if not ev.cases or "p95_abs_rl_correction" not in ev.cases[0]:
+            continue
+        name = os.path.basename(os.path.normpath(ev.path))
+        for c in ev.controllers:
+            rows = [r for r in ev.rows(c) if np.isfinite(r["mean_abs_rl_correction"])]
+            if not rows:
+                continue
+            w = col(rows, "steps")
+            bars.append(("%s\n%s" % (name, c), float(np.sum(col(rows, "mean_abs_rl_correction") * w) / np.sum(w)),
+                         float(np.mean(col(rows, "p95_abs_rl_correction"))),
+                         float(np.sum(col(rows, "frac_rl_correction_above_0.1") * w) / np.sum(w)), c))
+    if not bars:
+        notes.append("intervention: no evaluation with an RL action and the p95 / share columns")
+        return
+    fig, axes = plt.subplots(1, 3, figsize=(max(9, 1.2 * len(bars) * 3), 3.4))
+    x = np.arange(len(bars))
+    for ax, k, title in zip(axes, (1, 2, 3), (r"mean $|u_s-u_L|$ (m/s$^2$)", r"p95 $|u_s-u_L|$ (m/s$^2$)",
+                                               r"share of steps above 0.1 m/s$^2$")):
+        ax.bar(x, [b[k] for b in bars], color=[color(b[4]) for b in bars])
+        ax.set_xticks(x)
+        ax.set_xticklabels([b[0] for b in bars], fontsize=6, rotation=60, ha="right")
+        ax.set_title(title, fontsize=9)
+        ax.grid(alpha=0.3, axis="y")
+    savefig(fig, out_dir, "intervention.png", made)
 
 
 def smooth(y, w):
@@ -503,6 +534,7 @@ def main():
     fig_tube(main_ev, fig_dir, made, notes)
     fig_velocity(main_ev, fig_dir, made, notes)
     fig_actions(main_ev, fig_dir, made, notes)
+    fig_intervention(evs + scen, fig_dir, made, notes)
     fig_training(a.runs, fig_dir, made, notes)
     fig_validation(a.runs, fig_dir, made, notes)
     fig_energy(main_ev, fig_dir, made, notes)
@@ -515,6 +547,8 @@ def main():
         "x̄ ⊕ Z (shaded), constraint lines of X (solid) and X̄ (dotted).",
         "velocity_profiles.png": "PV / CAV / HDV speeds per controller (named case).",
         "rl_vs_certified_action.png": "RL action u_L against the applied, certified action u_s.",
+        "intervention.png": "How far the applied input is from the RL action: mean and p95 |u_s − u_L| and the "
+        "share of steps above 0.1 m/s², per evaluation and controller.",
         "training_rewards.png": "Training reward curves, mean and spread over seeds.",
         "validation_curves.png": "Validation (100 training drivers, fixed disturbances) of the deterministic "
         "policy during training; the dot is the policy kept as best_policy.pt.",

@@ -66,6 +66,9 @@ struct EvalConfig {
   /// run beyond their recorded leader.
   int episode_steps = 300;
   double gap_pc = 15.0;  ///< s_pc(0), m (SPEC §7: evaluation starts at 15 m)
+  /// Initial CAV state: "gap_pc" (s_pc(0) = gap_pc, v_c(0) from world.initial) or, per_event
+  /// only, "recorded_follower" (the recorded follower's gap and speed at the event's start).
+  std::string start = "gap_pc";
   /// Run every case at each of these standstill distances d0 (m); empty: world's d0.
   /// E.g. [0, 3]: the paper's formulation beside the safe one (SPEC §2).
   std::vector<double> standstill_distances;
@@ -95,6 +98,8 @@ struct EvalConfig {
     v.Field("leader_window_length", leader_window_length, NonNegative());
     v.Field("episode_steps", episode_steps, NonNegative());
     v.Field("gap_pc", gap_pc, Positive());
+    v.Choice("start", start, {"gap_pc", "recorded_follower"});
+    v.Check(start != "recorded_follower" || protocol == "per_event", "start", "protocol per_event for start 'recorded_follower'");
     v.Field("standstill_distances", standstill_distances, NonNegative());
     v.Field("transient_s", transient_s, NonNegative());
     v.Field("seed", seed, NonNegative());

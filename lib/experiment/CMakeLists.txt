@@ -41,6 +41,7 @@ target_link_libraries(ecodrive_experiment
   PUBLIC ecodrive_env ecodrive_config ecodrive_distributed ecodrive_world ecodrive_safety ecodrive_rl ecodrive_torch ${CMAKE_DL_LIBS}
   PRIVATE ecodrive_core ecodrive_warnings)
 # evaluation: cases, runner, Table IV summary (evaluation engineer)
-target_sources(ecodrive_experiment PRIVATE evaluation_cases.cc evaluation.cc evaluation_summary.cc case_result_bytes.cc)
+target_sources(ecodrive_experiment PRIVATE evaluation_cases.cc evaluation.cc evaluation_summary.cc case_result_bytes.cc
+  recorded_follower.cc)
 # sweeps: jobs of a sweep file over the ranks, their ledger and the tables over seeds
 target_sources(ecodrive_experiment PRIVATE sweep_spec.cc sweep_ledger.cc sweep_runner.cc sweep_aggregate.cc)

@@ -49,6 +49,8 @@ void VisitFields(Row& r, F&& f) {
   f(r.frac_rl_correction_above);
   f(r.mean_abs_T_error);
   f(r.final_T_hat);
+  f(r.recorded_follower_kj_per_km);
+  f(r.recorded_follower_kj_per_km_steady);
 }
 
 struct Writer {

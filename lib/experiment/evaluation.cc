@@ -186,7 +186,9 @@ std::vector<std::string> CaseResult::Columns() {
           "p95_abs_rl_correction",
           "frac_rl_correction_above_0.1",
           "mean_abs_T_error_s",
-          "final_T_hat_s"};
+          "final_T_hat_s",
+          "recorded_follower_kj_per_km",
+          "recorded_follower_kj_per_km_steady"};
 }
 
 std::vector<std::string> CaseResult::Values() const {
@@ -225,7 +227,9 @@ std::vector<std::string> CaseResult::Values() const {
           CsvNumber(p95_abs_rl_correction),
           CsvNumber(frac_rl_correction_above),
           CsvNumber(mean_abs_T_error),
-          CsvNumber(final_T_hat)};
+          CsvNumber(final_T_hat),
+          CsvNumber(recorded_follower_kj_per_km),
+          CsvNumber(recorded_follower_kj_per_km_steady)};
 }
 
 CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& x_final,
@@ -466,7 +470,8 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
         cfg.world.scenario = spec.scenario;
         cfg.world.episode_steps = ec.steps;
         cfg.world.dynamics.standstill_distance = d0s[static_cast<std::size_t>(job.d0)];
-        cfg.world.initial.gap_pc = config.eval.gap_pc;
+        const double gap_pc0 = std::isnan(ec.gap_pc0) ? config.eval.gap_pc : ec.gap_pc0;
+        cfg.world.initial.gap_pc = gap_pc0;
         cfg.mpc.threads = 1;  // parallelism is over cases
         auto& ctrl = controllers[{job.controller, job.d0}];
         if (!ctrl) {
@@ -482,7 +487,8 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
         EpisodeRunOptions ro;
         ro.reset_options.profile_index = ec.profile_index;
         ro.reset_options.time_headway = ec.time_headway;
-        ro.reset_options.gap_pc = config.eval.gap_pc;
+        ro.reset_options.gap_pc = gap_pc0;
+        ro.reset_options.speed_c = ec.speed_c0;
         PredictionRecorder recorder(*ctrl);
         EpisodeTrace trace = RunEpisode(world, 0, recorder, ro);
         CaseMetricContext ctx;
@@ -497,6 +503,8 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
         row.event_id = ec.event_id;
         row.time_headway = ec.time_headway;
         row.seed = ec.seed;
+        row.recorded_follower_kj_per_km = ec.recorded_follower_kj_per_km;
+        row.recorded_follower_kj_per_km_steady = ec.recorded_follower_kj_per_km_steady;
         if (record[static_cast<std::size_t>(job.case_pos)]) {
           std::ostringstream name;
           name << SafeName(ec.name) << "__" << SafeName(spec.label);

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <map>
 #include <memory>
 #include <ostream>
 #include <sstream>
@@ -15,6 +16,7 @@
 #include "lib/config/config_loader.h"
 #include "lib/experiment/atomic_file.h"
 #include "lib/experiment/checksum.h"
+#include "lib/experiment/recorded_follower.h"
 #include "lib/world/leader_loaders.h"
 
 namespace ecodrive {
@@ -215,6 +217,9 @@ EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std
                      accepted.end());
     }
     const LeaderPool& p = *pool;
+    std::map<int, CarFollowingPair> pairs;  // the recorded followers
+    for (auto& pair : LoadNgsimEventPairs(DataPath(data_dir, e.calibration_file))) pairs[pair.event_id] = std::move(pair);
+    const EnergyModel energy(config.world.energy);
     for (int i : EvenlySpacedSubset(static_cast<int>(accepted.size()), e.max_cases)) {
       const auto& r = accepted[static_cast<std::size_t>(i)];
       EvaluationCase c;
@@ -226,6 +231,16 @@ EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std
       c.fit_rmse = r.fit_rmse;
       c.steps = CaseSteps(e, p.profiles[static_cast<std::size_t>(c.profile_index)], true);
       c.seed = CaseSeed(e, i);
+      const auto follower = pairs.find(r.event_id);
+      if (follower != pairs.end()) {
+        const RecordedFollower rf = MeasureRecordedFollower(follower->second, energy, tau, c.steps, e.transient_s);
+        c.recorded_follower_kj_per_km = rf.kj_per_km;
+        c.recorded_follower_kj_per_km_steady = rf.kj_per_km_steady;
+        if (e.start == "recorded_follower") {
+          c.gap_pc0 = rf.gap0_m;
+          c.speed_c0 = rf.speed0;
+        }
+      }
       set.cases.push_back(c);
     }
   } else {  // leaders

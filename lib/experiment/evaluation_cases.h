@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <iosfwd>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,14 @@ struct EvaluationCase {
   double fit_rmse = 0.0;     ///< spacing RMSE of the calibration, m (NaN: not calibrated)
   int steps = 0;             ///< episode length, steps of τ
   std::uint64_t seed = 0;    ///< world seed of the case
+  /// eval.start = recorded_follower: s_pc(0) and v_c(0) of the recorded follower (NaN:
+  /// eval.gap_pc and world.initial)
+  double gap_pc0 = std::numeric_limits<double>::quiet_NaN();
+  double speed_c0 = std::numeric_limits<double>::quiet_NaN();
+  /// per_event: the recorded follower's own consumption over the case's steps, whole and
+  /// after eval.transient_s (recorded_follower.h); NaN otherwise
+  double recorded_follower_kj_per_km = std::numeric_limits<double>::quiet_NaN();
+  double recorded_follower_kj_per_km_steady = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// All cases of one evaluation and what they were built from.

@@ -138,12 +138,21 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
     o << " drivers (IDM T calibrated to " << cs.calibration.size() << " NGSIM pairs of `" << e.calibration_file
       << "`; " << cs.calibrated_in_range << " with T in [" << e.time_headway_min << ", " << e.time_headway_max
       << "] s" << (e.max_cases > 0 ? ", evenly spaced subset" : "") << ")";
-  o << "; s_pc(0) = " << e.gap_pc << " m; HDV and PV noise " << (config.world.disturbance.enabled ? "on" : "off")
+  o << "; " << (e.start == "recorded_follower" ? std::string("CAV starts from the recorded follower's gap and speed")
+                                                 : "s_pc(0) = " + Fixed(e.gap_pc, 1) + " m")
+    << "; HDV and PV noise " << (config.world.disturbance.enabled ? "on" : "off")
     << "; case i uses seed " << e.seed << " + i for every controller (paired comparison)\n";
   o << "- Episode length: "
     << (e.episode_steps > 0 ? std::to_string(e.episode_steps) + " steps" : std::string("each leader's length"))
     << (cs.protocol == "paper" ? "" : " (never beyond the recorded leader)") << ", tau = "
-    << config.world.dynamics.tau << " s, MPC horizon N = " << config.mpc.horizon << "\n";
+    << config.world.dynamics.tau << " s, MPC horizon N = " << config.mpc.horizon << ", certification objective `"
+    << config.mpc.objective << "`\n";
+  if (std::any_of(result.controllers.begin(), result.controllers.end(), [](const ControllerSpec& c) { return !c.policy.empty(); })) {
+    o << "- Policies:";
+    for (const auto& c : result.controllers)
+      if (!c.policy.empty()) o << " `" << c.label << "` = `" << c.policy << "`";
+    o << "\n";
+  }
   o << "- Run: " << result.rows.size() << " episodes, " << result.steps << " steps on " << result.ranks << " rank(s) x " << result.threads
     << " threads in " << Fixed(result.wall_time_s, 1) << " s (calibration / case construction "
     << Fixed(result.calibration_time_s, 1) << " s)";
@@ -171,28 +180,75 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
   }
   o << "\n";
 
-  // Improvements over rmpc (the paper: rmpc_rl 10.88 % below rmpc).
+  // Improvements over rmpc (the paper: rmpc_rl 10.88 % below rmpc) and over a human in the
+  // CAV slot (idm_c), whole episode and steady state side by side.
   bool header = false;
   for (double d0 : result.standstill_distances) {
     const ControllerSummary* base = Find(rows, "rmpc", d0);
-    if (!base) continue;
+    const ControllerSummary* human = Find(rows, "idm_c", d0);
+    if (!base && !human) continue;
     for (const auto& r : rows) {
-      if (r.d0 != d0 || r.controller == "rmpc" || r.scenario == "A") continue;  // A: HDV only
+      if (r.d0 != d0 || r.scenario == "A") continue;  // A: HDV only
       if (!header) {
-        o << "## Mean holistic consumption relative to `rmpc`\n\n| controller | d0 (m) | below rmpc (%) |\n|---|---|---|\n";
+        o << "## Mean holistic consumption relative to `rmpc` and `idm_c` (whole episode / after " << e.transient_s
+          << " s)\n\n| controller | d0 (m) | below rmpc (%) | below rmpc after " << e.transient_s
+          << " s (%) | below idm_c (%) | below idm_c after " << e.transient_s << " s (%) |\n|---|---|---|---|---|---|\n";
         header = true;
       }
-      o << "| " << r.controller << " | " << Fixed(d0, 1) << " | " << Fixed(ImprovementPercent(base->mean, r.mean))
-        << (r.controller == "rmpc_rl" ? " (paper: 10.88)" : "") << " |\n";
+      auto below = [&](const ControllerSummary* b, bool steady) {
+        if (!b || b == &r) return std::string("–");
+        return Fixed(steady ? ImprovementPercent(b->mean_steady, r.mean_steady) : ImprovementPercent(b->mean, r.mean));
+      };
+      o << "| " << r.controller << " | " << Fixed(d0, 1) << " | " << below(base, false)
+        << (r.controller == "rmpc_rl" && base ? " (paper: 10.88)" : "") << " | " << below(base, true) << " | "
+        << below(human, false) << " | " << below(human, true) << " |\n";
     }
   }
   if (header) o << "\n";
+  // The recorded human follower of each event (per_event): the CAV's own consumption against
+  // the follower's through the same EV model (A: the simulated HDV in that slot).
+  if (std::any_of(result.rows.begin(), result.rows.end(),
+                  [](const CaseResult& r) { return std::isfinite(r.recorded_follower_kj_per_km); })) {
+    o << "## Against the recorded human follower, kJ/km of the vehicle in the follower (CAV) slot\n\n"
+      << "The recorded follower's speeds are resampled to tau = " << config.world.dynamics.tau
+      << " s by linear interpolation (as the leaders) and differentiated as forward differences over tau, the same "
+         "integration as every simulated vehicle; cases without a record are left out. Scenario A: the simulated "
+         "IDM driver in that slot.\n\n| controller | d0 (m) | cases | mean | recorded follower | below it (%) | mean after "
+      << e.transient_s << " s | recorded after " << e.transient_s << " s | below it (%) |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& spec : result.controllers)
+      for (double d0 : result.standstill_distances) {
+        double own = 0.0, rec = 0.0, own_s = 0.0, rec_s = 0.0;
+        int n = 0, n_s = 0;
+        for (const auto& r : result.rows) {
+          if (r.controller != spec.label || r.d0 != d0 || !std::isfinite(r.recorded_follower_kj_per_km)) continue;
+          const bool a = r.scenario == "A";
+          own += a ? r.hdv_kj_per_km : r.cav_kj_per_km;
+          rec += r.recorded_follower_kj_per_km;
+          ++n;
+          const double steady = a ? r.hdv_kj_per_km_steady : r.cav_kj_per_km_steady;
+          if (std::isfinite(steady) && std::isfinite(r.recorded_follower_kj_per_km_steady)) {
+            own_s += steady;
+            rec_s += r.recorded_follower_kj_per_km_steady;
+            ++n_s;
+          }
+        }
+        if (n == 0) continue;
+        o << "| " << spec.label << " | " << Fixed(d0, 1) << " | " << n << " | " << Fixed(own / n) << " | " << Fixed(rec / n)
+          << " | " << Fixed(ImprovementPercent(rec / n, own / n)) << " | "
+          << (n_s > 0 ? Fixed(own_s / n_s) + " | " + Fixed(rec_s / n_s) + " | " + Fixed(ImprovementPercent(rec_s / n_s, own_s / n_s))
+                      : std::string("– | – | –"))
+          << " |\n";
+      }
+    o << "\n";
+  }
   for (double d0 : result.standstill_distances) {
     const ControllerSummary* a = Find(rows, "rmpc_rl", d0);
     const ControllerSummary* b = Find(rows, "rl", d0);
     if (a && b)
       o << "`rmpc_rl` vs `rl` (d0 = " << Fixed(d0, 1) << " m): mean holistic differs by "
-        << Fixed(100.0 * (a->mean - b->mean) / b->mean) << " % (paper: −0.84 %; the issue asks |·| ≤ 2 %)\n\n";
+        << Fixed(100.0 * (a->mean - b->mean) / b->mean) << " % (after " << e.transient_s << " s: "
+        << Fixed(100.0 * (a->mean_steady - b->mean_steady) / b->mean_steady)
+        << " %; paper: −0.84 %; the issue asks |·| ≤ 2 %)\n\n";
   }
 
   if (std::any_of(rows.begin(), rows.end(), [](const ControllerSummary& r) { return std::isfinite(r.rl_correction_mean); })) {
@@ -250,16 +306,17 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
     o << "Per leader: collision steps / constraint violations / min gap (m) over its cases, each d0:\n\n"
       << "| leader | controller |";
     for (double d0 : result.standstill_distances) o << " d0 = " << Fixed(d0, 1) << " m |";
-    o << " mean holistic kJ/km (d0 = " << Fixed(result.standstill_distances.back(), 1) << " m) |\n|---|---|";
-    for (std::size_t i = 0; i <= result.standstill_distances.size(); ++i) o << "---|";
+    o << " mean holistic kJ/km (d0 = " << Fixed(result.standstill_distances.back(), 1) << " m) | after " << e.transient_s
+      << " s |\n|---|---|";
+    for (std::size_t i = 0; i <= result.standstill_distances.size() + 1; ++i) o << "---|";
     o << "\n";
     for (const auto& leader : leaders) {
       for (const auto& spec : result.controllers) {
         o << "| " << leader << " | " << spec.label << " |";
-        double mean = 0.0;
+        double mean = 0.0, mean_steady = 0.0;
         for (double d0 : result.standstill_distances) {
-          int coll = 0, viol = 0, n = 0;
-          double gap = std::numeric_limits<double>::infinity(), sum = 0.0;
+          int coll = 0, viol = 0, n = 0, n_steady = 0;
+          double gap = std::numeric_limits<double>::infinity(), sum = 0.0, sum_steady = 0.0;
           for (const auto& r : result.rows) {
             if (r.leader != leader || r.controller != spec.label || r.d0 != d0) continue;
             coll += r.collisions;
@@ -267,20 +324,30 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
             gap = std::min(gap, r.min_gap_pc);
             sum += r.holistic_kj_per_km;
             ++n;
+            if (std::isfinite(r.holistic_kj_per_km_steady)) {
+              sum_steady += r.holistic_kj_per_km_steady;
+              ++n_steady;
+            }
           }
           mean = n > 0 ? sum / n : kNaN;
+          mean_steady = n_steady > 0 ? sum_steady / n_steady : kNaN;
           o << " " << coll << " / " << viol << " / " << Fixed(gap) << " |";
         }
-        o << " " << Fixed(mean) << " |\n";
+        o << " " << Fixed(mean) << " | " << Fixed(mean_steady) << " |\n";
       }
     }
     o << "\n";
   }
-  o << "## Initial transient\n\n";
-  o << "Every case starts at s_pc(0) = " << e.gap_pc << " m with v_c(0) = v_p(0) − "
-    << config.world.initial.speed_diff_pc
-    << " m/s, which is not the controllers' equilibrium spacing; the first seconds are spent closing or opening the "
-       "gap. The main columns integrate the whole episode (as the paper does); the column \"mean after "
+  o << "## Initial transient (steady state)\n\n";
+  if (e.start == "recorded_follower")
+    o << "Every case starts from the recorded follower's gap and speed at the event's start (eval.start = "
+         "recorded_follower); the rest of the transient is the controller's own.";
+  else
+    o << "Every case starts at s_pc(0) = " << e.gap_pc << " m with v_c(0) = v_p(0) − "
+      << config.world.initial.speed_diff_pc
+      << " m/s, which is not the controllers' equilibrium spacing; the first seconds are spent closing or opening the "
+         "gap.";
+  o << " The main columns integrate the whole episode (as the paper does); the column \"mean after "
     << e.transient_s
     << " s\" drops the first " << e.transient_s
     << " s (energy and distance both from that point), so that short events (per-event protocol: 15–50 s) are not "

@@ -97,6 +97,10 @@ void VecWorld::ResetEnv(int env, const EnvResetOptions& o) {
     v_c0 = std::max(0.0, v_p0 - init.speed_diff_pc);
     v_h0 = std::max(0.0, v_c0 + (init.speed_h - init.speed_c));
   }
+  if (!std::isnan(o.speed_c)) {
+    v_c0 = std::max(0.0, o.speed_c);
+    v_h0 = std::max(0.0, v_c0 + (init.speed_h - init.speed_c));
+  }
   profile_[e] = profile;
   T_[e] = T;
   k_[e] = 0;

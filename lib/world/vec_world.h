@@ -36,6 +36,9 @@ struct EnvResetOptions {
   double time_headway = std::numeric_limits<double>::quiet_NaN();  ///< HDV T, s; NaN: population/fixed
   double gap_pc = std::numeric_limits<double>::quiet_NaN();        ///< s_pc(0), m; NaN: initial.gap_pc
   double gap_ch = std::numeric_limits<double>::quiet_NaN();        ///< s_ch(0), m; NaN: initial.gap_ch
+  /// v_c(0), m/s (A: the HDV's); NaN: from world.initial. The HDV keeps its offset
+  /// speed_h − speed_c of world.initial.
+  double speed_c = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Positions (m) and speeds (m/s) of the three vehicles of one env. In scenario A the CAV

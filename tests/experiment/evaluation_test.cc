@@ -24,6 +24,8 @@
 #include "lib/experiment/intervention_stats.h"
 #include "lib/experiment/recorded_follower.h"
 #include "lib/experiment/trainer.h"
+#include "lib/world/leader_loaders.h"
+#include "lib/world/vec_world.h"
 
 namespace ecodrive {
 namespace {
@@ -244,6 +246,48 @@ TEST(EvaluationCases, PerEventCasesNeverRunBeyondTheirLeader) {
     EXPECT_EQ(p.id, k.event_id);
     EXPECT_EQ(k.steps, p.size() - 1);
   }
+}
+
+TEST(EvaluationCases, PerEventSplitAndRecordedFollowerStart) {
+  // The test split keeps only ids ≡ 4 (mod 5); the recorded-follower start takes the
+  // record's first gap and speed, read here from the file independently.
+  ExperimentConfig c = QuickConfig();
+  c.eval.protocol = "per_event";
+  c.eval.episode_steps = 0;
+  c.eval.max_cases = 0;
+  c.eval.event_split.modulus = 5;
+  c.eval.event_split.residues = {4};
+  c.eval.start = "recorded_follower";
+  const EvaluationCaseSet set = BuildEvaluationCases(c, "");
+  ASSERT_GT(set.cases.size(), 10u);
+  std::map<int, CarFollowingPair> pairs;
+  for (auto& p : LoadNgsimEventPairs(std::string(ECODRIVE_SHARED_DATA) + "/" + c.eval.calibration_file)) pairs[p.event_id] = p;
+  for (const auto& k : set.cases) {
+    EXPECT_EQ(k.event_id % 5, 4);
+    const CarFollowingPair& p = pairs.at(k.event_id);
+    EXPECT_EQ(k.gap_pc0, p.gap_m.front());
+    EXPECT_EQ(k.speed_c0, p.v_follower.front());
+    EXPECT_TRUE(std::isfinite(k.recorded_follower_kj_per_km));
+  }
+  // The world starts the CAV there.
+  const EvaluationCase& k = set.cases.front();
+  ExperimentConfig w = c;
+  w.world.episode_steps = k.steps;
+  WorldOptions wo;
+  VecWorld world(w.world, set.pool, wo);
+  EnvResetOptions ro;
+  ro.profile_index = k.profile_index;
+  ro.gap_pc = k.gap_pc0;
+  ro.speed_c = k.speed_c0;
+  world.ResetEnv(0, ro);
+  EXPECT_DOUBLE_EQ(world.State(0).s_p - world.State(0).s_c, k.gap_pc0);
+  EXPECT_DOUBLE_EQ(world.State(0).v_c, k.speed_c0);
+  // Without a split every event is kept.
+  c.eval.event_split = IdSplit{};
+  c.eval.start = "gap_pc";
+  const EvaluationCaseSet all = BuildEvaluationCases(c, "");
+  EXPECT_GT(all.cases.size(), 3 * set.cases.size());
+  EXPECT_TRUE(std::isnan(all.cases.front().gap_pc0));
 }
 
 TEST(EvaluationSpecs, ParsesLabelsFactoriesScenariosAndPolicies) {
