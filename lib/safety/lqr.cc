@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace ecodrive {
 namespace {
@@ -24,14 +25,18 @@ LqrSolution SolveDiscreteLqr(const Eigen::Matrix2d& A, const Eigen::Vector2d& B,
                              const Eigen::Matrix2d& Q, double R) {
   LqrSolution out;
   Eigen::Matrix2d P = Q;
+  constexpr int kMaxIterations = 100000;
   int it = 0;
-  for (; it < 100000; ++it) {
+  for (; it < kMaxIterations; ++it) {
     const Eigen::Matrix2d next = RiccatiMap(A, B, Q, R, P);
     const double change = (next - P).cwiseAbs().maxCoeff();
     P = 0.5 * (next + next.transpose());
     if (change <= 1e-15 * std::max(1.0, P.cwiseAbs().maxCoeff())) break;
   }
-  if (it == 100000) throw std::runtime_error("SolveDiscreteLqr: Riccati recursion did not converge");
+  if (it == kMaxIterations) {
+    throw std::runtime_error("the Riccati recursion did not converge in " +
+                             std::to_string(kMaxIterations) + " iterations");
+  }
   const Eigen::RowVector2d K = -(B.transpose() * P * A) / (R + B.dot(P * B));
   const Eigen::Matrix2d AK = A + B * K;
   out.P = P;
@@ -41,7 +46,7 @@ LqrSolution SolveDiscreteLqr(const Eigen::Matrix2d& A, const Eigen::Vector2d& B,
   out.dare_residual = DareResidual(A, B, Q, R, P);
   out.iterations = it;
   if (!(out.spectral_radius < 1.0)) {
-    throw std::runtime_error("SolveDiscreteLqr: closed loop A + B K is not Schur stable");
+    throw std::runtime_error("the closed loop A + B K is not Schur stable");
   }
   return out;
 }

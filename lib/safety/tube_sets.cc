@@ -29,18 +29,48 @@ double ConstraintViolation(const Polyhedron2d& inner, const Polyhedron2d& C) {
   return worst;
 }
 
+// x̄⁺ = A_K x̄ converges to x̄ = 0, so its maximal invariant set in C is empty unless 0 lies
+// inside X̄ = X ⊖ Z and 0 inside Ū; more iterations would not help. Say which key excludes it.
+void CheckEquilibriumIsInside(const MpcConfig& mpc, const TubeSets& s) {
+  std::ostringstream m;
+  const double z1_hi = s.Z.Support({1, 0});
+  const double z2_hi = s.Z.Support({0, 1}), z2_lo = -s.Z.Support({0, -1});
+  if (!(mpc.x1_min + z1_hi < 0)) {
+    m << "mpc.x1_min = " << mpc.x1_min << " m";
+  } else if (!(mpc.x2_min + z2_hi < 0)) {
+    m << "mpc.x2_min = " << mpc.x2_min << " m/s";
+  } else if (mpc.x2_max_hard && !(mpc.x2_max + z2_lo > 0)) {
+    m << "mpc.x2_max = " << mpc.x2_max << " m/s (mpc.x2_max_hard = true)";
+  } else if (!(s.Ubar(0) < 0 && s.Ubar(1) > 0)) {
+    m << "the tightened input set Ū = [" << s.Ubar(0) << ", " << s.Ubar(1)
+      << "] m/s² (from mpc.u_min = " << mpc.u_min << ", mpc.u_max = " << mpc.u_max << ")";
+  } else {
+    return;
+  }
+  m << " excludes the error state x = 0 to which the LQR terminal law ū = K x̄ drives every "
+       "state, so the nominal terminal set X_f (mpc.terminal_set = nominal) is empty; raising "
+       "mpc.terminal_max_iterations does not help. Expected 0 inside X̄ = X ⊖ Z and Ū: "
+       "mpc.x1_min < " << -z1_hi << " m, mpc.x2_min < " << -z2_hi << " m/s";
+  if (mpc.x2_max_hard) m << ", mpc.x2_max > " << -z2_lo << " m/s";
+  m << " (the tube Z of mpc.disturbance_bound = " << mpc.disturbance_bound
+    << ") and Ū_min < 0 < Ū_max; or use mpc.terminal_set = robust";
+  throw TubeSetError(m.str());
+}
+
 // Paper: the maximal positively invariant set of x̄⁺ = A_K x̄ in {x̄ ∈ X̄, K x̄ ∈ Ū}.
 void BuildNominalTerminalSet(const MpcConfig& mpc, TubeSets* sp) {
   TubeSets& s = *sp;
   Eigen::MatrixX2d Ak(2, 2);
   Ak << s.lqr.K, -s.lqr.K;
   const Polyhedron2d C = s.Xbar.Intersect(Polyhedron2d(Ak, Eigen::Vector2d(s.Ubar(1), -s.Ubar(0))));
+  CheckEquilibriumIsInside(mpc, s);
   const MaximalInvariantSet mpi = MaximalPositivelyInvariantSet(s.lqr.AK, C, mpc.terminal_max_iterations);
   s.Xf = mpi.set;
   s.xf_iterations = mpi.iterations;
   if (!mpi.converged) {
     std::ostringstream m;
-    m << "terminal set X_f: the Gilbert–Tan iteration did not converge in "
+    m << "terminal set X_f (mpc.terminal_set = nominal): the Gilbert–Tan iteration did not "
+         "converge in mpc.terminal_max_iterations = "
       << mpc.terminal_max_iterations << " iterations (raise mpc.terminal_max_iterations)";
     throw TubeSetError(m.str());
   }
@@ -70,7 +100,9 @@ void BuildRobustTerminalSet(const MpcConfig& mpc, TubeSets* sp) {
     std::ostringstream m;
     m << "mpc.terminal_leader_decel = " << mpc.terminal_leader_decel
       << " m/s²: the robust terminal set must absorb a leader braking that hard with the tightened "
-         "input Ū_min = " << s.Ubar(0) << " m/s², so it must be below " << -s.Ubar(0);
+         "input Ū_min = " << s.Ubar(0) << " m/s², so it must be below " << -s.Ubar(0)
+      << " (Ū = U ⊖ K Z: a lower mpc.u_min, a smaller mpc.disturbance_bound or a softer LQR "
+         "gain K, i.e. larger mpc.r or smaller mpc.q1, mpc.q2, widens it)";
     throw TubeSetError(m.str());
   }
   s.terminal_system = TerminalSystem(s, mpc.terminal_leader_decel);
@@ -78,11 +110,22 @@ void BuildRobustTerminalSet(const MpcConfig& mpc, TubeSets* sp) {
       MaximalRobustControlInvariantSet(s.terminal_system, s.Xbar, mpc.terminal_max_iterations);
   s.Xf = rci.set;
   s.xf_iterations = rci.iterations;
-  if (!rci.converged || s.Xf.IsEmpty()) {
+  if (s.Xf.IsEmpty()) {
     std::ostringstream m;
-    m << "robust terminal set X_f: the pre-set iteration did not converge in "
+    m << "robust terminal set X_f (mpc.terminal_set = robust) is empty: no state of X̄ = X ⊖ Z "
+         "stays in X̄ for every leader deceleration up to mpc.terminal_leader_decel = "
+      << mpc.terminal_leader_decel << " m/s² with the tightened input Ū = [" << s.Ubar(0) << ", "
+      << s.Ubar(1) << "] m/s²; raising mpc.terminal_max_iterations does not help. Expected a "
+         "smaller mpc.terminal_leader_decel, a wider X (mpc.x1_min, mpc.x2_min"
+      << (mpc.x2_max_hard ? ", mpc.x2_max" : "") << ") or a smaller mpc.disturbance_bound";
+    throw TubeSetError(m.str());
+  }
+  if (!rci.converged) {
+    std::ostringstream m;
+    m << "robust terminal set X_f (mpc.terminal_set = robust): the pre-set iteration did not "
+         "converge in mpc.terminal_max_iterations = "
       << mpc.terminal_max_iterations << " iterations (raise mpc.terminal_max_iterations or lower "
-      << "mpc.terminal_leader_decel)";
+      << "mpc.terminal_leader_decel = " << mpc.terminal_leader_decel << " m/s²)";
     throw TubeSetError(m.str());
   }
   s.xf_invariance_violation = RobustControlInvarianceViolation(s.terminal_system, s.Xf);
@@ -96,13 +139,35 @@ TubeSets ComputeTubeSets(const MpcConfig& mpc, const DynamicsConfig& dynamics) {
   s.dynamics = MakeErrorDynamics(dynamics);
   s.Q = Eigen::Vector2d(mpc.q1, mpc.q2).asDiagonal();
   s.R = mpc.r;
-  s.lqr = SolveDiscreteLqr(s.dynamics.A, s.dynamics.Bc, s.Q, s.R);
+  try {
+    s.lqr = SolveDiscreteLqr(s.dynamics.A, s.dynamics.Bc, s.Q, s.R);
+  } catch (const std::runtime_error& e) {
+    std::ostringstream m;
+    m << "LQR gain K of the tube: " << e.what() << " for Q = diag(mpc.q1, mpc.q2) = diag("
+      << mpc.q1 << ", " << mpc.q2 << "), R = mpc.r = " << mpc.r
+      << " and world.dynamics.tau = " << dynamics.tau << " s. Expected weights within a few "
+         "orders of magnitude of each other (the recursion slows down as mpc.r / mpc.q1 or "
+         "mpc.r / mpc.q2 grows and as world.dynamics.tau shrinks)";
+    throw TubeSetError(m.str());
+  }
   s.X = Polyhedron2d::Box({mpc.x1_min, mpc.x2_min}, {kInf, mpc.x2_max_hard ? mpc.x2_max : kInf});
   s.U = {mpc.u_min, mpc.u_max};
   const double c = mpc.disturbance_bound;
   s.W = Polyhedron2d::Box({-c, -c}, {c, c});
   if (c > 0) {
-    const MrpiApproximation z = MinimalRpiOuterApproximation(s.lqr.AK, s.W, mpc.mrpi_epsilon);
+    MrpiApproximation z;
+    try {
+      z = MinimalRpiOuterApproximation(s.lqr.AK, s.W, mpc.mrpi_epsilon);
+    } catch (const std::runtime_error& e) {
+      std::ostringstream m;
+      m << "tube Z: " << e.what() << ". The LQR closed loop A + B K has spectral radius "
+        << s.lqr.spectral_radius << " (from mpc.q1 = " << mpc.q1 << ", mpc.q2 = " << mpc.q2
+        << ", mpc.r = " << mpc.r << ", world.dynamics.tau = " << dynamics.tau
+        << " s) and decays too slowly to reach mpc.mrpi_epsilon = " << mpc.mrpi_epsilon
+        << ". Expected a faster closed loop (smaller mpc.r or larger mpc.q1, mpc.q2) or a "
+           "larger mpc.mrpi_epsilon";
+      throw TubeSetError(m.str());
+    }
     s.Z = z.set;
     s.z_terms = z.s;
     s.z_alpha = z.alpha;
@@ -112,7 +177,10 @@ TubeSets ComputeTubeSets(const MpcConfig& mpc, const DynamicsConfig& dynamics) {
   s.rpi_violation = RpiViolation(s.lqr.AK, s.Z, s.W);
   if (s.rpi_violation > kVerifyTol) {
     std::ostringstream m;
-    m << "Z is not robust positively invariant: A_K Z ⊕ W leaves Z by " << s.rpi_violation;
+    m << "Z is not robust positively invariant: A_K Z ⊕ W leaves Z by " << s.rpi_violation
+      << " (the outer approximation's margin from mpc.mrpi_epsilon = " << mpc.mrpi_epsilon
+      << " is below the rounding of its " << s.z_terms << "-term Minkowski sum). Expected a "
+         "larger mpc.mrpi_epsilon (the default 1e-4 works for the paper's sets)";
     throw TubeSetError(m.str());
   }
   const Polyhedron2d& Z = s.Z;
@@ -124,8 +192,8 @@ TubeSets ComputeTubeSets(const MpcConfig& mpc, const DynamicsConfig& dynamics) {
     m << "tightened state set X̄ = X ⊖ Z is empty: X allows x2 in [" << mpc.x2_min << ", "
       << mpc.x2_max << "] (width " << mpc.x2_max - mpc.x2_min << ") but the tube Z spans x2 in ["
       << z2_lo << ", " << z2_hi << "] (width " << z2_hi - z2_lo << "), short by "
-      << (z2_hi - z2_lo) - (mpc.x2_max - mpc.x2_min) << " m/s; reduce disturbance_bound ("
-      << c << ") or widen X";
+      << (z2_hi - z2_lo) - (mpc.x2_max - mpc.x2_min) << " m/s; reduce mpc.disturbance_bound ("
+      << c << ") or widen X (mpc.x2_min, mpc.x2_max)";
     throw TubeSetError(m.str());
   }
   const Eigen::Vector2d Kt = s.lqr.K.transpose();
@@ -136,7 +204,7 @@ TubeSets ComputeTubeSets(const MpcConfig& mpc, const DynamicsConfig& dynamics) {
     m << "tightened input set Ū = U ⊖ K Z is empty: U = [" << mpc.u_min << ", " << mpc.u_max
       << "] (width " << mpc.u_max - mpc.u_min << ") but K Z = [" << kz_lo << ", " << kz_hi
       << "] (width " << kz_hi - kz_lo << "), short by " << s.Ubar(0) - s.Ubar(1)
-      << " m/s²; reduce disturbance_bound (" << c << ") or widen U";
+      << " m/s²; reduce mpc.disturbance_bound (" << c << ") or widen U (mpc.u_min, mpc.u_max)";
     throw TubeSetError(m.str());
   }
   if (mpc.terminal_set == "robust") {
