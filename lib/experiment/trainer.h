@@ -37,8 +37,10 @@ struct TrainerOptions {
   /// certification and world step whenever the loop allows it: the update is critic-only
   /// (the actor that acts next is the same either way) and no episode ends in the step. The
   /// run is bitwise the one without overlap (the paper's loop); only a divergence in that
-  /// update is reported one step later.
-  bool overlap_learning = true;
+  /// update is reported one step later. Off by default: on the quiet 2-core machine it was
+  /// slower (2438 against 3279 certified transitions/s, train_pipeline_benchmark E = 1): the
+  /// handover costs more than the ~30 µs of acting and certifying it hides.
+  bool overlap_learning = false;
 };
 
 /// Wall time of the phases of the loop, seconds (this session).

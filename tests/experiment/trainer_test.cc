@@ -94,13 +94,13 @@ TEST_F(CertifiedResume, KilledAnywhereAndResumedEqualsUninterrupted) {
   fs::remove_all(b);
 }
 
-// The reference ran with the default overlap of learning and acting and one update thread.
-// Without the overlap (the plain sequential loop), and with two update threads, the run is
+// The reference ran with the defaults: the plain sequential loop, one update thread. With the
+// overlap of learning and acting, and with two update threads, the run is
 // bitwise the same; the overlap did happen (a run where it never triggers would prove nothing).
 TEST_F(CertifiedResume, OverlappedLearningAndUpdateThreadsLeaveTheRunBitwiseUnchanged) {
   ASSERT_EQ(SmallConfig("rmpc_rl").td3.update_threads, 1);
   const fs::path b = TempRun("overlap");
-  for (const auto& [overlap, threads] : {std::pair{false, 1}, std::pair{false, 2}, std::pair{true, 2}}) {
+  for (const auto& [overlap, threads] : {std::pair{true, 1}, std::pair{false, 2}, std::pair{true, 2}}) {
     fs::remove_all(b);
     ExperimentConfig c = SmallConfig("rmpc_rl");
     c.td3.update_threads = threads;
