@@ -44,8 +44,12 @@ void RunEvaluate(const EvaluateOptions& o) {
   const auto summary = WriteEvaluationSummaries(result, config, o.out);
   std::cout << "evaluate: " << result.rows.size() << " episodes (" << result.cases.cases.size() << " cases) in "
             << result.wall_time_s << " s on " << result.ranks << " rank(s) x " << result.threads << " threads";
-  std::cout << " (each rank's share: wall";
+  std::cout << " (each rank's share: jobs";
+  for (std::size_t n : result.rank_jobs) std::cout << " " << n;
+  std::cout << ", wall";
   for (double t : result.rank_work_s) std::cout << " " << t;
+  std::cout << " s, busy";
+  for (double t : result.rank_busy_s) std::cout << " " << t;
   std::cout << " s, CPU";
   for (double t : result.rank_cpu_s) std::cout << " " << t;
   std::cout << " s)";

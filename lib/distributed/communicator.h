@@ -1,11 +1,14 @@
 #pragma once
-/// @file The few collective operations a multi-process run needs (sharded evaluation,
-/// sweeps): rank, size, barrier, all-gather and broadcast of byte strings, abort. MPI is
-/// one implementation (mpi_session.h); a single process is the other, so callers never
-/// branch on whether MPI is there.
+/// @file The few operations a multi-process run needs (sharded evaluation, sweeps): rank,
+/// size, barrier, all-gather and broadcast of byte strings, point-to-point messages (work
+/// handed out on demand), abort. MPI is one implementation (mpi_session.h); a single process
+/// is the other, so callers never branch on whether MPI is there.
 
+#include <chrono>
 #include <cstdlib>
+#include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace ecodrive::distributed {
@@ -22,6 +25,22 @@ class Communicator {
   virtual std::vector<std::string> AllGather(const std::string& mine) = 0;
   /// Rank 0's `value` on every rank (the argument of the others is ignored).
   virtual std::string Broadcast(const std::string& value) = 0;
+  /// Sends `message` to rank `to` (another rank). Messages from one rank to another arrive
+  /// in the order sent.
+  virtual void Send(int to, const std::string& message) = 0;
+  /// A message some other rank sent to this one, if one has arrived (`from` = its rank);
+  /// false at once otherwise.
+  virtual bool TryReceive(int* from, std::string* message) = 0;
+  /// Waits for the next message from any rank, sleeping between polls (so a waiting rank
+  /// leaves its core to the ranks at work, which a busy-polling MPI_Recv would not).
+  std::string Receive(int* from) {
+    std::string message;
+    while (!TryReceive(from, &message)) std::this_thread::sleep_for(kPollInterval);
+    return message;
+  }
+  /// How long Receive and a polling caller sleep between polls: short against a work item
+  /// (an episode takes milliseconds), long enough that polling costs no measurable CPU.
+  static constexpr std::chrono::microseconds kPollInterval{200};
   /// Ends every rank's process with exit code `code`: an error on one rank would otherwise
   /// leave the others waiting in a collective forever.
   [[noreturn]] virtual void Abort(int code) = 0;
@@ -35,6 +54,8 @@ class SingleProcessCommunicator final : public Communicator {
   void Barrier() override {}
   std::vector<std::string> AllGather(const std::string& mine) override { return {mine}; }
   std::string Broadcast(const std::string& value) override { return value; }
+  void Send(int, const std::string&) override { throw std::logic_error("Communicator::Send: a single process has no other rank"); }
+  bool TryReceive(int*, std::string*) override { return false; }
   [[noreturn]] void Abort(int code) override { std::exit(code); }
 };
 

@@ -30,6 +30,8 @@ void Check(int rc, const char* what) {
 
 class MpiCommunicator final : public Communicator {
  public:
+  static constexpr int kMessageTag = 17;  // point-to-point messages (collectives do not match tags)
+
   MpiCommunicator() {
     Check(MPI_Comm_rank(MPI_COMM_WORLD, &rank_), "MPI_Comm_rank");
     Check(MPI_Comm_size(MPI_COMM_WORLD, &size_), "MPI_Comm_size");
@@ -78,6 +80,26 @@ class MpiCommunicator final : public Communicator {
     std::string out = rank_ == 0 ? value : std::string(static_cast<std::size_t>(n), '\0');
     Check(MPI_Bcast(out.data(), n, MPI_CHAR, 0, MPI_COMM_WORLD), "MPI_Bcast");
     return out;
+  }
+
+  void Send(int to, const std::string& message) override {
+    if (message.size() > static_cast<std::size_t>(INT_MAX)) throw std::runtime_error("MPI: message over 2 GiB");
+    Check(MPI_Send(message.data(), static_cast<int>(message.size()), MPI_CHAR, to, kMessageTag, MPI_COMM_WORLD),
+          "MPI_Send");
+  }
+
+  bool TryReceive(int* from, std::string* message) override {
+    int arrived = 0;
+    MPI_Status status;
+    Check(MPI_Iprobe(MPI_ANY_SOURCE, kMessageTag, MPI_COMM_WORLD, &arrived, &status), "MPI_Iprobe");
+    if (!arrived) return false;
+    int n = 0;
+    Check(MPI_Get_count(&status, MPI_CHAR, &n), "MPI_Get_count");
+    message->assign(static_cast<std::size_t>(n), '\0');
+    Check(MPI_Recv(message->data(), n, MPI_CHAR, status.MPI_SOURCE, kMessageTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+          "MPI_Recv");
+    if (from) *from = status.MPI_SOURCE;
+    return true;
   }
 
   [[noreturn]] void Abort(int code) override {

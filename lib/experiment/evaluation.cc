@@ -1,7 +1,6 @@
 #include "lib/experiment/evaluation.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -10,14 +9,13 @@
 #include <iomanip>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include "lib/config/config_loader.h"
 #include "lib/distributed/communicator.h"
+#include "lib/distributed/work_on_demand.h"
 #include "lib/experiment/atomic_file.h"
 #include "lib/experiment/case_result_bytes.h"
 #include "lib/experiment/constraint_check.h"
@@ -351,15 +349,12 @@ void WriteTimingCsv(const EvaluationResult& result, const std::string& path) {
   WriteFileAtomically(path, o.str());
 }
 
-std::vector<std::size_t> JobsOfRank(std::size_t num_jobs, std::size_t runs_per_case, int rank, int num_ranks) {
-  // Rotating by case gives every rank each (controller, d0) equally often, so no rank gets all
-  // the expensive controllers or one d0 (the runs' costs differ by controller: a QP per step
-  // against none).
-  std::vector<std::size_t> mine;
-  const std::size_t k = static_cast<std::size_t>(num_ranks), r = static_cast<std::size_t>(rank);
-  for (std::size_t i = 0; i < num_jobs; ++i)
-    if ((i % runs_per_case + i / runs_per_case) % k == r) mine.push_back(i);
-  return mine;
+std::vector<std::size_t> LongestJobsFirst(const std::vector<int>& job_steps) {
+  std::vector<std::size_t> order(job_steps.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return job_steps[a] > job_steps[b]; });
+  return order;
 }
 
 EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationOptions& options) {
@@ -382,12 +377,27 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
   fs::create_directories(options.out_dir);
   if (root) WriteFileAtomically(fs::path(options.out_dir) / "config.yaml", ToYaml(config));
 
+  // Sets of the tube monitor (they depend on the MPC config and τ, h only, not on d0),
+  // computed before the calibration: the other ranks compute them while rank 0 calibrates,
+  // so they join the work sooner.
+  std::shared_ptr<const TubeSets> sets;
+  if (std::any_of(result.controllers.begin(), result.controllers.end(),
+                  [](const ControllerSpec& s) { return s.scenario != "A"; }))
+    sets = std::make_shared<const TubeSets>(ComputeTubeSets(config.mpc, config.world.dynamics));
+
   const auto t_cal = std::chrono::steady_clock::now();
   try {
-    // Rank 0 calibrates and writes the cache; the other ranks then read it (exact digits).
+    // With a calibration cache in DIR, rank 0 reads it (calibrating again if it is stale)
+    // and the other ranks then read it (exact digits). Without one, every rank calibrates at
+    // once (the same deterministic fit) rather than wait for rank 0's; only rank 0 writes it.
+    const bool cached =
+        comm.Broadcast(root && fs::exists(fs::path(options.out_dir) / "calibration.csv") ? "1" : "0") == "1";
     if (root) result.cases = BuildEvaluationCases(config, options.out_dir, log);
-    comm.Barrier();
-    if (!root) result.cases = BuildEvaluationCases(config, options.out_dir, nullptr);
+    else if (!cached) result.cases = BuildEvaluationCases(config, "", nullptr);
+    if (cached) {
+      comm.Barrier();
+      if (!root) result.cases = BuildEvaluationCases(config, options.out_dir, nullptr);
+    }
   } catch (...) {
     std::error_code ec;
     if (root && created_out_dir) fs::remove_all(options.out_dir, ec);
@@ -409,11 +419,7 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
   const auto& specs = result.controllers;
   const auto& d0s = result.standstill_distances;
 
-  // Sets of the tube monitor (they depend on the MPC config and τ, h only, not on d0).
-  std::shared_ptr<const TubeSets> sets;
-  const bool any_cav = std::any_of(specs.begin(), specs.end(), [](const ControllerSpec& s) { return s.scenario != "A"; });
-  if (any_cav) {
-    sets = std::make_shared<const TubeSets>(ComputeTubeSets(config.mpc, config.world.dynamics));
+  if (sets) {
     std::ostringstream json;
     WriteTubeSetsJson(*sets, config.mpc.mrpi_epsilon, json);
     if (root) WriteFileAtomically(fs::path(options.out_dir) / "tube_sets.json", json.str());
@@ -436,124 +442,118 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
     for (int j = 0; j < static_cast<int>(specs.size()); ++j)
       for (int d = 0; d < static_cast<int>(d0s.size()); ++d) jobs.push_back({c, j, d});
   result.rows.resize(jobs.size());
-  const std::vector<std::size_t> mine =
-      JobsOfRank(jobs.size(), specs.size() * d0s.size(), comm.rank(), comm.size());
+  // An episode's cost grows with its length (the controllers' costs differ too, but by the
+  // same factor in every case): longest first, so the last jobs handed out are short ones.
+  std::vector<int> job_steps;
+  for (const Job& job : jobs) job_steps.push_back(cases[static_cast<std::size_t>(job.case_pos)].steps);
+  const std::vector<std::size_t> order = LongestJobsFirst(job_steps);
 
-  const int threads = std::max(1, std::min<int>(config.eval.threads, static_cast<int>(std::max<std::size_t>(1, mine.size()))));
+  const int threads = std::max(1, std::min<int>(config.eval.threads, static_cast<int>(std::max<std::size_t>(1, jobs.size()))));
   result.threads = threads;
   if (log)
     *log << "evaluate: " << cases.size() << " cases x " << specs.size() << " controllers x " << d0s.size()
          << " d0 = " << jobs.size() << " episodes on " << comm.size() << " rank(s) x " << threads
          << " threads (protocol " << result.cases.protocol << "; leader: " << result.cases.leader_description << ")\n";
 
-  std::unique_ptr<ProgressReporter> progress;  // rank 0's share only: one bar per terminal
+  std::unique_ptr<ProgressReporter> progress;  // on rank 0, counting every rank's episodes
   if (options.progress && root)
-    progress = std::make_unique<ProgressReporter>(static_cast<std::int64_t>(mine.size()), *options.progress,
+    progress = std::make_unique<ProgressReporter>(static_cast<std::int64_t>(jobs.size()), *options.progress,
                                                   options.live_progress, 10.0,
                                                   ProgressUnits{"evaluation", "episodes", "steps"});
-  std::mutex mutex;  // progress, first error
-  std::atomic<std::size_t> next{0};
-  std::atomic<std::int64_t> done{0}, steps{0};
-  std::atomic<bool> failed{false};
-  std::exception_ptr error;
+  std::int64_t done = 0, steps = 0;
+  auto on_progress = [&](std::int64_t d, std::int64_t s) {
+    done = d;
+    steps = s;
+    if (progress) progress->Update(d, s, "");
+  };
 
-  auto worker = [&] {
-    // Controllers of this thread, built on first use per (controller, d0).
-    std::map<std::pair<int, int>, std::unique_ptr<Controller>> controllers;
-    for (std::size_t m; !failed && (m = next.fetch_add(1)) < mine.size();) {
-      try {
-        const std::size_t i = mine[m];
-        const Job& job = jobs[i];
-        const EvaluationCase& ec = cases[static_cast<std::size_t>(job.case_pos)];
-        const ControllerSpec& spec = specs[static_cast<std::size_t>(job.controller)];
-        ExperimentConfig cfg = config;
-        cfg.world.scenario = spec.scenario;
-        cfg.world.episode_steps = ec.steps;
-        cfg.world.dynamics.standstill_distance = d0s[static_cast<std::size_t>(job.d0)];
-        const double gap_pc0 = std::isnan(ec.gap_pc0) ? config.eval.gap_pc : ec.gap_pc0;
-        cfg.world.initial.gap_pc = gap_pc0;
-        cfg.mpc.threads = 1;  // parallelism is over cases
-        auto& ctrl = controllers[{job.controller, job.d0}];
-        if (!ctrl) {
-          ControllerOptions co;
-          co.policy_path = spec.policy;
-          ctrl = MakeController(spec.factory, cfg, co);
-        }
-        WorldOptions wo;
-        wo.num_envs = 1;
-        wo.seed = ec.seed;
-        wo.auto_reset = false;
-        VecWorld world(cfg.world, result.cases.pool, wo);
-        EpisodeRunOptions ro;
-        ro.reset_options.profile_index = ec.profile_index;
-        ro.reset_options.time_headway = ec.time_headway;
-        ro.reset_options.gap_pc = gap_pc0;
-        ro.reset_options.speed_c = ec.speed_c0;
-        PredictionRecorder recorder(*ctrl);
-        EpisodeTrace trace = RunEpisode(world, 0, recorder, ro);
-        CaseMetricContext ctx;
-        ctx.config = &cfg;
-        ctx.sets = sets.get();
-        ctx.transient_s = config.eval.transient_s;
-        CaseResult row = ComputeCaseMetrics(trace, world.CarFollowingState(0), world.State(0), recorder.ap0(), ctx);
-        row.case_index = ec.index;
-        row.case_name = ec.name;
-        row.leader = ec.leader;
-        row.controller = spec.label;
-        row.event_id = ec.event_id;
-        row.time_headway = ec.time_headway;
-        row.seed = ec.seed;
-        row.recorded_follower_kj_per_km = ec.recorded_follower_kj_per_km;
-        row.recorded_follower_kj_per_km_steady = ec.recorded_follower_kj_per_km_steady;
-        if (record[static_cast<std::size_t>(job.case_pos)]) {
-          std::ostringstream name;
-          name << SafeName(ec.name) << "__" << SafeName(spec.label);
-          if (d0s.size() > 1) name << "__d0_" << d0s[static_cast<std::size_t>(job.d0)];
-          WriteTrajectoryCsv(trace, (fs::path(options.out_dir) / "trajectories" / (name.str() + ".csv")).string());
-        }
-        steps += row.steps;
-        result.rows[i] = std::move(row);
-        const std::int64_t d = ++done;
-        if (progress) {
-          std::lock_guard<std::mutex> lock(mutex);
-          progress->Update(d, steps.load(), spec.label + " " + ec.name);
-        }
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!failed.exchange(true)) error = std::current_exception();
-      }
+  // Controllers of each worker thread, built on first use per (controller, d0).
+  std::vector<std::map<std::pair<int, int>, std::unique_ptr<Controller>>> controllers(static_cast<std::size_t>(threads));
+  auto run_job = [&](std::size_t i, int worker) -> std::int64_t {
+    const Job& job = jobs[i];
+    const EvaluationCase& ec = cases[static_cast<std::size_t>(job.case_pos)];
+    const ControllerSpec& spec = specs[static_cast<std::size_t>(job.controller)];
+    ExperimentConfig cfg = config;
+    cfg.world.scenario = spec.scenario;
+    cfg.world.episode_steps = ec.steps;
+    cfg.world.dynamics.standstill_distance = d0s[static_cast<std::size_t>(job.d0)];
+    const double gap_pc0 = std::isnan(ec.gap_pc0) ? config.eval.gap_pc : ec.gap_pc0;
+    cfg.world.initial.gap_pc = gap_pc0;
+    cfg.mpc.threads = 1;  // parallelism is over cases
+    auto& ctrl = controllers[static_cast<std::size_t>(worker)][{job.controller, job.d0}];
+    if (!ctrl) {
+      ControllerOptions co;
+      co.policy_path = spec.policy;
+      ctrl = MakeController(spec.factory, cfg, co);
     }
+    WorldOptions wo;
+    wo.num_envs = 1;
+    wo.seed = ec.seed;
+    wo.auto_reset = false;
+    VecWorld world(cfg.world, result.cases.pool, wo);
+    EpisodeRunOptions ro;
+    ro.reset_options.profile_index = ec.profile_index;
+    ro.reset_options.time_headway = ec.time_headway;
+    ro.reset_options.gap_pc = gap_pc0;
+    ro.reset_options.speed_c = ec.speed_c0;
+    PredictionRecorder recorder(*ctrl);
+    EpisodeTrace trace = RunEpisode(world, 0, recorder, ro);
+    CaseMetricContext ctx;
+    ctx.config = &cfg;
+    ctx.sets = sets.get();
+    ctx.transient_s = config.eval.transient_s;
+    CaseResult row = ComputeCaseMetrics(trace, world.CarFollowingState(0), world.State(0), recorder.ap0(), ctx);
+    row.case_index = ec.index;
+    row.case_name = ec.name;
+    row.leader = ec.leader;
+    row.controller = spec.label;
+    row.event_id = ec.event_id;
+    row.time_headway = ec.time_headway;
+    row.seed = ec.seed;
+    row.recorded_follower_kj_per_km = ec.recorded_follower_kj_per_km;
+    row.recorded_follower_kj_per_km_steady = ec.recorded_follower_kj_per_km_steady;
+    if (record[static_cast<std::size_t>(job.case_pos)]) {
+      std::ostringstream name;
+      name << SafeName(ec.name) << "__" << SafeName(spec.label);
+      if (d0s.size() > 1) name << "__d0_" << d0s[static_cast<std::size_t>(job.d0)];
+      WriteTrajectoryCsv(trace, (fs::path(options.out_dir) / "trajectories" / (name.str() + ".csv")).string());
+    }
+    const std::int64_t n = row.steps;
+    result.rows[i] = std::move(row);
+    return n;
   };
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t cpu0 = std::clock();  // CPU time of this process (all its threads)
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
-  if (progress) progress->Finish(done.load(), steps.load(), "done");
+  // Jobs are handed out on demand (rank 0 coordinates): a rank whose jobs run slower gets fewer.
+  const distributed::OnDemandShare share = distributed::RunOnDemand(comm, order, threads, run_job, on_progress);
+  if (progress) progress->Finish(done, steps, "done");
 
   // Gather every rank's rows (exact bytes) into job order on every rank.
   std::vector<std::pair<std::size_t, CaseResult>> own;
-  own.reserve(mine.size());
-  for (std::size_t i : mine) own.emplace_back(i, std::move(result.rows[i]));
+  own.reserve(share.items.size());
+  for (std::size_t i : share.items) own.emplace_back(i, std::move(result.rows[i]));
   const std::string own_bytes = CaseResultsToBytes(own);
   const double work_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   comm.Barrier();  // ranks done early wait idle here, not spinning inside the gather
   const std::vector<std::string> shards = comm.AllGather(own_bytes);
-  for (const std::string& t : comm.AllGather(CsvNumber(work_s) + " " + CsvNumber(cpu_s))) {
+  for (const std::string& t : comm.AllGather(CsvNumber(work_s) + " " + CsvNumber(cpu_s) + " " + CsvNumber(share.busy_s) +
+                                              " " + std::to_string(share.items.size()))) {
     std::istringstream in(t);
-    double w = 0.0, c = 0.0;
-    in >> w >> c;
+    double w = 0.0, c = 0.0, b = 0.0;
+    std::size_t n = 0;
+    in >> w >> c >> b >> n;
     result.rank_work_s.push_back(w);
     result.rank_cpu_s.push_back(c);
+    result.rank_busy_s.push_back(b);
+    result.rank_jobs.push_back(n);
   }
   result.row_ranks.assign(jobs.size(), -1);
   for (int r = 0; r < static_cast<int>(shards.size()); ++r)
     for (auto& [i, row] : CaseResultsFromBytes(shards[static_cast<std::size_t>(r)])) {
       if (i >= jobs.size() || result.row_ranks[i] != -1)
-        throw std::runtime_error("evaluate: rank " + std::to_string(r) + " sent a row that is not its own");
+        throw std::runtime_error("evaluate: rank " + std::to_string(r) + " sent row " + std::to_string(i) +
+                                 ", which no rank or another rank too ran");
       result.steps += row.steps;
       result.rows[i] = std::move(row);
       result.row_ranks[i] = r;

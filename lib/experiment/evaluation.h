@@ -104,8 +104,9 @@ struct EvaluationOptions {
   std::ostream* progress = nullptr;    ///< progress bar (nullptr: none)
   bool live_progress = false;
   bool write_trajectories = true;      ///< for the cases nearest eval.trajectory_time_headways
-  /// The ranks sharing this evaluation (nullptr: this process alone). Run r of case c goes
-  /// to rank (r + c) mod K; the rows are gathered on every rank; rank 0 writes the files.
+  /// The ranks sharing this evaluation (nullptr: this process alone). Rank 0 hands the jobs
+  /// out on demand, longest first (LongestJobsFirst); the rows are gathered on every rank;
+  /// rank 0 writes the files.
   distributed::Communicator* communicator = nullptr;
 };
 
@@ -120,17 +121,19 @@ struct EvaluationResult {
   int threads = 1;           ///< per rank
   int ranks = 1;
   std::vector<int> row_ranks;  ///< the rank that ran each row
-  std::vector<double> rank_work_s;  ///< each rank's wall time for its own share, s
+  std::vector<double> rank_work_s;  ///< each rank's wall time until it ran out of jobs, s
   std::vector<double> rank_cpu_s;   ///< each rank's CPU time for its share (all threads), s
+  std::vector<double> rank_busy_s;  ///< each rank's wall time inside its jobs (summed over threads), s
+  std::vector<std::size_t> rank_jobs;  ///< how many jobs each rank ran
   std::int64_t steps = 0;    ///< simulated steps in total
 };
 
 /// A number as written in the CSV files: 10 significant digits, "nan", "inf", "-inf".
 std::string CsvNumber(double v);
 
-/// The jobs (case-major, `runs_per_case` controller x d0 runs per case) that rank `rank` of
-/// `num_ranks` runs in a sharded evaluation: run r of case c goes to rank (r + c) mod K.
-std::vector<std::size_t> JobsOfRank(std::size_t num_jobs, std::size_t runs_per_case, int rank, int num_ranks);
+/// The order in which the jobs are handed out: by episode length (`job_steps`), longest
+/// first, ties in job order (case-major), so the last jobs to finish are short.
+std::vector<std::size_t> LongestJobsFirst(const std::vector<int>& job_steps);
 
 /// Runs the evaluation `config.eval` describes and writes OUT/cases.csv, OUT/timing.csv,
 /// OUT/trajectories/*.csv, OUT/tube_sets.json (the safety room's format), OUT/calibration.csv (cache) and

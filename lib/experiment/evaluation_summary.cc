@@ -157,9 +157,13 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
     << " threads in " << Fixed(result.wall_time_s, 1) << " s (calibration / case construction "
     << Fixed(result.calibration_time_s, 1) << " s)";
   if (result.rank_work_s.size() > 1) {
-    o << "; each rank's share took";
+    o << "; each rank's share:";
+    for (std::size_t n : result.rank_jobs) o << " " << n;
+    o << " jobs in";
     for (double t : result.rank_work_s) o << " " << Fixed(t, 1);
-    o << " s (CPU";
+    o << " s (busy";
+    for (double t : result.rank_busy_s) o << " " << Fixed(t, 1);
+    o << " s, CPU";
     for (double t : result.rank_cpu_s) o << " " << Fixed(t, 1);
     o << " s)";
   }

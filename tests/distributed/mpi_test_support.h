@@ -20,19 +20,25 @@ inline std::string ShellQuote(const std::string& s) {
   return out + "'";
 }
 
-/// Runs `ecodrive ARGS...` (ranks = 0: directly; else under mpirun -n ranks), output to
+/// Runs `PROGRAM ARGS...` (ranks = 0: directly; else under mpirun -n ranks), output to
 /// `log`; returns the exit code.
-inline int RunEcodrive(const std::vector<std::string>& args, int ranks, const std::filesystem::path& log) {
+inline int RunProgram(const std::string& program, const std::vector<std::string>& args, int ranks,
+                      const std::filesystem::path& log) {
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
   ::setenv("OPENBLAS_NUM_THREADS", "1", 1);
   std::string cmd;
   if (ranks > 0) cmd = std::string(ECODRIVE_MPIEXEC) + " --oversubscribe -n " + std::to_string(ranks) + " ";
-  cmd += ShellQuote(kEcodrive);
+  cmd += ShellQuote(program);
   for (const auto& a : args) cmd += " " + ShellQuote(a);
   cmd += " > " + ShellQuote(log.string()) + " 2>&1";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// Runs `ecodrive ARGS...` as RunProgram does.
+inline int RunEcodrive(const std::vector<std::string>& args, int ranks, const std::filesystem::path& log) {
+  return RunProgram(kEcodrive, args, ranks, log);
 }
 
 inline std::string ReadText(const std::filesystem::path& p) {

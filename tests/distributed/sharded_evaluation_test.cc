@@ -77,11 +77,13 @@ TEST(CaseResultBytesTest, TruncatedBytesAreRejected) {
 
 TEST(ShardedEvaluationTest, TwoRanksWriteTheOneProcessFilesByteForByte) {
   const fs::path single = Scratch("eval_single"), sharded = Scratch("eval_sharded");
-  // 5 cases x 3 controllers x 2 d0 = 30 jobs: ranks get interleaved cases and controllers.
-  const std::vector<std::string> common = {"evaluate", std::string(ECODRIVE_SOURCE_DIR) + "/configs/quick_eval.yaml",
+  // 8 cases x 3 controllers x 2 d0 = 48 jobs, handed out on demand. The paper's N = 50
+  // makes the tube MPC episodes long enough (~25 ms) that rank 1, which starts together with
+  // rank 0 (both calibrate), gets some of them even on a loaded machine.
+  const std::vector<std::string> common = {"evaluate", std::string(ECODRIVE_SOURCE_DIR) + "/configs/eval_paper.yaml",
                                            "--data-dir", ECODRIVE_SHARED_DATA, "--quiet", "--threads", "1",
-                                           "--set", "eval.max_cases=5",
-                                           "--set", "eval.controllers=[idm, \"idm_c:idm:C\", rmpc]"};
+                                           "--set", "eval.max_cases=8",
+                                           "--set", "eval.controllers=[idm, rmpc, \"rmpc_b:rmpc:B\"]"};
   auto with_out = [&](const fs::path& out) {
     auto a = common;
     a.push_back("--out");
@@ -97,11 +99,11 @@ TEST(ShardedEvaluationTest, TwoRanksWriteTheOneProcessFilesByteForByte) {
     EXPECT_EQ(a, b) << f << " differs between 1 and 2 ranks";
   }
   const auto cases = CsvCells(ReadText(single / "cases.csv"));
-  ASSERT_EQ(cases.size(), 31u);  // header + 30 rows
+  ASSERT_EQ(cases.size(), 49u);  // header + 48 rows
   EXPECT_EQ(cases[0][9], "seed");
   std::set<std::string> seeds;
   for (std::size_t i = 1; i < cases.size(); ++i) seeds.insert(cases[i][9]);
-  EXPECT_EQ(seeds.size(), 5u);  // one seed per case, shared by its controllers
+  EXPECT_EQ(seeds.size(), 8u);  // one seed per case, shared by its controllers
 
   // timing.csv: one row per cases.csv row, same keys, and both ranks ran rows.
   const auto timing = CsvCells(ReadText(sharded / "timing.csv"));

@@ -648,26 +648,20 @@ TEST(EvaluationQuickConfigs, TrainedPolicyThroughTheFactory) {
 }  // namespace
 }  // namespace ecodrive
 
-// Sharding: every job goes to exactly one rank, and over K consecutive cases every rank runs
-// each (controller, d0) run once, so shares cost the same when controllers differ in cost.
-TEST(EvaluationSharding, EveryJobOnceAndEachRunEquallyOftenPerRank) {
-  for (int ranks : {1, 2, 3, 4}) {
-    for (std::size_t runs_per_case : {1u, 2u, 10u}) {
-      const std::size_t cases = 12, jobs = cases * runs_per_case;  // 12: a multiple of every K
-      std::vector<int> owner(jobs, -1);
-      for (int r = 0; r < ranks; ++r) {
-        std::map<std::size_t, int> per_run;  // run index within a case -> times on this rank
-        for (std::size_t i : ecodrive::JobsOfRank(jobs, runs_per_case, r, ranks)) {
-          ASSERT_LT(i, jobs);
-          EXPECT_EQ(owner[i], -1) << "job " << i << " dealt twice";
-          owner[i] = r;
-          ++per_run[i % runs_per_case];
-        }
-        for (std::size_t run = 0; run < runs_per_case; ++run)
-          EXPECT_EQ(per_run[run], static_cast<int>(cases) / ranks)
-              << "rank " << r << " of " << ranks << ", run " << run << " of " << runs_per_case;
-      }
-      EXPECT_EQ(std::count(owner.begin(), owner.end(), -1), 0);
-    }
+// Hand-out order: a permutation of the jobs, episode lengths non-increasing, equal lengths
+// in job order (checked against a selection by hand: repeatedly the first longest job left).
+TEST(EvaluationJobOrder, LongestFirstTiesInJobOrder) {
+  const std::vector<int> steps = {300, 950, 300, 120, 950, 1200, 120, 300};
+  std::vector<std::size_t> expected;
+  std::vector<bool> taken(steps.size(), false);
+  for (std::size_t n = 0; n < steps.size(); ++n) {
+    std::size_t best = steps.size();
+    for (std::size_t i = 0; i < steps.size(); ++i)
+      if (!taken[i] && (best == steps.size() || steps[i] > steps[best])) best = i;
+    taken[best] = true;
+    expected.push_back(best);
   }
+  EXPECT_EQ(ecodrive::LongestJobsFirst(steps), expected);
+  EXPECT_EQ(ecodrive::LongestJobsFirst(steps), (std::vector<std::size_t>{5, 1, 4, 0, 2, 7, 3, 6}));
+  EXPECT_TRUE(ecodrive::LongestJobsFirst({}).empty());
 }
