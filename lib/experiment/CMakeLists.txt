@@ -15,7 +15,6 @@ set_target_properties(ecodrive_env PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(ecodrive_experiment
   # run directories, checkpoints, metrics, training (training engineer)
   atomic_file.cc
-  checksum.cc
   checkpoint.cc
   checkpoint_store.cc
   run_directory.cc

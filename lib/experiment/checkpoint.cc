@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 #include "lib/core/binary_io.h"
-#include "lib/experiment/checksum.h"
+#include "lib/core/checksum.h"
 
 namespace ecodrive {
 namespace {

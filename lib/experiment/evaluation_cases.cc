@@ -15,7 +15,7 @@
 
 #include "lib/config/config_loader.h"
 #include "lib/experiment/atomic_file.h"
-#include "lib/experiment/checksum.h"
+#include "lib/core/checksum.h"
 #include "lib/experiment/recorded_follower.h"
 #include "lib/world/leader_loaders.h"
 

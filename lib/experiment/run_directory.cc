@@ -4,7 +4,7 @@
 
 #include "lib/config/config_loader.h"
 #include "lib/experiment/atomic_file.h"
-#include "lib/experiment/checksum.h"
+#include "lib/core/checksum.h"
 
 namespace ecodrive {
 namespace fs = std::filesystem;

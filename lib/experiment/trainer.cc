@@ -16,7 +16,7 @@
 #include "lib/core/binary_io.h"
 #include "lib/experiment/certification_stage.h"
 #include "lib/experiment/checkpoint_store.h"
-#include "lib/experiment/checksum.h"
+#include "lib/core/checksum.h"
 #include "lib/experiment/constraint_check.h"
 #include "lib/experiment/episode_record.h"
 #include "lib/experiment/intervention_stats.h"

@@ -1,9 +1,12 @@
 #include "lib/rl/torchscript_policy.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <sstream>
+#include <utility>
 #include <stdexcept>
 
+#include "lib/core/checksum.h"
 #include "lib/rl/td3_agent.h"
 
 namespace ecodrive {
@@ -37,6 +40,22 @@ std::vector<std::string> FromList(const c10::IValue& v) {
 }
 
 }  // namespace
+
+std::string PolicyWeightsChecksum(const torch::jit::Module& module) {
+  std::vector<std::pair<std::string, torch::Tensor>> tensors;
+  for (const auto& p : module.named_parameters(/*recurse=*/true)) tensors.emplace_back(p.name, p.value);
+  for (const auto& b : module.named_buffers(/*recurse=*/true)) tensors.emplace_back(b.name, b.value);
+  std::sort(tensors.begin(), tensors.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::uint64_t h = Fnv1a64("");
+  for (const auto& [name, value] : tensors) {
+    h = Fnv1a64(std::string_view(name.c_str(), name.size() + 1), h);  // with the NUL
+    const torch::Tensor t = value.detach().contiguous();
+    h = Fnv1a64(std::string_view(static_cast<const char*>(t.data_ptr()), t.nbytes()), h);
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
 
 PolicyMetadata MakePolicyMetadata(int obs_dim, const std::string& algorithm, const std::string& config_hash) {
   const std::vector<std::string> names = {"s_pc", "s_ch", "v_p_minus_v_c", "v_c", "v_h"};
@@ -72,6 +91,7 @@ torch::jit::Module BuildPolicyModule(const Actor& actor, const ObservationNormal
   m.register_attribute("state_units", c10::ListType::ofStrings(), ToList(metadata.state_units));
   m.register_attribute("algorithm", c10::StringType::get(), metadata.algorithm);
   m.register_attribute("config_hash", c10::StringType::get(), metadata.config_hash);
+  m.register_attribute("weights_checksum", c10::StringType::get(), PolicyWeightsChecksum(m));
 
   // Same op sequence as ActorImpl::forward (linear = addmm(b, x, wᵀ)), so the results agree.
   std::ostringstream src;
@@ -131,6 +151,16 @@ TorchScriptPolicy::TorchScriptPolicy(const std::string& path) {
   for (const auto& p : module_.parameters()) {
     if (!torch::isfinite(p).all().item<bool>()) {
       throw std::runtime_error("policy '" + path + "' has non-finite weights (its training diverged); refusing to use it");
+    }
+  }
+  // torch::jit::load does not notice a flipped bit in a weight: compare with the export's sum.
+  if (module_.hasattr("weights_checksum")) {
+    const std::string stored = module_.attr("weights_checksum").toStringRef();
+    const std::string actual = PolicyWeightsChecksum(module_);
+    if (stored != actual) {
+      throw std::runtime_error("policy '" + path + "' is damaged: its weights give checksum " + actual +
+                               ", the export recorded weights_checksum " + stored +
+                               "; export it again (ecodrive export RUN_DIR)");
     }
   }
   module_.eval();

@@ -30,9 +30,16 @@ PolicyMetadata MakePolicyMetadata(int obs_dim, const std::string& algorithm, con
 /// action_max · tanh(actor((state − offset) / scale)) on RAW physical states, in m/s².
 /// Weights are copied (parameters w<l>, b<l> with PyTorch Linear layout [out, in]); buffers
 /// obs_offset / obs_scale; attributes obs_dim (int), action_max (float), state_names,
-/// state_units (List[str]), algorithm, config_hash (str).
+/// state_units (List[str]), algorithm, config_hash, weights_checksum (str).
 torch::jit::Module BuildPolicyModule(const Actor& actor, const ObservationNormalizer& normalizer,
                                      const PolicyMetadata& metadata);
+
+/// FNV-1a 64 (lib/core/checksum.h), as 16 hex digits, of the module's parameters and buffers
+/// (recursively) sorted by dotted name: for each, the name, a NUL byte, then the tensor's raw
+/// contiguous bytes. Stored at export as the attribute `weights_checksum` and compared at load,
+/// so that damaged weights (a flipped bit) are refused; python/ecodrive/policy.py computes the
+/// same value.
+std::string PolicyWeightsChecksum(const torch::jit::Module& module);
 
 /// Writes BuildPolicyModule(...) to `path` (torch::jit save format), with the metadata also as
 /// the extra file "metadata.json". @throws std::runtime_error if the file cannot be written.
@@ -44,7 +51,9 @@ void ExportPolicy(const Td3Agent& agent, const PolicyMetadata& metadata, const s
 /// A policy loaded from an exported TorchScript file (torch::jit::load).
 class TorchScriptPolicy {
  public:
-  /// @throws std::runtime_error naming `path` if it cannot be loaded or lacks the attributes.
+  /// @throws std::runtime_error naming `path` if it cannot be loaded, lacks the attributes, has
+  /// non-finite weights or weights that differ from its `weights_checksum` (files exported
+  /// before the checksum existed carry none and are loaded unchecked).
   explicit TorchScriptPolicy(const std::string& path);
 
   /// states [B, obs_dim] (physical, any float dtype) → accelerations [B, 1] float32, m/s².

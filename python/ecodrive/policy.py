@@ -16,8 +16,29 @@ def load_policy(path):
     import torch
 
     module = torch.jit.load(str(path), map_location="cpu")
+    # torch.jit.load does not notice a flipped bit in a weight; the export stored a checksum.
+    if hasattr(module, "weights_checksum"):
+        actual = weights_checksum(module)
+        if actual != module.weights_checksum:
+            raise ValueError(f"policy '{path}' is damaged: its weights give checksum {actual}, the export "
+                             f"recorded weights_checksum {module.weights_checksum}; export it again")
     module.eval()
     return module
+
+
+def weights_checksum(module):
+    """The `weights_checksum` attribute of an exported policy (as the C++ PolicyWeightsChecksum):
+    FNV-1a 64, 16 hex digits, over the parameters and buffers sorted by dotted name, each as the
+    name, a NUL byte and the tensor's raw contiguous bytes."""
+    from ecodrive._core import fnv1a64
+
+    tensors = dict(module.named_parameters())
+    tensors.update(dict(module.named_buffers()))
+    h = fnv1a64(b"")
+    for name in sorted(tensors):
+        h = fnv1a64(name.encode() + b"\0", h)
+        h = fnv1a64(tensors[name].detach().cpu().contiguous().numpy().tobytes(), h)
+    return f"{h:016x}"
 
 
 def save_policy(net, path, obs_dim, action_max, algorithm="python", config_hash=""):
@@ -27,7 +48,8 @@ def save_policy(net, path, obs_dim, action_max, algorithm="python", config_hash=
     net: a TorchScript-compatible module taking RAW states float32 [B, obs_dim] (the
       convention above: any normalisation inside) and returning u_L [B, 1] in m/s^2.
     The file carries the attributes the C++ loader checks (obs_dim, action_max, state_names,
-    state_units, algorithm, config_hash) and metadata.json, as the C++ exporter writes them.
+    state_units, algorithm, config_hash, weights_checksum) and metadata.json, as the C++
+    exporter writes them.
     """
     import json
     from typing import List
@@ -47,6 +69,7 @@ def save_policy(net, path, obs_dim, action_max, algorithm="python", config_hash=
         state_units: List[str]
         algorithm: str
         config_hash: str
+        weights_checksum: str
 
         def __init__(self):
             super().__init__()
@@ -57,6 +80,7 @@ def save_policy(net, path, obs_dim, action_max, algorithm="python", config_hash=
             self.state_units = [units[i] for i in keep]
             self.algorithm = str(algorithm)
             self.config_hash = str(config_hash)
+            self.weights_checksum = weights_checksum(self)
 
         def forward(self, state: torch.Tensor) -> torch.Tensor:
             return self.net(state)

@@ -10,7 +10,7 @@
 #include "lib/experiment/atomic_file.h"
 #include "lib/experiment/checkpoint.h"
 #include "lib/experiment/checkpoint_store.h"
-#include "lib/experiment/checksum.h"
+#include "lib/core/checksum.h"
 #include "tests/experiment/test_paths.h"
 
 namespace ecodrive {

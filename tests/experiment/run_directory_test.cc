@@ -11,7 +11,7 @@
 
 #include "lib/config/config_loader.h"
 #include "lib/experiment/atomic_file.h"
-#include "lib/experiment/checksum.h"
+#include "lib/core/checksum.h"
 #include "lib/experiment/metrics_log.h"
 #include "lib/experiment/progress_reporter.h"
 #include "lib/experiment/run_directory.h"

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <sstream>
 
@@ -84,6 +85,37 @@ INSTANTIATE_TEST_SUITE_P(ObsDims, ExportTest, ::testing::Values(5, 3));
 
 TEST(ExportTest, MissingFileThrows) {
   EXPECT_THROW(TorchScriptPolicy("/nonexistent/policy.pt"), std::runtime_error);
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+TEST(ExportTest, FlippedWeightBitIsRefusedAtLoad) {
+  Td3Config c;
+  Td3Agent agent(c, 5, 7);
+  Train(agent, 5);
+  const std::string path = TempPath("rl_test_policy_flip.pt");
+  ExportPolicy(agent, MakePolicyMetadata(5, "rmpc_rl", "h"), path);
+  TorchScriptPolicy intact(path);  // loads: the stored checksum matches
+  // The zip stores tensors uncompressed: find the first layer's weights in the file's bytes.
+  const torch::Tensor w = agent.actor()->layers()[0]->weight.detach().contiguous();
+  const std::string weights(static_cast<const char*>(w.data_ptr()), w.nbytes());
+  std::string bytes = ReadAll(path);
+  const std::size_t at = bytes.find(weights);
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + weights.size() / 2] ^= 0x10;  // one bit of one weight (a mantissa bit)
+  const std::string damaged = TempPath("rl_test_policy_flip_damaged.pt");
+  std::ofstream(damaged, std::ios::binary) << bytes;
+  try {
+    TorchScriptPolicy policy(damaged);
+    FAIL() << "a policy with a flipped weight bit loaded";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("is damaged"), std::string::npos) << m;
+    EXPECT_NE(m.find(damaged), std::string::npos) << m;
+  }
 }
 
 TEST(ExportTest, PythonLoadsPolicyWithSameActions) {
