@@ -78,6 +78,7 @@ CheckpointStore::LoadResult CheckpointStore::LoadNewestValid(std::uint64_t expec
       skipped.push_back("checkpoint " + it->filename().string() + " is " + ToString(parsed.status));
       std::error_code ec;
       fs::rename(*it, it->string() + ".corrupt", ec);
+      PruneCorrupt();
       continue;
     }
     if (parsed.checkpoint.config_hash != expected_config_hash) {
@@ -95,6 +96,23 @@ CheckpointStore::LoadResult CheckpointStore::LoadNewestValid(std::uint64_t expec
   }
   for (const auto& s : skipped) result.messages.push_back(s + "; no valid checkpoint left");
   return result;
+}
+
+void CheckpointStore::PruneCorrupt() const {
+  const std::string suffix = ".corrupt";
+  std::vector<std::pair<std::int64_t, fs::path>> corrupt;
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
+    if (auto ep = CheckpointEpisodeFromName(name.substr(0, name.size() - suffix.size()))) {
+      corrupt.emplace_back(*ep, entry.path());
+    }
+  }
+  std::sort(corrupt.begin(), corrupt.end());
+  for (std::size_t i = 0; i + static_cast<std::size_t>(keep_) < corrupt.size(); ++i) {
+    std::error_code ec;
+    fs::remove(corrupt[i].second, ec);
+  }
 }
 
 void CheckpointStore::RemoveNewerThan(std::int64_t episode) const {

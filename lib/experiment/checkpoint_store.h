@@ -35,13 +35,17 @@ class CheckpointStore {
 
   /// Tries the files newest first and returns the first valid one. Files found
   /// damaged are renamed to `<name>.corrupt` (kept for inspection, never loaded again, and
-  /// no longer counted among the newest); temporaries of unfinished writes are deleted. Throws std::runtime_error if a valid checkpoint
+  /// no longer counted among the newest; only the newest `keep` of them stay, so repeated
+  /// crashes do not fill the disk); temporaries of unfinished writes are deleted. Throws std::runtime_error if a valid checkpoint
   /// was written for a different config (hash mismatch): resuming it would silently mix runs.
   LoadResult LoadNewestValid(std::uint64_t expected_config_hash) const;
 
   /// Deletes the checkpoint files of episodes after `episode` (used after falling back,
   /// so that checkpoints of the resumed run are never outranked by stale ones).
   void RemoveNewerThan(std::int64_t episode) const;
+
+  /// Deletes all but the newest `keep` `ckpt-<episode>.bin.corrupt` files.
+  void PruneCorrupt() const;
 
   const std::filesystem::path& dir() const { return dir_; }
 

@@ -1,6 +1,8 @@
 // Checkpoint container and store: round trip, damage detection, fallback, retention.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -133,6 +135,29 @@ TEST(CheckpointStore, FallsBackToThePreviousValidCheckpointWithAMessage) {
   // The damaged files are set aside and never outrank the resumed run's checkpoints.
   EXPECT_TRUE(fs::exists(dir / "ckpt-00000300.bin.corrupt"));
   ASSERT_EQ(store.List().size(), 1u);
+  fs::remove_all(dir);
+}
+
+TEST(CheckpointStore, CorruptFilesArePrunedToKeep) {
+  const fs::path dir = FreshDir("corrupt_prune");
+  CheckpointStore store(dir, 2);
+  // Five crashes, each leaving the newest checkpoint damaged, each followed by a resume.
+  for (int crash = 1; crash <= 5; ++crash) {
+    store.Write(Sample(100 * crash));
+    const fs::path damaged = store.Write(Sample(100 * crash + 50));
+    WriteFileAtomically(damaged, "garbage");
+    const auto loaded = store.LoadNewestValid(Sample(0).config_hash);
+    ASSERT_TRUE(loaded.checkpoint.has_value());
+    EXPECT_EQ(loaded.checkpoint->episode, 100 * crash);
+  }
+  std::vector<std::string> corrupt;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.find(".corrupt") != std::string::npos) corrupt.push_back(name);
+  }
+  std::sort(corrupt.begin(), corrupt.end());
+  // keep = 2: the two newest damaged files stay for inspection, the older three are gone.
+  EXPECT_EQ(corrupt, (std::vector<std::string>{"ckpt-00000450.bin.corrupt", "ckpt-00000550.bin.corrupt"}));
   fs::remove_all(dir);
 }
 
