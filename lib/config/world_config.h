@@ -215,7 +215,16 @@ struct LeaderConfig {
   /// is taken; each junction is made continuous in speed by an offset fading linearly over
   /// `stitch_blend` seconds. How a 150 s leader is built from the short NGSIM events.
   bool stitch = false;
-  double stitch_blend = 5.0;  ///< s
+  double stitch_blend = 5.0;  ///< s (the shortest blend; see stitch_accel_bound)
+  /// m/s²: a seam blend that would make the leader accelerate or brake harder than this
+  /// (where the data itself does not) is lengthened; refused when no blend fits. The
+  /// default is the leader bound the certifier assumes (mpc.leader_decel_max).
+  double stitch_accel_bound = 4.5;
+  /// m/s²: a data row whose speed changes faster than this from the previous row of the
+  /// same profile is rejected at load as a spike (file, line). With margin above all real
+  /// data: raw NGSIM speeds at 0.1 s reach 16 m/s² (measurement noise, platoons) and 6.1
+  /// (event leaders), the EPA cycles 3.9; no road vehicle sustains 30 m/s² (≈ 3 g).
+  double accel_limit = 30.0;
   SyntheticLeaderConfig synthetic;
   /// NGSIM events (ngsim_events, and the events file of a pool): only ids the split keeps.
   IdSplit split;
@@ -234,6 +243,8 @@ struct LeaderConfig {
     v.Field("pool_size", pool_size, AtLeast(1));
     v.Field("stitch", stitch);
     v.Field("stitch_blend", stitch_blend, NonNegative());
+    v.Field("stitch_accel_bound", stitch_accel_bound, Positive());
+    v.Field("accel_limit", accel_limit, Positive());
     v.Field("synthetic", synthetic);
     v.Field("split", split);
     v.Field("pool_files", pool_files);

@@ -49,6 +49,23 @@ void CheckSpeed(const CsvTable& t, std::size_t r, std::size_t c) {
     throw DataError(t.Where(r, c) + "expected a speed in [-0.5, 80] m/s, got " + std::to_string(t.rows[r][c]));
 }
 
+// Spikes (e.g. 0 → 75 → 0 m/s in three rows) are no vehicle's motion: reject the row.
+void CheckAccelerations(const CsvTable& t, const std::vector<std::size_t>& rows, std::size_t time_col,
+                        std::size_t speed_col, double limit) {
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const std::size_t r = rows[i], q = rows[i - 1];
+    const double dt = t.rows[r][time_col] - t.rows[q][time_col];
+    const double a = (t.rows[r][speed_col] - t.rows[q][speed_col]) / dt;
+    if (std::abs(a) > limit) {
+      std::ostringstream m;
+      m << t.Where(r, speed_col) << "expected a speed change of at most world.leader.accel_limit = " << limit
+        << " m/s² from the previous row (line " << t.lines[q] << "), got " << t.rows[q][speed_col] << " → "
+        << t.rows[r][speed_col] << " m/s in " << dt << " s (" << a << " m/s²): a speed spike";
+      throw DataError(m.str());
+    }
+  }
+}
+
 // A profile needs two samples to have a duration (one row would be a zero-length event).
 void CheckTwoSamples(const CsvTable& t, const std::vector<std::size_t>& rows, std::size_t key_col, const char* what) {
   if (rows.size() < 2) {
@@ -71,12 +88,13 @@ std::string BaseName(const std::string& path) {
 
 }  // namespace
 
-std::vector<LeaderProfile> LoadNgsimEventLeaders(const std::string& path, double tau) {
+std::vector<LeaderProfile> LoadNgsimEventLeaders(const std::string& path, double tau, double accel_limit) {
   const CsvTable t = ReadNumericCsv(path, {"event_id", "t_s", "v_leader_mps"});
   std::vector<LeaderProfile> out;
   for (const auto& [id, rows] : GroupRows(t, 0, 1)) {
     CheckTwoSamples(t, rows, 0, "event");
     for (std::size_t r : rows) CheckSpeed(t, r, 2);
+    CheckAccelerations(t, rows, 1, 2, accel_limit);
     out.push_back(LeaderProfile::FromSpeeds(id, "ngsim_events:" + BaseName(path), tau,
                                             ResampleLinear(Column(t, rows, 1), Column(t, rows, 2), tau)));
   }
@@ -106,7 +124,7 @@ std::vector<CarFollowingPair> LoadNgsimEventPairs(const std::string& path) {
   return out;
 }
 
-std::vector<PlatoonLane> LoadNgsimPlatoons(const std::string& path, double tau) {
+std::vector<PlatoonLane> LoadNgsimPlatoons(const std::string& path, double tau, double accel_limit) {
   const CsvTable t = ReadNumericCsv(path, {"platoon_lane", "pos_from_rear", "t_s", "v_mps", "space_headway_m"});
   // Key = lane * 1000 + pos so that GroupRows checks contiguity of each vehicle.
   CsvTable keyed = t;
@@ -119,6 +137,7 @@ std::vector<PlatoonLane> LoadNgsimPlatoons(const std::string& path, double tau) 
   std::map<int, PlatoonLane> lanes;
   for (const auto& [key, rows] : GroupRows(keyed, 0, 2)) {
     for (std::size_t r : rows) CheckSpeed(t, r, 3);
+    CheckAccelerations(t, rows, 2, 3, accel_limit);
     const int lane = static_cast<int>(std::floor(key / 1000.0));
     PlatoonVehicle v;
     v.pos_from_rear = key - 1000 * lane;
@@ -143,15 +162,15 @@ std::vector<PlatoonLane> LoadNgsimPlatoons(const std::string& path, double tau) 
   return out;
 }
 
-std::vector<LeaderProfile> LoadNgsimPlatoonLeaders(const std::string& path, double tau) {
+std::vector<LeaderProfile> LoadNgsimPlatoonLeaders(const std::string& path, double tau, double accel_limit) {
   std::vector<LeaderProfile> out;
-  for (const auto& lane : LoadNgsimPlatoons(path, tau))
+  for (const auto& lane : LoadNgsimPlatoons(path, tau, accel_limit))
     out.push_back(LeaderProfile::FromSpeeds(lane.lane, "ngsim_platoons:" + BaseName(path), tau,
                                             lane.vehicles.back().speed));
   return out;
 }
 
-LeaderProfile LoadDriveCycle(const std::string& path, double tau, int id) {
+LeaderProfile LoadDriveCycle(const std::string& path, double tau, int id, double accel_limit) {
   const CsvTable t = ReadNumericCsv(path, {"time_s", "speed_mps"});
   std::vector<std::size_t> rows(t.rows.size());
   for (std::size_t r = 0; r < rows.size(); ++r) {
@@ -161,6 +180,7 @@ LeaderProfile LoadDriveCycle(const std::string& path, double tau, int id) {
       throw DataError(t.Where(r, 0) + "expected strictly increasing times");
   }
   CheckTwoSamples(t, rows, 0, "drive cycle");
+  CheckAccelerations(t, rows, 0, 1, accel_limit);
   return LeaderProfile::FromSpeeds(id, "drive_cycle:" + BaseName(path), tau,
                                    ResampleLinear(Column(t, rows, 0), Column(t, rows, 1), tau));
 }
@@ -307,13 +327,13 @@ LeaderPool LoadLeaderPool(const LeaderConfig& c, const std::string& data_dir, do
   if (c.source == "synthetic") {
     for (int i = 0; i < c.pool_size; ++i) all.push_back(GenerateSyntheticLeader(c.synthetic, tau, seed, i));
   } else if (c.source == "ngsim_events") {
-    all = LoadNgsimEventLeaders(path, tau);
+    all = LoadNgsimEventLeaders(path, tau, c.accel_limit);
     all.erase(std::remove_if(all.begin(), all.end(), [&](const LeaderProfile& p) { return !c.split.Keeps(p.id); }),
               all.end());
   } else if (c.source == "ngsim_platoons") {
-    all = LoadNgsimPlatoonLeaders(path, tau);
+    all = LoadNgsimPlatoonLeaders(path, tau, c.accel_limit);
   } else if (c.source == "drive_cycle") {
-    all.push_back(LoadDriveCycle(path, tau, 0));
+    all.push_back(LoadDriveCycle(path, tau, 0, c.accel_limit));
   } else {
     throw std::invalid_argument("world.leader.source: unknown source '" + c.source + "'");
   }
@@ -326,7 +346,7 @@ LeaderPool LoadLeaderPool(const LeaderConfig& c, const std::string& data_dir, do
   }
   if (c.stitch && pool.profiles.size() > 1) {
     const int id = pool.profiles.front().id;
-    pool.profiles = {StitchProfiles(pool.profiles, c.stitch_blend, id)};
+    pool.profiles = {StitchProfiles(pool.profiles, c.stitch_blend, id, c.stitch_accel_bound)};
   }
   for (auto& p : pool.profiles) p = WindowProfile(p, c.window_start, c.window_length);
   return pool;

@@ -14,8 +14,10 @@ namespace ecodrive {
 
 /// NGSIM car-following events (`event_id,k,t_s,spacing_m,v_follower_mps,dv_mps,v_leader_mps`):
 /// one profile per event from v_leader_mps, id = event_id. Rows of an event must be
-/// contiguous with strictly increasing t_s.
-std::vector<LeaderProfile> LoadNgsimEventLeaders(const std::string& path, double tau);
+/// contiguous with strictly increasing t_s. A row whose speed changes by more than
+/// accel_limit·Δt from the previous row (world.leader.accel_limit) is a DataError: a spike.
+std::vector<LeaderProfile> LoadNgsimEventLeaders(const std::string& path, double tau,
+                                                 double accel_limit = LeaderConfig{}.accel_limit);
 
 /// One recorded leader/follower pair at the file's own sampling interval (0.1 s for NGSIM).
 struct CarFollowingPair {
@@ -44,13 +46,17 @@ struct PlatoonLane {
 
 /// NGSIM platoons (`platoon_lane,pos_from_rear,k,t_s,v_mps,a_mps2,space_headway_m`), every
 /// vehicle; consecutive triplets give real PV → middle → follower cases.
-std::vector<PlatoonLane> LoadNgsimPlatoons(const std::string& path, double tau);
+/// Speed spikes beyond accel_limit are rejected as for the events.
+std::vector<PlatoonLane> LoadNgsimPlatoons(const std::string& path, double tau,
+                                           double accel_limit = LeaderConfig{}.accel_limit);
 
 /// The leader (max pos_from_rear) of each platoon lane as a profile, id = platoon_lane.
-std::vector<LeaderProfile> LoadNgsimPlatoonLeaders(const std::string& path, double tau);
+std::vector<LeaderProfile> LoadNgsimPlatoonLeaders(const std::string& path, double tau,
+                                                   double accel_limit = LeaderConfig{}.accel_limit);
 
-/// A drive cycle (`time_s,speed_mps`, any sampling), id = `id`.
-LeaderProfile LoadDriveCycle(const std::string& path, double tau, int id = 0);
+/// A drive cycle (`time_s,speed_mps`, any sampling), id = `id`; spikes rejected as above.
+LeaderProfile LoadDriveCycle(const std::string& path, double tau, int id = 0,
+                             double accel_limit = LeaderConfig{}.accel_limit);
 
 /// A seeded synthetic leader: phases of cruise, acceleration, braking and stop-and-go,
 /// driven by a jerk-limited speed tracker so that |a| ≤ max_accel / max_decel and
@@ -61,8 +67,8 @@ LeaderProfile GenerateSyntheticLeader(const SyntheticLeaderConfig& config, doubl
 /// The pool a world draws its leaders from, as LeaderConfig describes it: the source
 /// (synthetic: `pool_size` profiles seeded from `seed`, ids 0…), relative `file` under
 /// `data_dir` (empty: the source's standard file), id selection (`ids`, in that order;
-/// unknown ids throw; NGSIM events also by `split`) and the window [window_start,
-/// window_start + window_length].
+/// unknown ids throw; NGSIM events also by `split`), `stitch` (within stitch_accel_bound), the
+/// spike check (accel_limit) and the window [window_start, window_start + window_length].
 ///
 /// Source "pool" (training over many leaders): L = window_length. NGSIM events (those the
 /// split keeps, in file order) are stitched, stitch_blend s at each junction, into

@@ -74,8 +74,40 @@ int LeaderPool::IndexOfId(int id) const {
   throw std::invalid_argument(m.str());
 }
 
-LeaderProfile StitchProfiles(const std::vector<LeaderProfile>& parts, double blend_s, int id) {
+namespace {
+
+// Part p's speeds from its second sample on, offset by `offset` fading linearly to 0 over
+// `blend` seconds (clamped at 0).
+std::vector<double> BlendedTail(const LeaderProfile& p, double offset, double blend) {
+  std::vector<double> out;
+  for (std::size_t i = 1; i < p.speed.size(); ++i) {
+    const double t = p.tau * static_cast<double>(i);
+    const double fade = blend > 0.0 ? std::max(0.0, 1.0 - t / blend) : 0.0;
+    out.push_back(std::max(0.0, p.speed[i] + offset * fade));
+  }
+  return out;
+}
+
+// The largest |a| of the blend that exceeds `bound` where the part itself does not
+// accelerate that hard (the blend, not the data, is to blame); 0 if there is none.
+double WorstBlendExcess(const LeaderProfile& p, double junction_speed, const std::vector<double>& tail,
+                        double bound) {
+  double worst = 0.0, prev = junction_speed;
+  for (std::size_t i = 0; i < tail.size(); ++i) {
+    const double a = (tail[i] - prev) / p.tau;
+    const double own = std::abs(p.speed[i + 1] - p.speed[i]) / p.tau;
+    if (std::abs(a) > bound && std::abs(a) > own + 1e-9) worst = std::max(worst, std::abs(a));
+    prev = tail[i];
+  }
+  return worst;
+}
+
+}  // namespace
+
+LeaderProfile StitchProfiles(const std::vector<LeaderProfile>& parts, double blend_s, int id,
+                             double accel_bound) {
   if (parts.empty()) throw std::invalid_argument("StitchProfiles: no profiles");
+  if (!(accel_bound > 0.0)) throw std::invalid_argument("StitchProfiles: accel_bound must be > 0");
   const double tau = parts.front().tau;
   std::vector<double> v = parts.front().speed;
   std::string source = "stitched:" + parts.front().source;
@@ -84,11 +116,25 @@ LeaderProfile StitchProfiles(const std::vector<LeaderProfile>& parts, double ble
     if (std::abs(p.tau - tau) > 1e-12) throw std::invalid_argument("StitchProfiles: profiles differ in tau");
     if (p.speed.empty()) continue;
     const double offset = v.back() - p.speed.front();
-    for (std::size_t i = 1; i < p.speed.size(); ++i) {
-      const double t = tau * static_cast<double>(i);
-      const double fade = blend_s > 0.0 ? std::max(0.0, 1.0 - t / blend_s) : 0.0;
-      v.push_back(std::max(0.0, p.speed[i] + offset * fade));
+    // A large speed difference at the seam would make the blend itself a hard-braking or
+    // hard-accelerating leader: lengthen this seam's blend (in steps of τ) until it is not.
+    double blend = blend_s;
+    std::vector<double> tail = BlendedTail(p, offset, blend);
+    while (WorstBlendExcess(p, v.back(), tail, accel_bound) > 0.0) {
+      if (blend > p.duration()) {
+        std::ostringstream m;
+        m << "world.leader.stitch: the speeds of leader profiles " << parts[j - 1].id << " and " << p.id
+          << " differ by " << std::abs(offset) << " m/s at their seam, and no blend within profile " << p.id
+          << "'s " << p.duration() << " s keeps the stitched leader's acceleration within ±"
+          << "world.leader.stitch_accel_bound = " << accel_bound
+          << " m/s² (the leader bound the certifier assumes, mpc.leader_decel_max); reorder or "
+             "choose other world.leader.ids";
+        throw std::invalid_argument(m.str());
+      }
+      blend += tau;
+      tail = BlendedTail(p, offset, blend);
     }
+    v.insert(v.end(), tail.begin(), tail.end());
   }
   std::ostringstream ids;
   for (std::size_t j = 0; j < parts.size(); ++j) ids << (j ? "+" : "") << parts[j].id;

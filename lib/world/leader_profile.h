@@ -41,7 +41,12 @@ LeaderProfile WindowProfile(const LeaderProfile& profile, double start, double l
 /// (v_end(j) − v_start(j+1))·max(0, 1 − t/blend_s) over its first blend_s seconds (t from
 /// the part's start), so the speed is continuous at each junction and unchanged after
 /// the blend; speeds are clamped at 0. The first sample of part j+1 replaces the last of j.
-LeaderProfile StitchProfiles(const std::vector<LeaderProfile>& parts, double blend_s, int id);
+/// A seam whose blend would make the leader accelerate or brake harder than `accel_bound`
+/// (m/s²) where the part itself does not is blended longer (blend_s + multiples of τ); if
+/// no blend within the part's duration suffices, throws std::invalid_argument naming the
+/// seam's profile ids and the speed difference.
+LeaderProfile StitchProfiles(const std::vector<LeaderProfile>& parts, double blend_s, int id,
+                             double accel_bound);
 
 /// An immutable pool of profiles, shared between all envs of a world.
 struct LeaderPool {

@@ -90,7 +90,7 @@ TEST(EvaluationCases, EvenlySpacedSubset) {
 TEST(EvaluationCases, StitchIsContinuousAndFadesOut) {
   const auto a = LeaderProfile::FromSpeeds(1, "a", 0.5, {10, 10, 10});
   const auto b = LeaderProfile::FromSpeeds(2, "b", 0.5, {6, 6, 6, 6, 6});
-  const auto s = StitchProfiles({a, b}, 1.0, 7);
+  const auto s = StitchProfiles({a, b}, 1.0, 7, 4.5);  // |a| = 4 m/s² stays within 4.5
   // Offset 10 − 6 = 4 fades over 1 s: t = 0.5 s → 6 + 4·0.5 = 8, t ≥ 1 s → 6 (by hand).
   EXPECT_EQ(s.speed, (std::vector<double>{10, 10, 10, 8, 6, 6, 6}));
   EXPECT_EQ(s.id, 7);
