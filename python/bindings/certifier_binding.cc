@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "lib/config/config_checker.h"
+#include "lib/experiment/model_assumptions.h"
 #include "lib/safety/certifier.h"
 #include "lib/safety/tube_mpc.h"
 #include "python/bindings/bindings.h"
@@ -23,10 +25,19 @@ namespace {
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 using Mask = py::array_t<bool, py::array::c_style | py::array::forcecast>;
 
+// The YAML loader's rules for the config; a closed loop (num_envs) certifies the config's
+// world, so its noise must also fit W, as for the VecEnv and the trainer. Independent rows
+// (no num_envs) are the CLI's `certify`: states come from the caller, not from that world.
+const ExperimentConfig& Checked(const ExperimentConfig& config, bool closed_loop) {
+  ValidateExperimentConfig(config, "ecodrive.Certifier config");
+  if (closed_loop) RequireDisturbanceWithinMpcBound(config);
+  return config;
+}
+
 class BatchCertifier {
  public:
   BatchCertifier(const ExperimentConfig& config, std::optional<int> num_envs)
-      : mpc_(std::make_shared<const TubeMpc>(config.mpc, config.world.dynamics)),
+      : mpc_(std::make_shared<const TubeMpc>(Checked(config, num_envs.has_value()).mpc, config.world.dynamics)),
         threads_(config.mpc.threads),
         stateful_(num_envs.has_value()) {
     if (num_envs) {
@@ -50,8 +61,10 @@ class BatchCertifier {
     }
   }
 
-  /// Inputs are checked by the Python wrapper: x [B, 2], u [B], use_rl [B], ap [B, M ≤ N].
-  py::dict Certify(const Array& x, const Array& u, const Mask& use_rl, const Array& ap) {
+  /// Inputs are checked by the Python wrapper: x [B, 2], u [B], use_rl [B], ap [B, M ≤ N],
+  /// v_c [B] (the CAV speed, used where has_vc [B]; else unknown, as an empty CLI cell).
+  py::dict Certify(const Array& x, const Array& u, const Mask& use_rl, const Array& ap, const Array& v_c,
+                   const Mask& has_vc) {
     const int B = static_cast<int>(x.shape(0));
     const int M = static_cast<int>(ap.shape(1));
     if (stateful_ && B != certifier_->num_envs()) {
@@ -61,7 +74,7 @@ class BatchCertifier {
     py::array_t<double> u_safe(B), u_rl(B), ubar0(B), cost(B), solve_us(B);
     py::array_t<double> xbar0({B, 2});
     py::array_t<std::int32_t> status(B), qp(B), iterations(B), plan_age(B);
-    py::array_t<bool> fast_path(B);
+    py::array_t<bool> fast_path(B), leader_outside_bounds(B), backup_guaranteed(B);
     {
       py::gil_scoped_release release;
       if (!stateful_) {
@@ -73,6 +86,7 @@ class BatchCertifier {
         r.x = Eigen::Vector2d(x.at(b, 0), x.at(b, 1));
         r.u_rl = use_rl.at(b) ? std::optional<double>(u.at(b)) : std::nullopt;
         r.predicted_ap = Eigen::Map<const Eigen::VectorXd>(ap.data() + static_cast<std::ptrdiff_t>(b) * M, M);
+        r.v_c = has_vc.at(b) ? std::optional<double>(v_c.at(b)) : std::nullopt;
       }
       certifier_->CertifyBatch(requests_, &results_);
       for (int b = 0; b < B; ++b) {
@@ -89,6 +103,8 @@ class BatchCertifier {
         fast_path.mutable_at(b) = r.fast_path;
         plan_age.mutable_at(b) = r.plan_age;
         solve_us.mutable_at(b) = r.solve_time_us;
+        leader_outside_bounds.mutable_at(b) = r.leader_outside_bounds;
+        backup_guaranteed.mutable_at(b) = r.backup_guaranteed;
       }
     }
     py::dict out;
@@ -103,6 +119,8 @@ class BatchCertifier {
     out["fast_path"] = fast_path;
     out["plan_age"] = plan_age;
     out["solve_us"] = solve_us;
+    out["leader_outside_bounds"] = leader_outside_bounds;
+    out["backup_guaranteed"] = backup_guaranteed;
     return out;
   }
 
@@ -132,7 +150,8 @@ void BindCertifier(py::module_& m) {
       .def_property_readonly("num_envs", &BatchCertifier::num_envs)
       .def_property_readonly("K", [](const BatchCertifier& c) { return std::vector<double>{c.mpc().K()(0), c.mpc().K()(1)}; })
       .def("reset", &BatchCertifier::Reset, py::arg("env") = py::none())
-      .def("certify", &BatchCertifier::Certify, py::arg("x"), py::arg("u_rl"), py::arg("use_rl"), py::arg("a_pred"));
+      .def("certify", &BatchCertifier::Certify, py::arg("x"), py::arg("u_rl"), py::arg("use_rl"), py::arg("a_pred"),
+           py::arg("v_c"), py::arg("has_vc"));
 }
 
 }  // namespace ecodrive::python

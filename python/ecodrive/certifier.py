@@ -15,20 +15,26 @@ class Certifier:
         closed loop; its last certified plan (the shifted-plan fallback) and warm start are
         kept across calls, as the VecEnv's certifier does -- reset(env) at an episode start.
 
-    certify(x, u_rl=None, a_pred=None, pure_rmpc=None, on_invalid="raise") -> (u_safe, status, info)
+    certify(x, u_rl=None, a_pred=None, pure_rmpc=None, on_invalid="raise", v_c=None) -> (u_safe, status, info)
       x: [B, 2] measured car-following states [x1 m, x2 m/s] (a single [2] state is one row).
       u_rl: [B] actions u_L in m/s^2 to certify, or None: the pure RMPC for every row. A
         numpy masked array, or pure_rmpc (a [B] bool mask), asks for the pure RMPC on the
         masked rows.
       a_pred: [B, M] predicted PV accelerations a_p(0..M-1 | k) in m/s^2, M <= horizon
         (missing entries are 0, as missing ap_ columns of the CLI); None: all 0.
+      v_c: [B] CAV speeds v_c in m/s (the CLI's optional v_c column), or None: unknown for
+        every row. Known, they enable the first-step stop row u_s >= -v_c/tau, the
+        standstill-aware preview (leader speed v_c + x2) and the brake backup's guarantee check,
+        exactly as in `ecodrive certify`. A numpy masked array marks rows whose speed is
+        unknown (an empty CLI cell).
       on_invalid: "raise" -- a NaN/inf in a used input raises ValueError naming the row;
         "status" -- the row is certified as invalid input (status "invalid_input", u = K x
         clipped to U, as the C++ certifier does).
       u_safe: [B] float64, always in U. status: [B] strings as the CLI writes them
         ("certified", "fallback_shifted_plan", ...). info: dict of [B] arrays -- qp (strings),
         xbar0 [B, 2], ubar0, cost, iterations, fast_path, plan_age, solve_us, u_rl (as used;
-        NaN for pure RMPC), status_code / qp_code.
+        NaN for pure RMPC), v_c (as used; NaN where unknown), leader_outside_bounds and
+        backup_guaranteed (bool, the CLI's columns), status_code / qp_code.
     """
 
     def __init__(self, config=None, num_envs=None):
@@ -47,7 +53,7 @@ class Certifier:
         """Forgets the plan and warm start of row `env` (None: every row). Stateful mode only."""
         self._core.reset(env)
 
-    def certify(self, x, u_rl=None, a_pred=None, pure_rmpc=None, on_invalid="raise"):
+    def certify(self, x, u_rl=None, a_pred=None, pure_rmpc=None, on_invalid="raise", v_c=None):
         if on_invalid not in ("raise", "status"):
             raise ValueError(f"on_invalid: expected 'raise' or 'status', got {on_invalid!r}")
         x = _float_array("x", x)
@@ -87,17 +93,31 @@ class Certifier:
             if ap.shape[1] > self.horizon:
                 raise ValueError(f"a_pred: {ap.shape[1]} predictions per row, more than the horizon "
                                  f"N = {self.horizon}")
+        has_vc = np.zeros(B, dtype=bool)
+        vc = np.zeros(B)
+        if v_c is not None:
+            has_vc[:] = True
+            if isinstance(v_c, np.ma.MaskedArray):
+                has_vc &= ~np.ma.getmaskarray(v_c).reshape(-1)
+                v_c = v_c.filled(0.0)
+            vc = _float_array("v_c", v_c)
+            if vc.ndim == 0 and B == 1:
+                vc = vc.reshape(1)
+            if vc.shape != (B,):
+                raise ValueError(f"v_c: expected shape ({B},) (the CAV speed of each row of x, m/s), got {vc.shape}")
         if on_invalid == "raise":
             _check_finite("x", x)
             _check_finite("u_rl", np.where(use_rl, u, 0.0))
             _check_finite("a_pred", ap)
+            _check_finite("v_c", np.where(has_vc, vc, 0.0))
         out = self._core.certify(np.ascontiguousarray(x), np.ascontiguousarray(u), use_rl,
-                                 np.ascontiguousarray(ap))
+                                 np.ascontiguousarray(ap), np.ascontiguousarray(vc), has_vc)
         status = self.status_names[out["status"]]
         info = dict(out)
         info["status_code"] = info.pop("status")
         info["qp_code"] = info["qp"]
         info["qp"] = self.qp_names[info["qp_code"]]
+        info["v_c"] = np.where(has_vc, vc, np.nan)
         return info.pop("u_safe"), status, info
 
 

@@ -63,6 +63,45 @@ def test_certifier_equals_the_cli(ecodrive_bin, tmp_path, overrides):
     assert np.all((u_safe >= U[0]) & (u_safe <= U[1]))
 
 
+def test_certifier_with_v_c_equals_the_cli(ecodrive_bin, tmp_path):
+    """The optional CAV speed: the same rows with a v_c column (some cells empty) through the CLI."""
+    config = ecodrive.load_config(QUICK_CONFIG)
+    certifier = ecodrive.Certifier(config)
+    rng = np.random.default_rng(5)
+    n = 150
+    x, u, pure, ap = random_rows(rng, n, certifier.horizon)
+    ap[: n // 5, 0] = rng.uniform(-7.0, -4.6, n // 5)  # leaders braking beyond mpc.leader_decel_max
+    v_c = rng.uniform(0.0, 3.0, n)                      # slow CAVs: the stop row and standstill preview bind
+    unknown = rng.random(n) < 0.2
+    states = tmp_path / "states.csv"
+    with open(states, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["x1", "x2", "u_rl", "v_c"] + [f"ap_{i}" for i in range(ap.shape[1])])
+        for i in range(n):
+            w.writerow([repr(x[i, 0]), repr(x[i, 1]), "" if pure[i] else repr(u[i]),
+                        "" if unknown[i] else repr(v_c[i])] + [repr(a) for a in ap[i]])
+    run_cli(ecodrive_bin, "certify", QUICK_CONFIG, "--in", states, "--out", tmp_path / "out.csv")
+    rows = read_csv(tmp_path / "out.csv")
+    assert len(rows) == n
+
+    u_safe, status, info = certifier.certify(x, u, ap, pure_rmpc=pure, v_c=np.ma.masked_array(v_c, mask=unknown))
+    assert list(status) == [r["status"] for r in rows]
+    assert list(info["qp"]) == [r["qp"] for r in rows]
+    np.testing.assert_allclose(u_safe, [float(r["u_safe"]) for r in rows], rtol=1e-10, atol=1e-11)
+    np.testing.assert_allclose(info["v_c"], [cli_number(r["v_c"]) for r in rows], rtol=1e-12)
+    assert list(info["leader_outside_bounds"].astype(int)) == [int(r["leader_outside_bounds"]) for r in rows]
+    assert list(info["backup_guaranteed"].astype(int)) == [int(r["backup_guaranteed"]) for r in rows]
+    assert info["leader_outside_bounds"].any() and info["backup_guaranteed"].any()
+    # v_c is not ignored: without it some rows certify differently (the stop row, the guarantee).
+    u_without, _, info_without = certifier.certify(x, u, ap, pure_rmpc=pure)
+    assert not info_without["backup_guaranteed"].any()
+    assert np.any(np.abs(u_without - u_safe) > 1e-9)
+    with pytest.raises(ValueError, match="v_c: expected shape"):
+        certifier.certify(x, u, ap, v_c=v_c[:-1])
+    with pytest.raises(ValueError, match="v_c: row 0 is not finite"):
+        certifier.certify(x, u, ap, v_c=np.full(n, np.nan))
+
+
 def test_rows_are_independent_and_pure_rmpc_spellings_agree():
     certifier = ecodrive.Certifier(QUICK_CONFIG)
     x, u, pure, ap = random_rows(np.random.default_rng(5), 40, 6)
@@ -126,3 +165,14 @@ def test_invalid_rows_as_status():
                                        on_invalid="status")
     assert status[0] == "invalid_input" and status[1] == "certified"
     assert config["mpc.u_min"] <= u_s[0] <= config["mpc.u_max"]
+
+
+def test_closed_loop_certifier_checks_the_worlds_noise_against_w():
+    """Certifier(num_envs=E) certifies the config's world, so its noise must fit W (as for VecEnv)."""
+    config = ecodrive.load_config(QUICK_CONFIG, overrides=["world.disturbance.measurement_bound_s=100"])
+    ecodrive.Certifier(config)  # independent rows, as `ecodrive certify`: no world involved
+    with pytest.raises(ecodrive.ConfigError, match="world.disturbance.measurement_bound_s"):
+        ecodrive.Certifier(config, num_envs=4)
+    stress = ecodrive.load_config(QUICK_CONFIG, overrides=["world.disturbance.measurement_bound_s=100",
+                                                           "world.disturbance.beyond_mpc_bound=true"])
+    assert ecodrive.Certifier(stress, num_envs=4).num_envs == 4
