@@ -30,29 +30,6 @@ std::string ErrorOf(const std::string& csv) {
   return "";
 }
 
-TEST(CertifyCsv, CertifiesRowsAndReportsInfeasibleStates) {
-  std::istringstream in("x1,x2,u_rl,ap_0\n5,1,2.5,0.1\n-3,0,,0\n0.2,-0.1,,0\n");
-  std::ostringstream out;
-  const CertifyCsvSummary s = CertifyCsv(Mpc(), in, "states.csv", out);
-  EXPECT_EQ(s.rows, 3);
-  EXPECT_EQ(s.certified, 2);
-  std::istringstream lines(out.str());
-  std::string header, r1, r2, r3;
-  std::getline(lines, header);
-  std::getline(lines, r1);
-  std::getline(lines, r2);
-  std::getline(lines, r3);
-  EXPECT_EQ(header.rfind("row,x1,x2,u_rl,u_safe,status,qp,xbar0_1,xbar0_2,ubar0,cost", 0), 0u);
-  EXPECT_NE(r1.find(",certified,"), std::string::npos) << r1;
-  EXPECT_NE(r2.find(",infeasible,"), std::string::npos) << r2;  // x1 = −3 < −2: outside X
-  // Pure RMPC at a state inside Z with ā = 0: u_safe = K x.
-  const double kx = Mpc().K() * Eigen::Vector2d(0.2, -0.1);
-  std::istringstream cells(r3);
-  std::string cell;
-  for (int i = 0; i < 5; ++i) std::getline(cells, cell, ',');
-  EXPECT_NEAR(std::stod(cell), kx, 1e-9);
-}
-
 // Splits one output line into its cells.
 std::vector<std::string> Cells(const std::string& line) {
   std::vector<std::string> c;
@@ -63,19 +40,47 @@ std::vector<std::string> Cells(const std::string& line) {
   return c;
 }
 
+/// CertifyCsv's output for `csv`, line by line as cell lists; the header is lines[0].
+std::vector<std::vector<std::string>> OutputLines(const std::string& csv, CertifyCsvSummary* summary = nullptr) {
+  std::istringstream in(csv);
+  std::ostringstream out;
+  const CertifyCsvSummary s = CertifyCsv(Mpc(), in, "states.csv", out);
+  if (summary) *summary = s;
+  std::istringstream text(out.str());
+  std::vector<std::vector<std::string>> lines;
+  for (std::string line; std::getline(text, line);) lines.push_back(Cells(line));
+  return lines;
+}
+
+/// The output rows of `csv` as cell lists (header dropped).
+std::vector<std::vector<std::string>> OutputRows(const std::string& csv, CertifyCsvSummary* summary = nullptr) {
+  auto lines = OutputLines(csv, summary);
+  lines.erase(lines.begin());
+  return lines;
+}
+
+TEST(CertifyCsv, CertifiesRowsAndReportsInfeasibleStates) {
+  CertifyCsvSummary s;
+  const auto lines = OutputLines("x1,x2,u_rl,ap_0\n5,1,2.5,0.1\n-3,0,,0\n0.2,-0.1,,0\n", &s);
+  EXPECT_EQ(s.rows, 3);
+  EXPECT_EQ(s.certified, 2);
+  ASSERT_EQ(lines.size(), 4u);
+  const std::vector<std::string> leading = {"row", "x1", "x2", "u_rl", "u_safe", "status", "qp", "xbar0_1",
+                                            "xbar0_2", "ubar0", "cost"};
+  EXPECT_EQ(std::vector<std::string>(lines[0].begin(), lines[0].begin() + 11), leading);
+  EXPECT_EQ(lines[1][5], "certified");
+  EXPECT_EQ(lines[2][5], "infeasible");  // x1 = −3 < −2: outside X
+  // Pure RMPC at a state inside Z with ā = 0: u_safe = K x.
+  const double kx = Mpc().K() * Eigen::Vector2d(0.2, -0.1);
+  EXPECT_NEAR(std::stod(lines[3][4]), kx, 1e-9);
+}
+
 TEST(CertifyCsv, SpeedColumnEnablesTheStopRowAndTheBrakeBackup) {
   // Row 1: standing, 0.5 m short of the spacing policy, RL asks −3: the stop row keeps u_s ≥ 0.
   // Row 2: no speed given. Row 3: leader braking at −9.6 now, CAV at 1 m/s: brake backup, stops.
-  std::istringstream in("x1,x2,u_rl,v_c,ap_0\n-0.5,0,-3,0,0\n-0.5,0,-3,,0\n0,0,1,1,-9.6\n");
-  std::ostringstream out;
-  CertifyCsv(Mpc(), in, "states.csv", out);
-  std::istringstream lines(out.str());
-  std::string header, r1, r2, r3;
-  std::getline(lines, header);
-  std::getline(lines, r1);
-  std::getline(lines, r2);
-  std::getline(lines, r3);
-  const auto h = Cells(header), a = Cells(r1), b = Cells(r2), c = Cells(r3);
+  const auto lines = OutputLines("x1,x2,u_rl,v_c,ap_0\n-0.5,0,-3,0,0\n-0.5,0,-3,,0\n0,0,1,1,-9.6\n");
+  ASSERT_EQ(lines.size(), 4u);
+  const auto &h = lines[0], &a = lines[1], &b = lines[2], &c = lines[3];
   ASSERT_EQ(h.size(), 17u);
   EXPECT_EQ(h[14], "v_c");
   EXPECT_EQ(h[15], "leader_outside_bounds");
@@ -102,25 +107,6 @@ TEST(CertifyCsv, MalformedInputNamesRowAndColumn) {
   EXPECT_NE(ErrorOf("x1,x2,x2,u_rl\n").find("duplicate"), std::string::npos);
   EXPECT_NE(ErrorOf("").find("empty file"), std::string::npos);
   EXPECT_NE(ErrorOf("x1,x3,u_rl\n").find("header (line 1), column x3"), std::string::npos);
-}
-
-/// The output rows of `csv` as cell lists (header dropped).
-std::vector<std::vector<std::string>> OutputRows(const std::string& csv, CertifyCsvSummary* summary = nullptr) {
-  std::istringstream in(csv);
-  std::ostringstream out;
-  const CertifyCsvSummary s = CertifyCsv(Mpc(), in, "states.csv", out);
-  if (summary) *summary = s;
-  std::istringstream lines(out.str());
-  std::string line;
-  std::getline(lines, line);
-  std::vector<std::vector<std::string>> rows;
-  while (std::getline(lines, line)) {
-    std::vector<std::string> cells;
-    std::istringstream c(line + ",");
-    for (std::string cell; std::getline(c, cell, ',');) cells.push_back(cell);
-    rows.push_back(cells);
-  }
-  return rows;
 }
 
 // D7: a non-finite number makes its row invalid_input; the rows after it are certified
