@@ -8,6 +8,7 @@
 #include <memory>
 #include <sstream>
 
+#include "lib/config/config_checker.h"
 #include "lib/config/yaml_reader.h"
 
 namespace ecodrive {
@@ -84,6 +85,11 @@ ExperimentConfig LoadExperimentConfig(const std::string& path,
   config.Visit(reader);
   reader.Finish();
   return config;
+}
+
+void ValidateExperimentConfig(const ExperimentConfig& config, const std::string& origin) {
+  ConfigChecker checker(origin, "");
+  const_cast<ExperimentConfig&>(config).Visit(checker);  // Visit only reads through a checker
 }
 
 std::string ToYaml(const ExperimentConfig& config) {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "lib/core/binary_io.h"
+#include "lib/config/config_checker.h"
 #include "lib/experiment/model_assumptions.h"
 #include "lib/safety/certifier.h"
 #include "lib/safety/tube_monitor.h"
@@ -31,8 +32,10 @@ struct CertificationStage::Impl {
 };
 
 CertificationStage::CertificationStage(const ExperimentConfig& config, int num_envs)
-    // The noise is checked against W before the (costly) sets are built.
-    : impl_((RequireDisturbanceWithinMpcBound(config), std::make_unique<Impl>(config, num_envs))) {}
+    // A config built in code gets the YAML loader's checks; the noise is checked against W;
+    // both before the (costly) sets are built.
+    : impl_((ValidateExperimentConfig(config, "certification stage config"), RequireDisturbanceWithinMpcBound(config),
+             std::make_unique<Impl>(config, num_envs))) {}
 
 CertificationStage::~CertificationStage() = default;
 

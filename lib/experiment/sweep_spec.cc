@@ -8,7 +8,9 @@
 
 #include "lib/config/config_error.h"
 #include "lib/config/config_loader.h"
+#include "lib/core/number_text.h"
 #include "lib/experiment/evaluation.h"
+#include "lib/experiment/model_assumptions.h"
 
 namespace ecodrive {
 namespace {
@@ -70,13 +72,10 @@ class SweepReader {
     if (!n.IsSequence()) Fail(key, "a list of integer seeds", n);
     for (std::size_t i = 0; i < n.size(); ++i) {
       const std::string k = key + "[" + std::to_string(i) + "]";
-      std::int64_t s = 0;
-      try {
-        if (!n[i].IsScalar()) Fail(k, "an integer seed", n[i]);
-        s = n[i].as<std::int64_t>();
-      } catch (const YAML::Exception&) {
-        Fail(k, "an integer seed", n[i]);
-      }
+      // The config's own integer parser: decimal only (no 0x10, 1e3), no wrap-around.
+      const auto parsed = n[i].IsScalar() ? number_text::ParseInteger<std::int64_t>(n[i].Scalar()) : std::nullopt;
+      if (!parsed) Fail(k, "an integer seed in [0, 9223372036854775807]", n[i]);
+      const std::int64_t s = *parsed;
       if (s < 0) Fail(k, "a seed >= 0", n[i]);
       if (std::find(out.begin(), out.end(), s) != out.end()) Fail(k, "distinct seeds", n[i]);
       out.push_back(s);
@@ -198,7 +197,9 @@ SweepSpec LoadSweepSpec(const std::string& path) {
         if (seed) job.overrides.push_back("seed=" + std::to_string(*seed));
         job.seed = seed;
         try {
-          LoadExperimentConfig(job.config, job.overrides);
+          // As `ecodrive train` will check it: noise beyond W fails here, not hours later.
+          const ExperimentConfig loaded = LoadExperimentConfig(job.config, job.overrides);
+          if (loaded.train.algorithm == "rmpc_rl") RequireDisturbanceWithinMpcBound(loaded);
         } catch (const ConfigError& err) {
           throw ConfigError(path + ": " + key + " (" + job.id + "): " + err.what());
         }
@@ -253,7 +254,10 @@ SweepSpec LoadSweepSpec(const std::string& path) {
         job.policies.push_back(label + "=" + it->second + ref.substr(ref.find('/')));
       }
       try {
-        ParseControllerSpecs(LoadExperimentConfig(job.config, job.overrides), job.policies);
+        const ExperimentConfig loaded = LoadExperimentConfig(job.config, job.overrides);
+        for (const ControllerSpec& c : ParseControllerSpecs(loaded, job.policies)) {
+          if (c.factory == "rmpc" || c.factory == "rmpc_rl") RequireDisturbanceWithinMpcBound(loaded);
+        }
       } catch (const std::exception& err) {
         throw ConfigError(path + ": " + key + " (" + job.id + "): " + err.what());
       }

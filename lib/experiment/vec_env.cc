@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "lib/config/config_error.h"
+#include "lib/config/config_checker.h"
 #include "lib/config/config_loader.h"
 #include "lib/experiment/constraint_check.h"
 #include "lib/safety/tube_mpc.h"
@@ -35,6 +36,7 @@ std::vector<std::string> CertificationStatusNames() { return EnumNames<Certifica
 std::vector<std::string> QpOutcomeNames() { return EnumNames<QpOutcome>(); }
 
 VecEnv::VecEnv(const ExperimentConfig& config, const VecEnvOptions& options) : config_(config), options_(options) {
+  ValidateExperimentConfig(config_, "VecEnv config");  // a config built in code: the YAML rules
   if (config_.world.scenario == "A") {
     throw ConfigError("world.scenario: a VecEnv controls the CAV; expected B or C, got A");
   }

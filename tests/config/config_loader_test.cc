@@ -1,5 +1,7 @@
 #include "lib/config/config_loader.h"
 
+#include "lib/config/config_checker.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -7,8 +9,10 @@
 #include <filesystem>
 #include <cstdint>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace ecodrive {
 namespace {
@@ -200,6 +204,45 @@ TEST(ConfigLoader, EveryShippedConfigLoads) {
   for (const auto& entry : std::filesystem::directory_iterator(std::string(ECODRIVE_SOURCE_DIR) + "/configs")) {
     if (entry.path().extension() != ".yaml") continue;
     EXPECT_EQ(ErrorOf(entry.path().string()), "") << entry.path();
+  }
+}
+
+}  // namespace
+}  // namespace ecodrive
+
+namespace ecodrive {
+namespace {
+
+// Configs built or changed in code get the YAML loader's rules: the same key is rejected
+// for the same value both ways.
+TEST(ValidateExperimentConfig, ConfigsBuiltInCodeGetTheYamlRules) {
+  EXPECT_NO_THROW(ValidateExperimentConfig(ExperimentConfig{}, "test"));
+  struct Case {
+    std::function<void(ExperimentConfig&)> change;
+    std::string override_text;  // the same change as a --set
+    std::string key;            // the key both messages name
+  };
+  const std::vector<Case> cases = {
+      {[](ExperimentConfig& c) { c.mpc.horizon = 0; }, "mpc.horizon=0", "mpc.horizon"},
+      {[](ExperimentConfig& c) { c.train.num_envs = 5000; }, "train.num_envs=5000", "train.num_envs"},
+      {[](ExperimentConfig& c) { c.td3.hidden = {64, 0}; }, "td3.hidden=[64, 0]", "td3.hidden[1]"},
+      {[](ExperimentConfig& c) { c.world.dynamics.tau = std::numeric_limits<double>::infinity(); },
+       "world.dynamics.tau=.inf", "world.dynamics.tau"},
+      {[](ExperimentConfig& c) { c.world.scenario = "Z"; }, "world.scenario=Z", "world.scenario"},
+      {[](ExperimentConfig& c) { c.mpc.x2_min = 10.0; }, "mpc.x2_min=10", "mpc.x2_max"},  // x2_max > x2_min
+  };
+  for (const Case& k : cases) {
+    ExperimentConfig c;
+    k.change(c);
+    std::string in_code;
+    try {
+      ValidateExperimentConfig(c, "test config");
+    } catch (const ConfigError& e) {
+      in_code = e.what();
+    }
+    EXPECT_NE(in_code.find("test config: key '" + k.key + "': expected"), std::string::npos) << k.key << ": " << in_code;
+    const std::string from_yaml = ErrorOf("", {k.override_text});
+    EXPECT_NE(from_yaml.find("key '" + k.key + "'"), std::string::npos) << k.key << ": " << from_yaml;
   }
 }
 

@@ -115,6 +115,15 @@ TEST(SweepSpecTest, BadSweepFilesNameTheKey) {
                 .find("nolabel"),
             std::string::npos);
   EXPECT_NE(message("name: x/y\n" + train).find("key 'name'"), std::string::npos);
+  // Seeds are read by the config's integer parser: no hex, exponent or wrap-around.
+  for (const std::string seed : {"0x10", "1e3", "9223372036854775808", "2.5"}) {
+    const std::string m = message("name: x\nseeds: [" + seed + "]\n" + train);
+    EXPECT_NE(m.find("key 'seeds[0]': expected an integer seed"), std::string::npos) << seed << ": " << m;
+  }
+  // A train entry whose world noise exceeds the MPC's W fails at load, naming entry and key.
+  const std::string noisy = message("name: x\n" + train + "    set: [\"world.disturbance.measurement_bound_s=100\"]\n");
+  EXPECT_NE(noisy.find("train[0] (train/a)"), std::string::npos) << noisy;
+  EXPECT_NE(noisy.find("world.disturbance.measurement_bound_s"), std::string::npos) << noisy;
   fs::remove_all(dir);
 }
 
