@@ -4,10 +4,29 @@
 #include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <new>
+#include <string>
 
 #include "app/commands.h"
 #include "lib/distributed/mpi_session.h"
+#include "lib/experiment/out_of_memory.h"
 #include "lib/rl/math_threads.h"
+
+namespace {
+
+// Exit codes beyond 2 (a user error): README "Exit codes".
+constexpr int kExitOutOfMemory = 4;
+constexpr int kExitLibTorch = 5;
+
+int Fail(const std::string& message, int code) {
+  std::cerr << "ecodrive: error: " << message << "\n";
+  // The other ranks may wait in a collective for this one: end them all.
+  auto& comm = ecodrive::distributed::ProcessCommunicator();
+  if (comm.size() > 1) comm.Abort(code);
+  return code;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   // MPI only when mpirun/srun started us (sharded evaluate, sweep); else one process.
@@ -37,12 +56,23 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   } catch (const ecodrive::app::CommandExit& e) {
     return e.code;
+  } catch (const ecodrive::OutOfMemoryError& e) {
+    return Fail(e.what(), kExitOutOfMemory);
+  } catch (const std::bad_alloc&) {
+    return Fail("out of memory (std::bad_alloc); lower the sizes in the config (mpc.horizon, "
+                "train.num_envs, td3.replay_capacity, td3.hidden, eval.threads)",
+                kExitOutOfMemory);
+  } catch (const c10::Error& e) {
+    // LibTorch's what() carries its C++ stack trace: only on request.
+    if (std::getenv("ECODRIVE_BACKTRACE") != nullptr) std::cerr << e.what() << "\n";
+    if (ecodrive::IsTorchOutOfMemory(e)) {
+      return Fail(std::string("out of memory in LibTorch: ") + e.what_without_backtrace(), kExitOutOfMemory);
+    }
+    return Fail(std::string("LibTorch: ") + e.what_without_backtrace() +
+                    " (set ECODRIVE_BACKTRACE=1 for LibTorch's stack trace)",
+                kExitLibTorch);
   } catch (const std::exception& e) {
-    std::cerr << "ecodrive: error: " << e.what() << "\n";
-    // The other ranks may wait in a collective for this one: end them all.
-    auto& comm = ecodrive::distributed::ProcessCommunicator();
-    if (comm.size() > 1) comm.Abort(2);
-    return 2;
+    return Fail(e.what(), 2);
   }
   return 0;
 }

@@ -17,6 +17,7 @@
 #include "lib/experiment/certification_stage.h"
 #include "lib/experiment/checkpoint_store.h"
 #include "lib/core/checksum.h"
+#include "lib/experiment/out_of_memory.h"
 #include "lib/experiment/constraint_check.h"
 #include "lib/experiment/episode_record.h"
 #include "lib/experiment/intervention_stats.h"
@@ -185,6 +186,31 @@ void Trainer::State::CountUpdate(const std::vector<MetricRecord>& records) {
   ++updates;
 }
 
+namespace {
+
+// What the agent's allocation is sized by, with estimates: the replay buffer stores
+// (obs, next_obs, action, reward, done) as floats; each network is held with its target,
+// gradients and two Adam moments (5 copies of the float parameters).
+std::string AgentSizes(const Td3Config& c, int obs_dim) {
+  const double replay = static_cast<double>(c.replay_capacity) * (2.0 * obs_dim + 3.0) * sizeof(float);
+  double parameters = 0.0;
+  for (const int critic_input : {obs_dim, obs_dim + 1}) {  // actor, then each of the twin critics
+    double in = critic_input, layer_sum = 0.0;
+    for (const int h : c.hidden) {
+      layer_sum += (in + 1.0) * h;
+      in = h;
+    }
+    layer_sum += in + 1.0;
+    parameters += critic_input == obs_dim ? layer_sum : 2.0 * layer_sum;
+  }
+  std::string hidden;
+  for (const int h : c.hidden) hidden += (hidden.empty() ? "" : ", ") + std::to_string(h);
+  return "replay buffer td3.replay_capacity = " + std::to_string(c.replay_capacity) + ", ~" + GiB(replay) +
+         "; networks td3.hidden = [" + hidden + "], ~" + GiB(5.0 * sizeof(float) * parameters);
+}
+
+}  // namespace
+
 void Trainer::State::Build() {
   const auto& tc = config.train;
   if (config.world.scenario == "A") {
@@ -202,11 +228,16 @@ void Trainer::State::Build() {
   wo.seed = static_cast<std::uint64_t>(config.seed);
   wo.terminate_on_collision = !certify;  // unfiltered RL: a collision ends the episode
   wo.auto_reset = true;
-  world = std::make_unique<VecWorld>(config.world, pool, wo);
+  const std::string envs = "train.num_envs = " + std::to_string(E);
+  world = AllocatingFor("the worlds", envs, [&] { return std::make_unique<VecWorld>(config.world, pool, wo); });
   obs_dim = world->observation_dim();
-  agent = std::make_unique<Td3Agent>(config.td3, obs_dim,
-                                     StreamSeed(static_cast<std::uint64_t>(config.seed), kAgentStream));
-  if (certify) certifier = std::make_unique<CertificationStage>(config, E);
+  agent = AllocatingFor("the TD3 agent", AgentSizes(config.td3, obs_dim), [&] {
+    return std::make_unique<Td3Agent>(config.td3, obs_dim, StreamSeed(static_cast<std::uint64_t>(config.seed), kAgentStream));
+  });
+  if (certify) {
+    certifier = AllocatingFor("the certifiers", envs + ", mpc.horizon = " + std::to_string(config.mpc.horizon),
+                              [&] { return std::make_unique<CertificationStage>(config, E); });
+  }
   rng.seed(StreamSeed(static_cast<std::uint64_t>(config.seed), kTrainerStream));
 
   obs.assign(static_cast<std::size_t>(E) * obs_dim, 0.0f);

@@ -18,14 +18,17 @@ int ExitCode(const std::string& args) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-/// The exit code of `ecodrive ARGS`, with its stderr in `*err`.
-int ExitCode(const std::string& args, std::string* err) {
+/// The exit code of the shell command `command`, with its stderr in `*err`.
+int ShellExitCode(const std::string& command, std::string* err) {
   const std::string file = ::testing::TempDir() + "cli_stderr.txt";
-  const int status = std::system((kBinary + " " + args + " >/dev/null 2>" + file).c_str());
+  const int status = std::system(("(" + command + ") >/dev/null 2>" + file).c_str());
   std::ifstream in(file);
   err->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
+
+/// The exit code of `ecodrive ARGS`, with its stderr in `*err`.
+int ExitCode(const std::string& args, std::string* err) { return ShellExitCode(kBinary + " " + args, err); }
 
 TEST(CliExitCode, CommandLineMistakesExitTwo) {
   EXPECT_EQ(ExitCode("config --no-such-option"), 2);            // CLI11: 109
@@ -55,6 +58,32 @@ TEST(CliExitCode, NumericFlagsAreCheckedLikeConfigKeys) {
   EXPECT_EQ(ExitCode("calibrate --grid -5 --out " + out, &err), 2);
   EXPECT_NE(err.find("--grid"), std::string::npos) << err;
   EXPECT_EQ(ExitCode("calibrate --t-max inf --out " + out, &err), 2);
+}
+
+// D11: running out of memory names what was allocated and the keys that size it, exits 4,
+// and shows no LibTorch stack trace. The address-space limit is the smallest (to 64 MiB) at
+// which a tiny run trains; a 10⁷-transition replay buffer (~0.5 GiB more) cannot fit in it.
+TEST(CliExitCode, OutOfMemoryNamesTheReplayBufferAndExitsFour) {
+  const std::string dir = ::testing::TempDir() + "oom_run";
+  const std::string run = "train " + std::string(ECODRIVE_SOURCE_DIR) +
+                          "/configs/quick_train.yaml --set train.episodes=1 --set train.validation.every_episodes=0 ";
+  auto under_limit = [&](long mib, const std::string& sets, std::string* err) {
+    std::system(("rm -rf " + dir).c_str());
+    return ShellExitCode("ulimit -v " + std::to_string(mib * 1024) + "; " + kBinary + " " + run + sets + " --out " + dir,
+                         err);
+  };
+  std::string err;
+  long lo = 64, hi = 16384;  // MiB: lo fails, hi trains
+  ASSERT_EQ(under_limit(hi, "", &err), 0) << err;
+  while (hi - lo > 64) {
+    const long mid = (lo + hi) / 2;
+    (under_limit(mid, "", &err) == 0 ? hi : lo) = mid;
+  }
+  EXPECT_EQ(under_limit(hi, "--set td3.replay_capacity=10000000", &err), 4) << err;
+  EXPECT_NE(err.find("out of memory while allocating the TD3 agent"), std::string::npos) << err;
+  EXPECT_NE(err.find("td3.replay_capacity = 10000000, ~0.48 GiB"), std::string::npos) << err;
+  EXPECT_EQ(err.find("frame #"), std::string::npos) << err;  // no LibTorch stack trace
+  std::system(("rm -rf " + dir).c_str());
 }
 
 TEST(CliExitCode, HelpAndAValidConfigExitZero) {
