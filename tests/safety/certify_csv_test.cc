@@ -69,7 +69,7 @@ TEST(CertifyCsv, CertifiesRowsAndReportsInfeasibleStates) {
                                             "xbar0_2", "ubar0", "cost"};
   EXPECT_EQ(std::vector<std::string>(lines[0].begin(), lines[0].begin() + 11), leading);
   EXPECT_EQ(lines[1][5], "certified");
-  EXPECT_EQ(lines[2][5], "infeasible");  // x1 = −3 < −2: outside X
+  EXPECT_EQ(lines[2][6], "infeasible");  // the QP: x1 = −3 < −2 is outside X (status: the brake backup)
   // Pure RMPC at a state inside Z with ā = 0: u_safe = K x.
   const double kx = Mpc().K() * Eigen::Vector2d(0.2, -0.1);
   EXPECT_NEAR(std::stod(lines[3][4]), kx, 1e-9);
