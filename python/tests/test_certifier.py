@@ -88,7 +88,7 @@ def test_certifier_with_v_c_equals_the_cli(ecodrive_bin, tmp_path):
     assert list(status) == [r["status"] for r in rows]
     assert list(info["qp"]) == [r["qp"] for r in rows]
     np.testing.assert_allclose(u_safe, [float(r["u_safe"]) for r in rows], rtol=1e-10, atol=1e-11)
-    np.testing.assert_allclose(info["v_c"], [cli_number(r["v_c"]) for r in rows], rtol=1e-12)
+    np.testing.assert_allclose(info["v_c"], [cli_number(r["v_c"]) for r in rows], rtol=1e-10)  # 12 digits
     assert list(info["leader_outside_bounds"].astype(int)) == [int(r["leader_outside_bounds"]) for r in rows]
     assert list(info["backup_guaranteed"].astype(int)) == [int(r["backup_guaranteed"]) for r in rows]
     assert info["leader_outside_bounds"].any() and info["backup_guaranteed"].any()
