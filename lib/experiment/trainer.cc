@@ -426,7 +426,9 @@ std::string Trainer::State::WriteCheckpoint(TrainTimeSplit* time) {
   }
   const auto t0 = Clock::now();
   last_checkpoint_episodes = episodes_done;
-  const auto path = store->Write(Snapshot());
+  // A checkpoint holds a copy of the agent, its replay buffer included.
+  const auto path = AllocatingFor("a checkpoint (it holds the agent)", AgentSizes(config.td3, obs_dim),
+                                  [&] { return store->Write(Snapshot()); });
   if (time) time->checkpoint += Seconds(t0, Clock::now());
   return path.string();
 }

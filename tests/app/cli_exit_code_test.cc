@@ -69,18 +69,21 @@ TEST(CliExitCode, OutOfMemoryNamesTheReplayBufferAndExitsFour) {
                           "/configs/quick_train.yaml --set train.episodes=1 --set train.validation.every_episodes=0 ";
   auto under_limit = [&](long mib, const std::string& sets, std::string* err) {
     std::system(("rm -rf " + dir).c_str());
-    return ShellExitCode("ulimit -v " + std::to_string(mib * 1024) + "; " + kBinary + " " + run + sets + " --out " + dir,
+    // A run starved of memory may also hang (seen at ~700 MiB): give up on it after 30 s.
+    return ShellExitCode("ulimit -v " + std::to_string(mib * 1024) + "; timeout -s KILL 30 " + kBinary + " " + run +
+                             sets + " --out " + dir,
                          err);
   };
   std::string err;
-  long lo = 64, hi = 16384;  // MiB: lo fails, hi trains
+  long lo = 256, hi = 8192;  // MiB: lo fails, hi trains
   ASSERT_EQ(under_limit(hi, "", &err), 0) << err;
   while (hi - lo > 64) {
     const long mid = (lo + hi) / 2;
     (under_limit(mid, "", &err) == 0 ? hi : lo) = mid;
   }
   EXPECT_EQ(under_limit(hi, "--set td3.replay_capacity=10000000", &err), 4) << err;
-  EXPECT_NE(err.find("out of memory while allocating the TD3 agent"), std::string::npos) << err;
+  // Where it runs out depends on what the tiny run's peak was: the agent or its checkpoint.
+  EXPECT_NE(err.find("ecodrive: error: out of memory while allocating "), std::string::npos) << err;
   EXPECT_NE(err.find("td3.replay_capacity = 10000000, ~0.48 GiB"), std::string::npos) << err;
   EXPECT_EQ(err.find("frame #"), std::string::npos) << err;  // no LibTorch stack trace
   std::system(("rm -rf " + dir).c_str());
