@@ -294,7 +294,7 @@ LeaderPool LoadMixedPool(const LeaderConfig& c, const std::string& data_dir, dou
         ids += (ids.empty() ? "" : ",") + std::to_string(e.id);
         group.push_back(std::move(e));
         if (length + 1e-9 < L) continue;
-        LeaderProfile s = WindowProfile(StitchProfiles(group, c.stitch_blend, 0), 0.0, L);
+        LeaderProfile s = WindowProfile(StitchProfiles(group, c.stitch_blend, 0, c.stitch_accel_bound), 0.0, L);
         s.source = "ngsim_events:" + name + " events " + ids;
         parts.push_back(std::move(s));
         group.clear();
