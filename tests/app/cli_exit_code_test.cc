@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -13,6 +14,12 @@ namespace {
 
 const std::string kBinary = std::string(ECODRIVE_BINARY_DIR) + "/bin/ecodrive";
 
+/// A path in the test temp dir that no other test process uses: ctest runs these tests as
+/// parallel processes sharing TempDir(), and a shared stderr file mixed their outputs.
+std::string ProcessTempPath(const std::string& name) {
+  return ::testing::TempDir() + "cli_exit_" + std::to_string(::getpid()) + "_" + name;
+}
+
 int ExitCode(const std::string& args) {
   const int status = std::system((kBinary + " " + args + " >/dev/null 2>&1").c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -20,7 +27,7 @@ int ExitCode(const std::string& args) {
 
 /// The exit code of the shell command `command`, with its stderr in `*err`.
 int ShellExitCode(const std::string& command, std::string* err) {
-  const std::string file = ::testing::TempDir() + "cli_stderr.txt";
+  const std::string file = ProcessTempPath("stderr.txt");
   const int status = std::system(("(" + command + ") >/dev/null 2>" + file).c_str());
   std::ifstream in(file);
   err->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
@@ -46,7 +53,7 @@ TEST(CliExitCode, ConfigErrorsExitTwo) {
 
 // D18: numeric flags are checked like config keys (finite, in range), naming the flag.
 TEST(CliExitCode, NumericFlagsAreCheckedLikeConfigKeys) {
-  const std::string out = ::testing::TempDir() + "never_written.csv";
+  const std::string out = ProcessTempPath("never_written.csv");
   for (const char* t : {"-1", "0", "inf", "nan", "1e999", "x"}) {
     std::string err;
     EXPECT_EQ(ExitCode(std::string("simulate --hdv-T ") + t + " --out " + out, &err), 2) << t;
@@ -64,7 +71,7 @@ TEST(CliExitCode, NumericFlagsAreCheckedLikeConfigKeys) {
 // and shows no LibTorch stack trace. The address-space limit is the smallest (to 64 MiB) at
 // which a tiny run trains; a 10⁷-transition replay buffer (~0.5 GiB more) cannot fit in it.
 TEST(CliExitCode, OutOfMemoryNamesTheReplayBufferAndExitsFour) {
-  const std::string dir = ::testing::TempDir() + "oom_run";
+  const std::string dir = ProcessTempPath("oom_run");
   const std::string run = "train " + std::string(ECODRIVE_SOURCE_DIR) +
                           "/configs/quick_train.yaml --set train.episodes=1 --set train.validation.every_episodes=0 ";
   auto under_limit = [&](long mib, const std::string& sets, std::string* err) {
