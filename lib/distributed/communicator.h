@@ -39,8 +39,9 @@ class Communicator {
     return message;
   }
   /// How long Receive and a polling caller sleep between polls: short against a work item
-  /// (an episode takes milliseconds), long enough that polling costs no measurable CPU.
-  static constexpr std::chrono::microseconds kPollInterval{200};
+  /// (a rank keeps a few in hand: work_on_demand.h), rare enough (2000/s) that polling costs
+  /// well under 1 % of a core.
+  static constexpr std::chrono::microseconds kPollInterval{500};
   /// Ends every rank's process with exit code `code`: an error on one rank would otherwise
   /// leave the others waiting in a collective forever.
   [[noreturn]] virtual void Abort(int code) = 0;

@@ -16,15 +16,21 @@ namespace ecodrive::distributed {
 namespace {
 
 // Messages between a rank and rank 0 (text; a rank's messages arrive in order):
-//   rank -> 0:  "next ITEMS UNITS" (one more item, please; what it has finished so far),
+//   rank -> 0:  "next ITEMS UNITS WANT" (WANT more items, please; what it has finished so far),
 //               then, once its workers have joined, one of
 //               "finished ITEMS UNITS" (every item it got is done) or
 //               "failed ITEMS UNITS" (its work threw: it took no more items)
-//   0 -> rank:  the item's number, or "end" (nothing left for it)
+//   0 -> rank:  the items' numbers (1 to WANT of them), or "end" (nothing left for it)
 constexpr const char* kNext = "next";
 constexpr const char* kFinished = "finished";
 constexpr const char* kFailed = "failed";
 constexpr const char* kEnd = "end";
+
+// Items a rank other than 0 keeps in hand beyond the ones running: enough to cover a few
+// round trips to rank 0 (each needs two sleeping threads to wake, which takes milliseconds
+// on a loaded machine) when items take well under a millisecond (an IDM episode), few
+// enough that a rank holds little work at the end that an idle rank could have run.
+constexpr std::size_t kItemsInHand = 4;
 
 using Clock = std::chrono::steady_clock;
 
@@ -97,6 +103,16 @@ std::string Counts(const char* verb, const Workers& w) {
   return std::string(verb) + " " + std::to_string(w.done()) + " " + std::to_string(w.units());
 }
 
+/// Item numbers separated by spaces; false if `text` is anything else or holds none.
+bool ParseItems(const std::string& text, std::vector<std::size_t>* items) {
+  std::istringstream in(text);
+  for (std::string word; in >> word;) {
+    if (word.find_first_not_of("0123456789") != std::string::npos) return false;
+    items->push_back(static_cast<std::size_t>(std::stoull(word)));
+  }
+  return !items->empty();
+}
+
 /// Rank 0 (or the only rank): its workers and the calling thread take items from one counter.
 OnDemandShare RunAsRoot(Communicator& comm, const std::vector<std::size_t>& order, int threads, const RunItem& run,
                         const OnProgress& progress) {
@@ -156,9 +172,10 @@ OnDemandShare RunAsRoot(Communicator& comm, const std::vector<std::size_t>& orde
     }
     std::istringstream in(message);
     std::string verb;
-    std::int64_t items = 0, units = 0;
+    std::int64_t items = 0, units = 0, want = 1;
     in >> verb >> items >> units;
-    if (!in || from <= 0 || from >= ranks || (verb != kNext && verb != kFinished && verb != kFailed))
+    if (verb == kNext) in >> want;
+    if (!in || from <= 0 || from >= ranks || want < 1 || (verb != kNext && verb != kFinished && verb != kFailed))
       throw std::runtime_error("work on demand: unexpected message '" + message + "' from rank " + std::to_string(from));
     {
       std::lock_guard<std::mutex> lock(mutex);
@@ -174,8 +191,13 @@ OnDemandShare RunAsRoot(Communicator& comm, const std::vector<std::size_t>& orde
       --open;
       continue;
     }
-    const std::size_t i = take();
-    comm.Send(from, i < order.size() ? std::to_string(order[i]) : std::string(kEnd));
+    std::string reply;
+    for (std::int64_t n = 0; n < want; ++n) {
+      const std::size_t i = take();
+      if (i >= order.size()) break;
+      reply += (reply.empty() ? "" : " ") + std::to_string(order[i]);
+    }
+    comm.Send(from, reply.empty() ? std::string(kEnd) : reply);
   }
   pool.Join();
   workers.RethrowError();
@@ -184,12 +206,13 @@ OnDemandShare RunAsRoot(Communicator& comm, const std::vector<std::size_t>& orde
   return share;
 }
 
-/// Ranks other than 0: the calling thread keeps one item from rank 0 waiting for the workers.
+/// Ranks other than 0: the calling thread keeps kItemsInHand items from rank 0 waiting for the
+/// workers.
 OnDemandShare RunAsWorkerRank(Communicator& comm, int threads, const RunItem& run) {
   Workers workers(threads, run);
   std::mutex mutex;
   std::condition_variable changed;
-  std::deque<std::size_t> ready;  // at most one item
+  std::deque<std::size_t> ready;  // at most kItemsInHand items
   bool end = false;
   OnDemandShare share;
   auto work = [&](int w) {
@@ -223,10 +246,15 @@ OnDemandShare RunAsWorkerRank(Communicator& comm, int threads, const RunItem& ru
   for (;;) {
     {
       std::unique_lock<std::mutex> lock(mutex);
-      changed.wait(lock, [&] { return ready.empty() || workers.failed(); });
+      changed.wait(lock, [&] { return ready.size() < kItemsInHand || workers.failed(); });
     }
     if (workers.failed()) break;
-    comm.Send(0, Counts(kNext, workers));
+    std::size_t want = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      want = kItemsInHand - ready.size();
+    }
+    comm.Send(0, Counts(kNext, workers) + " " + std::to_string(want));
     int from = -1;
     const std::string reply = comm.Receive(&from);
     std::lock_guard<std::mutex> lock(mutex);
@@ -235,11 +263,10 @@ OnDemandShare RunAsWorkerRank(Communicator& comm, int threads, const RunItem& ru
       changed.notify_all();
       break;
     }
-    std::size_t pos = 0;
-    const unsigned long long item = std::stoull(reply, &pos);
-    if (from != 0 || pos != reply.size())
+    std::vector<std::size_t> items;
+    if (from != 0 || !ParseItems(reply, &items))
       throw std::runtime_error("work on demand: unexpected reply '" + reply + "' from rank " + std::to_string(from));
-    ready.push_back(static_cast<std::size_t>(item));
+    ready.insert(ready.end(), items.begin(), items.end());
     changed.notify_all();
   }
   pool.Join();
