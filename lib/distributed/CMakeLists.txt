@@ -1,7 +1,8 @@
 # ecodrive_distributed: the process's communicator (MPI when launched by mpirun/srun and
-# built with MPI, else a single process) and work handed out on demand over it. Only
+# built with MPI, else a single process), files between local worker processes
+# (sweep --jobs N), and work handed out on demand over either. Only
 # mpi_session.cc sees <mpi.h>.
-add_library(ecodrive_distributed mpi_session.cc work_on_demand.cc)
+add_library(ecodrive_distributed mpi_session.cc work_on_demand.cc file_communicator.cc local_workers.cc)
 target_include_directories(ecodrive_distributed PUBLIC ${ECODRIVE_ROOT})
 find_package(Threads REQUIRED)
 target_link_libraries(ecodrive_distributed PUBLIC Threads::Threads PRIVATE ecodrive_warnings)

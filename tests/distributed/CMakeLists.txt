@@ -1,4 +1,8 @@
-# Multi-process tests: the real binary under a real `mpirun --oversubscribe -n 2`.
+# Multi-process tests: the real binary as N local worker processes (sweep --jobs N), and
+# under a real `mpirun --oversubscribe -n 2` when built with MPI.
+ecodrive_add_test(local_workers_tests SOURCES file_communicator_test.cc sweep_local_jobs_test.cc
+  LIBS ecodrive_experiment ecodrive_core)
+add_dependencies(local_workers_tests ecodrive)
 if(MPI_CXX_FOUND)
   # A small MPI program running the work hand-out alone (work_on_demand_test.cc).
   add_executable(on_demand_probe on_demand_probe.cc)

@@ -1,11 +1,13 @@
 #pragma once
-// Helpers of the distributed tests: run the real `ecodrive` binary, alone or under a real
-// `mpirun --oversubscribe -n K` (the flags OpenMPI needs as root are set in the environment).
+// Helpers of the distributed tests: run the real `ecodrive` binary, alone (also with --jobs N)
+// or under a real `mpirun --oversubscribe -n K` (the flags OpenMPI needs as root are set in
+// the environment).
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,17 @@ inline std::string ShellQuote(const std::string& s) {
   return out + "'";
 }
 
+/// "mpirun --oversubscribe -n K " (builds without MPI have no ECODRIVE_MPIEXEC: no test there
+/// asks for ranks).
+inline std::string MpiexecPrefix(int ranks) {
+#ifdef ECODRIVE_MPIEXEC
+  return std::string(ECODRIVE_MPIEXEC) + " --oversubscribe -n " + std::to_string(ranks) + " ";
+#else
+  (void)ranks;
+  throw std::logic_error("this build has no MPI");
+#endif
+}
+
 /// Runs `PROGRAM ARGS...` (ranks = 0: directly; else under mpirun -n ranks), output to
 /// `log`; returns the exit code.
 inline int RunProgram(const std::string& program, const std::vector<std::string>& args, int ranks,
@@ -28,7 +41,7 @@ inline int RunProgram(const std::string& program, const std::vector<std::string>
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
   ::setenv("OPENBLAS_NUM_THREADS", "1", 1);
   std::string cmd;
-  if (ranks > 0) cmd = std::string(ECODRIVE_MPIEXEC) + " --oversubscribe -n " + std::to_string(ranks) + " ";
+  if (ranks > 0) cmd = MpiexecPrefix(ranks);
   cmd += ShellQuote(program);
   for (const auto& a : args) cmd += " " + ShellQuote(a);
   cmd += " > " + ShellQuote(log.string()) + " 2>&1";
