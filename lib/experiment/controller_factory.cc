@@ -15,14 +15,15 @@ std::unique_ptr<Controller> MakeController(const std::string& name, const Experi
                                            const ControllerOptions& options) {
   if (name == "idm") return std::make_unique<IdmController>(config.world.idm, config.world.idm.time_headway);
   if (name == "rmpc" || name == "rmpc_rl") RequireDisturbanceWithinMpcBound(config);
-  if (name == "rmpc") {
-    return std::make_unique<RmpcController>(std::make_shared<const TubeMpc>(config.mpc, config.world.dynamics));
-  }
+  auto tube_mpc = [&] {
+    return options.tube_mpc ? options.tube_mpc : std::make_shared<const TubeMpc>(config.mpc, config.world.dynamics);
+  };
+  if (name == "rmpc") return std::make_unique<RmpcController>(tube_mpc());
   if (name == "rmpc_rl" || name == "rl") {
     if (options.policy_path.empty()) throw std::invalid_argument("controller '" + name + "' needs --policy policy.pt");
     const int obs_dim = config.world.scenario == "C" ? 5 : 3;
     std::shared_ptr<const TubeMpc> mpc;
-    if (name == "rmpc_rl") mpc = std::make_shared<const TubeMpc>(config.mpc, config.world.dynamics);
+    if (name == "rmpc_rl") mpc = tube_mpc();
     return std::make_unique<PolicyController>(options.policy_path, obs_dim, std::move(mpc));
   }
   std::string known;

@@ -11,9 +11,15 @@
 
 namespace ecodrive {
 
+class TubeMpc;
+
 /// Inputs some controllers need beyond the config (extend as controllers are added).
 struct ControllerOptions {
   std::string policy_path;  ///< exported policy (rl, rmpc_rl)
+  /// The certification model of rmpc / rmpc_rl, to share among controllers (it is immutable;
+  /// building one takes ~50 ms); built from config.mpc and config.world.dynamics when null.
+  /// The caller keeps it equal to what those would build.
+  std::shared_ptr<const TubeMpc> tube_mpc;
 };
 
 /// The names MakeController accepts.

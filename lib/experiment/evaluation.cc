@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -25,6 +26,7 @@
 #include "lib/experiment/progress_reporter.h"
 #include "lib/rl/torchscript_policy.h"
 #include "lib/safety/tube_monitor.h"
+#include "lib/safety/tube_mpc.h"
 #include "lib/safety/tube_sets_json.h"
 #include "lib/safety/tube_sets.h"
 
@@ -467,8 +469,18 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
     if (progress) progress->Update(d, s, "");
   };
 
-  // Controllers of each worker thread, built on first use per (controller, d0).
+  // Controllers of each worker thread, built on first use per (controller, d0); the tube
+  // MPC models (immutable; they differ only by d0 here) are shared by every thread and
+  // controller of this process.
   std::vector<std::map<std::pair<int, int>, std::unique_ptr<Controller>>> controllers(static_cast<std::size_t>(threads));
+  std::mutex tube_mpc_mutex;
+  std::map<int, std::shared_ptr<const TubeMpc>> tube_mpc_of_d0;
+  auto shared_tube_mpc = [&](int d0, const ExperimentConfig& cfg) {
+    std::lock_guard<std::mutex> lock(tube_mpc_mutex);
+    auto& mpc = tube_mpc_of_d0[d0];
+    if (!mpc) mpc = std::make_shared<const TubeMpc>(cfg.mpc, cfg.world.dynamics);
+    return mpc;
+  };
   auto run_job = [&](std::size_t i, int worker) -> std::int64_t {
     const Job& job = jobs[i];
     const EvaluationCase& ec = cases[static_cast<std::size_t>(job.case_pos)];
@@ -484,6 +496,7 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
     if (!ctrl) {
       ControllerOptions co;
       co.policy_path = spec.policy;
+      if (spec.factory == "rmpc" || spec.factory == "rmpc_rl") co.tube_mpc = shared_tube_mpc(job.d0, cfg);
       ctrl = MakeController(spec.factory, cfg, co);
     }
     WorldOptions wo;

@@ -5,7 +5,10 @@
 #include "lib/config/config_error.h"
 #include "lib/experiment/certification_stage.h"
 #include "lib/experiment/controller_factory.h"
+#include "lib/experiment/episode_runner.h"
 #include "lib/experiment/model_assumptions.h"
+#include "lib/safety/tube_mpc.h"
+#include "lib/world/leader_loaders.h"
 
 namespace ecodrive {
 namespace {
@@ -20,6 +23,36 @@ TEST(ControllerFactory, BuildsIdmAndRejectsUnknownNames) {
     ADD_FAILURE() << "no exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("idm"), std::string::npos) << e.what();
+  }
+}
+
+// A tube MPC model given in ControllerOptions is the one the controller uses (shared by two
+// controllers, as the evaluation shares it), and it drives the episode exactly as a model the
+// controller builds itself.
+TEST(ControllerFactory, SharedTubeMpcModelDrivesTheEpisodeAsAnOwnOne) {
+  ExperimentConfig config;
+  config.world.episode_steps = 60;
+  const auto pool = std::make_shared<LeaderPool>(LoadLeaderPool(config.world.leader, "", config.world.dynamics.tau, 4));
+  auto run = [&](Controller& controller) {
+    WorldOptions wo;
+    wo.seed = 7;
+    VecWorld world(config.world, pool, wo);
+    return RunEpisode(world, 0, controller);
+  };
+  ControllerOptions shared;
+  shared.tube_mpc = std::make_shared<const TubeMpc>(config.mpc, config.world.dynamics);
+  const auto own = MakeController("rmpc", config);
+  const auto first = MakeController("rmpc", config, shared), second = MakeController("rmpc", config, shared);
+  EXPECT_EQ(shared.tube_mpc.use_count(), 3);  // held by both controllers
+  const EpisodeTrace a = run(*own), b = run(*first), c = run(*second);
+  ASSERT_EQ(a.rows.size(), 60u);
+  ASSERT_EQ(b.rows.size(), a.rows.size());
+  ASSERT_EQ(c.rows.size(), a.rows.size());
+  for (std::size_t k = 0; k < a.rows.size(); ++k) {
+    EXPECT_EQ(b.rows[k].u_cmd, a.rows[k].u_cmd) << k;
+    EXPECT_EQ(c.rows[k].u_cmd, a.rows[k].u_cmd) << k;
+    EXPECT_EQ(b.rows[k].status, a.rows[k].status) << k;
+    EXPECT_EQ(b.rows[k].x1, a.rows[k].x1) << k;
   }
 }
 
