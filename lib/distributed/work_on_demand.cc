@@ -206,6 +206,46 @@ OnDemandShare RunAsRoot(Communicator& comm, const std::vector<std::size_t>& orde
   return share;
 }
 
+/// Ranks other than 0 with one worker: the calling thread runs the items itself, asking for
+/// more before it starts one and taking the reply after it (no other thread to wake: on a
+/// loaded machine each wake-up can cost a time slice).
+OnDemandShare RunInlineAsWorkerRank(Communicator& comm, const RunItem& run) {
+  Workers workers(1, run);
+  std::deque<std::size_t> ready;
+  bool end = false, asked = false;
+  OnDemandShare share;
+  while (!workers.failed()) {
+    if (!asked && !end && ready.size() < kItemsInHand) {
+      comm.Send(0, Counts(kNext, workers) + " " + std::to_string(kItemsInHand - ready.size()));
+      asked = true;
+    }
+    if (asked) {
+      int from = -1;
+      std::string reply;
+      const bool got = ready.empty() ? (reply = comm.Receive(&from), true) : comm.TryReceive(&from, &reply);
+      if (got) {
+        asked = false;
+        std::vector<std::size_t> items;
+        if (reply == kEnd) end = true;
+        else if (from != 0 || !ParseItems(reply, &items))
+          throw std::runtime_error("work on demand: unexpected reply '" + reply + "' from rank " + std::to_string(from));
+        ready.insert(ready.end(), items.begin(), items.end());
+      }
+    }
+    if (ready.empty()) {
+      if (end) break;
+      continue;
+    }
+    share.items.push_back(ready.front());
+    ready.pop_front();
+    workers.Run(share.items.back(), 0);
+  }
+  comm.Send(0, Counts(workers.failed() ? kFailed : kFinished, workers));
+  workers.RethrowError();
+  share.busy_s = workers.busy_s();
+  return share;
+}
+
 /// Ranks other than 0: the calling thread keeps kItemsInHand items from rank 0 waiting for the
 /// workers.
 OnDemandShare RunAsWorkerRank(Communicator& comm, int threads, const RunItem& run) {
@@ -281,7 +321,8 @@ OnDemandShare RunAsWorkerRank(Communicator& comm, int threads, const RunItem& ru
 OnDemandShare RunOnDemand(Communicator& comm, const std::vector<std::size_t>& order, int threads, const RunItem& run,
                           const OnProgress& progress) {
   threads = std::max(1, threads);
-  return comm.is_root() ? RunAsRoot(comm, order, threads, run, progress) : RunAsWorkerRank(comm, threads, run);
+  if (comm.is_root()) return RunAsRoot(comm, order, threads, run, progress);
+  return threads == 1 ? RunInlineAsWorkerRank(comm, run) : RunAsWorkerRank(comm, threads, run);
 }
 
 }  // namespace ecodrive::distributed
