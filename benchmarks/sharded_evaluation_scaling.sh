@@ -7,10 +7,11 @@
 # Runs configs/eval_paper.yaml with the results/ policies on MAX_CASES evenly spaced drivers
 # (x 5 controllers x 2 d0). The calibration is done once beforehand and copied into each
 # output directory, so both timings are of the cases alone (the `evaluate:` line) and of the
-# whole process (`real`). On a machine shared with other work, the CPU time of each rank's
-# share (also printed) shows the split independently of the load: with 2 idle cores the
-# wall time follows the largest share's CPU time. Use `--bind-to none` on a loaded machine
-# (OpenMPI pins 2 ranks to cores 0 and 1 by default).
+# whole process (`real`). The `evaluate:` line gives each rank's jobs, wall, busy (inside
+# jobs) and CPU time: jobs are handed out on demand, so a rank whose core is shared with
+# other work runs fewer of them and both ranks stay busy to the end. On a loaded machine the
+# sum of the CPU times against the one-rank CPU time shows the cost of running two ranks.
+# `--bind-to none`: OpenMPI would pin 2 ranks to cores 0 and 1.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 ranks=${1:-2} cases=${2:-80} build=${3:-$root/build}
