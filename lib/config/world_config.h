@@ -159,6 +159,12 @@ struct RewardConfig {
   double alpha_c = 1.0 / 30000.0;  ///< weight of CAV energy, 1/J
   double alpha_h = 1.0 / 30000.0;  ///< weight of (estimated) HDV energy, 1/J
   double alpha_t = 1.0 / 25.0;     ///< weight of the gap when the time gap is large, 1/m
+  /// |r_c|, |r_h| per step are clipped to this (paper: 1, i.e. |P| ≤ 60 kW at α = 1/30000,
+  /// τ = 0.5 s). A full-throttle burst (P ≈ 190 kW at 20 m/s, 3 m/s²) then costs no more
+  /// than a 60 kW one, while braking regains up to +1: trained over fast leaders the policy
+  /// learns accelerate/brake cycles that the reward calls cheap and kJ/km does not. A value
+  /// above max |α P τ| (e.g. 10) makes r_c, r_h the exact energy.
+  double energy_clip = 1.0;
   double time_gap_threshold = 2.5;   ///< TG above which r_t applies, s
   double ttc_threshold = 4.0;        ///< TTC below which r_s applies, s
   double ttc_floor = 0.01;           ///< TTC is clamped to at least this, s
@@ -169,6 +175,7 @@ struct RewardConfig {
     v.Field("alpha_c", alpha_c, NonNegative());
     v.Field("alpha_h", alpha_h, NonNegative());
     v.Field("alpha_t", alpha_t, NonNegative());
+    v.Field("energy_clip", energy_clip, Positive());
     v.Field("time_gap_threshold", time_gap_threshold, Positive());
     v.Field("ttc_threshold", ttc_threshold, Positive());
     v.Field("ttc_floor", ttc_floor, Positive());

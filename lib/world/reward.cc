@@ -5,9 +5,9 @@
 
 namespace ecodrive {
 
-double EnergyReward(double alpha, double power_W, double tau) {
+double EnergyReward(double alpha, double power_W, double tau, double clip) {
   const double r = -alpha * power_W * tau;
-  return r < -1.0 ? -1.0 : (r > 1.0 ? 1.0 : r);
+  return r < -clip ? -clip : (r > clip ? clip : r);
 }
 
 double EfficiencyReward(const RewardConfig& c, double gap_pc, double v_c) {

@@ -14,8 +14,9 @@ struct RewardTerms {
   double Total() const { return r_c + r_h + r_t + r_s; }
 };
 
-/// clip(−α P τ, −1, 1): r_c with (α_c, P_mot(v_c, u_c)) and r_h with (α_h, P_mot(v_h, â_h)).
-double EnergyReward(double alpha, double power_W, double tau);
+/// clip(−α P τ, −clip, clip): r_c with (α_c, P_mot(v_c, u_c)) and r_h with (α_h, P_mot(v_h, â_h));
+/// the paper's clip is 1 (RewardConfig::energy_clip).
+double EnergyReward(double alpha, double power_W, double tau, double clip = 1.0);
 
 /// r_t = −α_t s_pc if TG = s_pc / v_c ≥ threshold, else 0. A stopped CAV (v_c ≤ 0) has
 /// an infinite time gap, so r_t applies whenever s_pc > 0 there.

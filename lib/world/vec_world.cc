@@ -257,9 +257,9 @@ void VecWorld::Step(const double* u_applied, StepBatch* out, const std::uint8_t*
     // Rewards (energy terms on step k, gap terms on the state after the step).
     info.terms = RewardTerms();
     if (has_cav) {
-      info.terms.r_c = EnergyReward(rc.alpha_c, info.power_c_W, tau);
+      info.terms.r_c = EnergyReward(rc.alpha_c, info.power_c_W, tau, rc.energy_clip);
       if (scenario_ == 'C')
-        info.terms.r_h = EnergyReward(rc.alpha_h, energy_.Power(h0.v, info.a_h_estimated), tau);
+        info.terms.r_h = EnergyReward(rc.alpha_h, energy_.Power(h0.v, info.a_h_estimated), tau, rc.energy_clip);
       info.terms.r_t = EfficiencyReward(rc, p1.s - c1.s, c1.v);
       info.terms.r_s = SafetyReward(rc, p1.s - c1.s, p1.v, c1.v);
     }

@@ -62,6 +62,10 @@ TEST(Reward, EnergyTermClips) {
   EXPECT_DOUBLE_EQ(EnergyReward(1.0 / 30000.0, 12000.0, 0.5), -0.2);
   EXPECT_DOUBLE_EQ(EnergyReward(1.0 / 30000.0, 1e6, 0.5), -1.0);
   EXPECT_DOUBLE_EQ(EnergyReward(1.0 / 30000.0, -1e6, 0.5), 1.0);
+  // A wider clip: 180 kW for 0.5 s at α = 1/30000 is −3 exactly; beyond the clip it saturates.
+  EXPECT_DOUBLE_EQ(EnergyReward(1.0 / 30000.0, 180000.0, 0.5, 10.0), -3.0);
+  EXPECT_DOUBLE_EQ(EnergyReward(1.0 / 30000.0, -1e6, 0.5, 10.0), 10.0);
+  EXPECT_DOUBLE_EQ(EnergyReward(1.0 / 30000.0, 12000.0, 0.5, 10.0), -0.2);
 }
 
 TEST(Reward, EfficiencyBranches) {

@@ -218,6 +218,27 @@ TEST(VecWorld, OneStepByHandWithoutDisturbances) {
   EXPECT_DOUBLE_EQ(i.power_c_W, em.Power(s0.v_c, 0.4));
 }
 
+TEST(VecWorld, EnergyClipOfTheConfigBoundsTheEnergyReward) {
+  // Full throttle at v_c = 8.3584 m/s: P ≈ 96 kW, so −α P τ ≈ −1.6 lies beyond the paper's
+  // clip of 1; with world.reward.energy_clip = 10 the reward is the energy itself.
+  for (const double clip : {1.0, 10.0}) {
+    WorldConfig c;
+    c.disturbance.enabled = false;
+    c.drivers.sample = false;
+    c.reward.energy_clip = clip;
+    auto pool = std::make_shared<LeaderPool>();
+    pool->profiles.push_back(LeaderProfile::FromSpeeds(7, "t", 0.5, {10.0, 11.0, 11.0}));
+    VecWorld w(c, pool, WorldOptions());
+    const double v_c = w.State(0).v_c;
+    const double u = 3.0;
+    StepBatch b;
+    w.Step(&u, &b);
+    const double exact = -EnergyModel().Power(v_c, u) * 0.5 / 30000.0;
+    ASSERT_LT(exact, -1.5);
+    EXPECT_DOUBLE_EQ(b.info[0].terms.r_c, clip == 1.0 ? -1.0 : exact);
+  }
+}
+
 TEST(VecWorld, ScenariosObservationLayoutAndRewards) {
   for (const char* sc : {"A", "B", "C"}) {
     WorldConfig c = ShortEpisodes();
