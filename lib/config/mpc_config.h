@@ -87,6 +87,14 @@ struct MpcConfig {
   /// switches to the backup and is labelled. 4.5 covers every EPA cycle (LA92: −3.93 m/s² at
   /// 0.5 s) with the preview noise; NGSIM platoon leaders reach −5.8.
   double leader_decel_max = 4.5;
+  /// Brake-savability row (an extension; off in the paper's and the default formulation): the
+  /// applied input is bounded, u_s ≤ u_sav(k), so that after it the CAV braking at u_min
+  /// (BrakeBackupInput) still keeps the gap above collision_gap + brake_savable_margin while
+  /// the leader brakes at leader_decel_max, with gap and leader speed lowered by
+  /// disturbance_bound (lib/safety/brake_backup.h). Needs backup: brake. It is what keeps a
+  /// CAV safe behind leaders that brake harder than it can without preview (SUMO traffic).
+  bool brake_savable = false;
+  double brake_savable_margin = 0.5;  ///< m, above collision_gap
   int threads = 2;              ///< certification worker threads (batch calls)
   IpoptConfig ipopt;
 
@@ -127,10 +135,13 @@ struct MpcConfig {
     v.Field("preview_memory", preview_memory);
     v.Choice("backup", backup, {"brake", "linear_feedback"});
     v.Field("leader_decel_max", leader_decel_max, Positive());
+    v.Field("brake_savable", brake_savable);
+    v.Field("brake_savable_margin", brake_savable_margin, NonNegative());
     v.Field("threads", threads, AtLeast(1));
     v.Field("ipopt", ipopt);
     v.Check(x2_min < x2_max, "x2_max", "x2_max > x2_min");
     v.Check(u_min < u_max, "u_max", "u_max > u_min");
+    v.Check(!brake_savable || backup == "brake", "brake_savable", "backup: brake with brake_savable: true");
   }
 };
 

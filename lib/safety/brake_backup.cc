@@ -23,4 +23,40 @@ double BrakeBackupMinGap(double gap, double v_c, double v_p, double u_min, doubl
   return min_gap;
 }
 
+double BrakeBackupMinGapAfter(double u, double gap, double v_c, double v_p, double u_min, double leader_decel,
+                              double tau) {
+  v_c = std::max(0.0, v_c);
+  v_p = std::max(0.0, v_p);
+  const double a_c = std::max(u, -v_c / tau);
+  const double a_p = std::max(-leader_decel, -v_p / tau);
+  const double next_gap = gap + tau * (v_p - v_c) + 0.5 * tau * tau * (a_p - a_c);
+  const double next_v_c = a_c == -v_c / tau ? 0.0 : std::max(0.0, v_c + tau * a_c);
+  const double next_v_p = a_p == -v_p / tau ? 0.0 : std::max(0.0, v_p + tau * a_p);
+  return BrakeBackupMinGap(next_gap, next_v_c, next_v_p, u_min, leader_decel, tau);
+}
+
+SavableInputBound BrakeSavableInputBound(double gap, double v_c, double v_p, double u_min, double u_max,
+                                         double leader_decel, double tau, double min_gap) {
+  auto saves = [&](double u) {
+    return BrakeBackupMinGapAfter(u, gap, v_c, v_p, u_min, leader_decel, tau) > min_gap;
+  };
+  SavableInputBound out;
+  double lo = BrakeBackupInput(v_c, u_min, tau);
+  out.u_bound = lo;
+  out.savable = saves(lo);
+  if (!out.savable) return out;
+  double hi = u_max;
+  if (saves(hi)) {
+    out.u_bound = hi;
+    return out;
+  }
+  // Invariant: saves(lo), !saves(hi). 45 halvings of ≤ 6 m/s² reach < 2e-13.
+  for (int i = 0; i < 45 && hi - lo > 1e-12; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (saves(mid) ? lo : hi) = mid;
+  }
+  out.u_bound = lo;
+  return out;
+}
+
 }  // namespace ecodrive

@@ -20,4 +20,27 @@ double BrakeBackupInput(double v_c, double u_min, double tau);
 /// gap, v_c, v_p at step k. Exact for the discrete double integrators of SPEC §2.
 double BrakeBackupMinGap(double gap, double v_c, double v_p, double u_min, double leader_decel, double tau);
 
+/// BrakeBackupMinGap one step later, after the CAV applies u (stop-clamped: max(u, −v_c/τ))
+/// at step k while the leader brakes at max(−leader_decel, −v_p/τ): the worst case of the
+/// leader's step-k acceleration, since its later positions are monotone in it.
+double BrakeBackupMinGapAfter(double u, double gap, double v_c, double v_p, double u_min, double leader_decel,
+                              double tau);
+
+/// The brake-savability bound of the CAV's input at step k (mpc.brake_savable).
+struct SavableInputBound {
+  /// The largest u in [u_b, u_max] (u_b = BrakeBackupInput) with
+  /// BrakeBackupMinGapAfter(u) > min_gap, to 1e-12 m/s² from below; u_b if none.
+  double u_bound = 0.0;
+  /// Whether the state is brake-savable: BrakeBackupMinGapAfter(u_b) > min_gap. Then every
+  /// u ≤ u_bound keeps the next state brake-savable, and u_b is such a u, so applying only
+  /// inputs ≤ u_bound (or u_b) keeps the gap above min_gap at every later sample for every
+  /// leader braking at most at leader_decel (proof in lib/safety/README.md).
+  bool savable = false;
+};
+
+/// Computes the bound by bisection: BrakeBackupMinGapAfter is continuous and non-increasing
+/// in u (a larger input lowers the next gap and raises the next CAV speed).
+SavableInputBound BrakeSavableInputBound(double gap, double v_c, double v_p, double u_min, double u_max,
+                                         double leader_decel, double tau, double min_gap);
+
 }  // namespace ecodrive

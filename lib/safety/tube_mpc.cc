@@ -121,10 +121,14 @@ TubeMpcWorkspace& TubeMpcWorkspace::operator=(TubeMpcWorkspace&&) noexcept = def
 
 TubeMpc::TubeMpc(const MpcConfig& mpc, const DynamicsConfig& dynamics)
     : config_(mpc), dynamics_(dynamics), sets_(ComputeTubeSets(mpc, dynamics)) {
-  qp_pure_ = BuildCondensedQp(sets_, mpc.horizon, QpObjective{}, mpc.stop_aware);
-  qp_rl_ = BuildCondensedQp(sets_, mpc.horizon, RlObjective(mpc), mpc.stop_aware);
+  // The savable row's guarantee needs every uncertified step to brake (ApplyBackup).
+  if (mpc.brake_savable && mpc.backup != "brake")
+    throw std::invalid_argument("mpc.brake_savable: true needs mpc.backup: brake, got '" + mpc.backup + "'");
+  const AppliedInputRows rows{mpc.stop_aware, mpc.brake_savable};
+  qp_pure_ = BuildCondensedQp(sets_, mpc.horizon, QpObjective{}, rows);
+  qp_rl_ = BuildCondensedQp(sets_, mpc.horizon, RlObjective(mpc), rows);
   xbar_plus_z_ = MinkowskiSum(sets_.Xbar, sets_.Z);
-  sparse_ = BuildSparseTubeQp(sets_, mpc.horizon, RlObjective(mpc), mpc.stop_aware);
+  sparse_ = BuildSparseTubeQp(sets_, mpc.horizon, RlObjective(mpc), rows);
   ipopt_lb_ = sparse_.lb;
   ipopt_ub_ = sparse_.ub;
   for (int j = 0; j < sparse_.n; ++j) {
@@ -161,17 +165,21 @@ void TubeMpc::PreviewForQp(const CertifyRequest& request, TubeMpcState* state, E
   }
 }
 
+TubeMpc::WorstCaseLeader TubeMpc::WorstCaseInW(const Eigen::Vector2d& x, double v_c) const {
+  // The measurement is within W of the truth: gap and leader speed each lower by c_w.
+  const double c = config_.disturbance_bound;
+  return {x(0) + dynamics_.headway * v_c + dynamics_.standstill_distance - c, v_c + x(1) - c};
+}
+
 void TubeMpc::ApplyBackup(const CertifyRequest& request, bool never_certified, CertifyResult* res) const {
   if (config_.backup == "brake") {
     const double v_c = request.v_c.value_or(0.0);
     res->status = CertificationStatus::kBackupBrake;
     res->u_safe = request.v_c ? BrakeBackupInput(v_c, sets_.U(0), dynamics_.tau) : sets_.U(0);
     if (request.v_c) {
-      // Worst case inside W: gap and leader speed each lower by c_w.
-      const double c = config_.disturbance_bound;
-      const double gap = request.x(0) + dynamics_.headway * v_c + dynamics_.standstill_distance;
-      res->backup_guaranteed = BrakeBackupMinGap(gap - c, v_c, v_c + request.x(1) - c, sets_.U(0),
-                                                 config_.leader_decel_max, dynamics_.tau) > dynamics_.collision_gap;
+      const WorstCaseLeader w = WorstCaseInW(request.x, v_c);
+      res->backup_guaranteed = BrakeBackupMinGap(w.gap, v_c, w.v_p, sets_.U(0), config_.leader_decel_max,
+                                                 dynamics_.tau) > dynamics_.collision_gap;
     }
     return;
   }
@@ -238,7 +246,7 @@ bool TubeMpc::SolveActiveSet(const CondensedQp& qp, const QpInstance& inst, cons
 }
 
 bool TubeMpc::SolveIpopt(const Eigen::Vector2d& x, const Eigen::VectorXd& ap, double u_pull, bool with_rl,
-                         double v_c_row, const CondensedQp& qp, const QpInstance& inst, const TubeMpcState* state, bool polish,
+                         double v_c_row, double u_savable, const CondensedQp& qp, const QpInstance& inst, const TubeMpcState* state, bool polish,
                          TubeMpcWorkspace& ws, CertifyResult* res, Eigen::VectorXd* z) const {
   const int N = config_.horizon;
   const IpoptConfig& ic = config_.ipopt;
@@ -261,6 +269,7 @@ bool TubeMpc::SolveIpopt(const Eigen::Vector2d& x, const Eigen::VectorXd& ap, do
   }
   ws.g_upper_.segment(sq.tube_offset, sq.tube_A.rows()) -= sq.tube_A * x;
   if (sq.stop_row >= 0) ws.g_upper_(sq.stop_row) = v_c_row / dynamics_.tau + K() * x;
+  if (sq.savable_row >= 0) ws.g_upper_(sq.savable_row) = u_savable - K() * x;
   // Ipopt's point is feasible only to its tolerance (and its dynamics residuals add up over
   // the horizon): the inequalities are backed off so that the re-simulated plan can satisfy
   // the condensed rows exactly.
@@ -361,7 +370,17 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
   res.leader_outside_bounds =
       std::min(ap(0), request.predicted_ap.size() > 0 ? request.predicted_ap(0) : 0.0) < -config_.leader_decel_max;
   const double v_c_row = request.v_c.value_or(kStopRowInactiveSpeed);
-  MakeQpInstance(qp, request.x, ap, u_pull, v_c_row, &ws.inst_);
+  double u_savable = kSavableRowInactiveBound;
+  if (config_.brake_savable && request.v_c) {
+    const WorstCaseLeader w = WorstCaseInW(request.x, *request.v_c);
+    const SavableInputBound b = BrakeSavableInputBound(
+        w.gap, *request.v_c, w.v_p, sets_.U(0), sets_.U(1), config_.leader_decel_max, dynamics_.tau,
+        dynamics_.collision_gap + config_.brake_savable_margin);
+    u_savable = b.u_bound;
+    res.u_savable = b.u_bound;
+    res.savable = b.savable;
+  }
+  MakeQpInstance(qp, request.x, ap, u_pull, v_c_row, u_savable, &ws.inst_);
   const QpInstance& inst = ws.inst_;
 
   bool solved = false;
@@ -380,7 +399,8 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
   } else if (mode == Mode::kConfigured && !ipopt_solver_) {
     solved = SolveActiveSet(qp, inst, ShiftedActiveSet(qp, state), ws, &res, &z);
   } else {
-    solved = SolveIpopt(request.x, ap, u_pull, with_rl, v_c_row, qp, inst, mode == Mode::kConfigured ? state : nullptr,
+    solved = SolveIpopt(request.x, ap, u_pull, with_rl, v_c_row, u_savable, qp, inst,
+                        mode == Mode::kConfigured ? state : nullptr,
                         /*polish=*/mode == Mode::kConfigured, ws, &res, &z);
   }
 
@@ -395,8 +415,8 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
     for (int i = 0; i <= N; ++i) res.plan.xbar.row(i) = xs.segment<2>(2 * i).transpose();
     res.xbar0 = z.head<2>();
     res.ubar0 = z(2);
-    // u_s = ū₀ + K (x − x̄₀) ∈ Ū ⊕ K Z ⊆ U; the clip only removes rounding.
-    res.u_safe = ClipU(res.ubar0 + K() * (request.x - res.xbar0));
+    // u_s = ū₀ + K (x − x̄₀) ∈ Ū ⊕ K Z ⊆ U, and ≤ u_sav; the clips only remove rounding.
+    res.u_safe = std::min(ClipU(res.ubar0 + K() * (request.x - res.xbar0)), u_savable);
     if (state) {
       state->has_plan_ = true;
       state->plan_age_ = 0;
@@ -406,15 +426,17 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
     return finish(res);
   }
 
-  // Fallbacks: the shifted previous plan (clipped to U) while it is younger than N steps and
-  // does not ask a stopped CAV to reverse, then the backup of mpc.backup.
+  // Fallbacks: the shifted previous plan (clipped to U) while it is younger than N steps,
+  // does not ask a stopped CAV to reverse and keeps it brake-savable (mpc.brake_savable),
+  // then the backup of mpc.backup.
   const bool never_certified = !(state && state->has_plan_);
   if (state && state->has_plan_ && state->plan_age_ + 1 <= N - 1) {
     const int j = state->plan_age_ + 1;
     const Eigen::Vector2d xbar_j = state->plan_.xbar.row(j).transpose();
     const double u = ClipU(state->plan_.ubar(j) + K() * (request.x - xbar_j));
     const bool reverses = config_.stop_aware && request.v_c && u < -*request.v_c / dynamics_.tau;
-    if (!reverses || config_.backup != "brake") {
+    const bool unsavable = u > u_savable;  // only with mpc.brake_savable, which needs backup: brake
+    if ((!reverses && !unsavable) || config_.backup != "brake") {
       state->plan_age_ = j;
       res.status = CertificationStatus::kFallbackShiftedPlan;
       res.plan_age = j;

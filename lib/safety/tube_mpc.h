@@ -93,6 +93,11 @@ struct CertifyResult {
   bool leader_outside_bounds = false;
   /// kBackupBrake: BrakeBackupMinGap > collision gap at this step (v_c known).
   bool backup_guaranteed = false;
+  /// mpc.brake_savable with v_c known: the bound u_sav on the applied input this step (u_safe
+  /// ≤ u_sav unless the state is not savable and the QP fails) and whether the state is
+  /// brake-savable (BrakeSavableInputBound, worst case inside W); NaN / false otherwise.
+  double u_savable = std::numeric_limits<double>::quiet_NaN();
+  bool savable = false;
   KktResiduals kkt;       ///< of the accepted QP solution
   std::string message;    ///< solver detail for non-certified steps
 };
@@ -181,11 +186,16 @@ class TubeMpc {
   bool SolveActiveSet(const CondensedQp& qp, const QpInstance& inst, const std::vector<int>& guess,
                       TubeMpcWorkspace& ws, CertifyResult* res, Eigen::VectorXd* z) const;
   bool SolveIpopt(const Eigen::Vector2d& x, const Eigen::VectorXd& ap, double u_pull, bool with_rl,
-                  double v_c_row, const CondensedQp& qp, const QpInstance& inst, const TubeMpcState* state, bool polish,
+                  double v_c_row, double u_savable, const CondensedQp& qp, const QpInstance& inst, const TubeMpcState* state, bool polish,
                   TubeMpcWorkspace& ws, CertifyResult* res, Eigen::VectorXd* z) const;
   // The ā_p the QP uses this step: the memory (updated in `state`) or the request's, made
   // standstill-aware from the measured leader speed when v_c is known.
   void PreviewForQp(const CertifyRequest& request, TubeMpcState* state, Eigen::VectorXd* ap) const;
+  // The gap and leader speed of the worst measurement error inside W (x measured, v_c known).
+  struct WorstCaseLeader {
+    double gap, v_p;
+  };
+  WorstCaseLeader WorstCaseInW(const Eigen::Vector2d& x, double v_c) const;
   // The backup of mpc.backup for a step without a certificate.
   void ApplyBackup(const CertifyRequest& request, bool never_certified, CertifyResult* res) const;
 

@@ -23,7 +23,7 @@ QpObjective RlObjective(const MpcConfig& mpc) {
   return o;
 }
 
-CondensedQp BuildCondensedQp(const TubeSets& sets, int N, const QpObjective& objective, bool stop_row) {
+CondensedQp BuildCondensedQp(const TubeSets& sets, int N, const QpObjective& objective, AppliedInputRows rows) {
   if (objective.min_intervention && !(objective.regularizer > 0.0))
     throw std::invalid_argument("min_intervention objective needs intervention_regularizer > 0");
   CondensedQp qp;
@@ -84,7 +84,7 @@ CondensedQp BuildCondensedQp(const TubeSets& sets, int N, const QpObjective& obj
   const Polyhedron2d& Xf = sets.Xf;
   const Polyhedron2d& Z = sets.Z;
   const int nx = Xb.NumConstraints(), nf = Xf.NumConstraints(), nz = Z.NumConstraints();
-  qp.m = N * nx + 2 * N + nf + nz + (stop_row ? 1 : 0);
+  qp.m = N * nx + 2 * N + nf + nz + (rows.stop ? 1 : 0) + (rows.savable ? 1 : 0);
   qp.tau = sets.dynamics.tau;
   qp.G = Eigen::MatrixXd::Zero(qp.m, n);
   qp.h0 = Eigen::VectorXd::Zero(qp.m);
@@ -128,14 +128,17 @@ CondensedQp BuildCondensedQp(const TubeSets& sets, int N, const QpObjective& obj
   qp.Hx.middleRows(r, nz) = -Z.A();
   for (int j = 0; j < nz; ++j) qp.row_kind[r + j] = QpRowKind::kTube;
   r += nz;
-  if (stop_row) {
-    qp.stop_row = r;
-    qp.G.block<1, 2>(r, 0) = sets.lqr.K;
-    qp.G(r, 2) = -1.0;
-    qp.Hx.row(r) = sets.lqr.K;
-    qp.row_kind[r] = QpRowKind::kStop;
+  // The applied-input rows ±(K x̄_0 − ū_0) ≤ … (their right-hand sides per request).
+  auto add_applied_input_row = [&](double sign, QpRowKind kind, int* index) {
+    *index = r;
+    qp.G.block<1, 2>(r, 0) = sign * sets.lqr.K;
+    qp.G(r, 2) = -sign;
+    qp.Hx.row(r) = sign * sets.lqr.K;
+    qp.row_kind[r] = kind;
     ++r;
-  }
+  };
+  if (rows.stop) add_applied_input_row(1.0, QpRowKind::kStop, &qp.stop_row);            // ≤ v_c/τ + K x
+  if (rows.savable) add_applied_input_row(-1.0, QpRowKind::kSavable, &qp.savable_row);  // ≤ u_sav − K x
 
   // Stage form of the rows (verified against the dense G and H_a below).
   qp.A = A;
@@ -149,7 +152,11 @@ CondensedQp BuildCondensedQp(const TubeSets& sets, int N, const QpObjective& obj
       case QpRowKind::kInput: qp.row_b(row) = qp.G(row, 2 + qp.row_stage[row]); break;
       case QpRowKind::kTerminal: qp.row_a.row(row) = Xf.A().row(row - qp.terminal_offset); break;
       case QpRowKind::kTube: qp.row_a.row(row) = -Z.A().row(row - qp.tube_offset); break;
-      case QpRowKind::kStop: qp.row_a.row(row) = sets.lqr.K; qp.row_b(row) = -1.0; break;
+      case QpRowKind::kStop:
+      case QpRowKind::kSavable:  // stage 0: the row's x̄_0 and ū_0 coefficients
+        qp.row_a.row(row) = qp.G.block<1, 2>(row, 0);
+        qp.row_b(row) = qp.G(row, 2);
+        break;
     }
   }
   qp.G_row_l1 = qp.G.cwiseAbs().rowwise().sum();
@@ -163,8 +170,8 @@ CondensedQp BuildCondensedQp(const TubeSets& sets, int N, const QpObjective& obj
   return qp;
 }
 
-void MakeQpInstance(const CondensedQp& qp, const Eigen::Vector2d& x,
-                    const Eigen::VectorXd& ap, double u_l, double v_c, QpInstance* out) {
+void MakeQpInstance(const CondensedQp& qp, const Eigen::Vector2d& x, const Eigen::VectorXd& ap, double u_l,
+                    double v_c, double u_savable, QpInstance* out) {
   out->f.noalias() = qp.Fa * ap;
   // h = h0 + H_a ā + H_x x, with H_a ā = −(rows of the states C ā of z = 0).
   Eigen::VectorXd& c = out->free_states;  // C ā
@@ -173,6 +180,7 @@ void MakeQpInstance(const CondensedQp& qp, const Eigen::Vector2d& x,
   out->h = qp.h0 - out->h;
   out->h.noalias() += qp.Hx * x;
   if (qp.stop_row >= 0) out->h(qp.stop_row) += v_c / qp.tau;
+  if (qp.savable_row >= 0) out->h(qp.savable_row) += u_savable;
   // c0 = w_c Σ c_iᵀ Q̄_i c_i + t² c_tt + t c_ta ā (block-diagonal Q̄: loop over stages).
   double c0 = 0.0;
   const int N = qp.N;
@@ -193,7 +201,7 @@ void MakeQpInstance(const CondensedQp& qp, const Eigen::Vector2d& x,
 
 namespace ecodrive {
 
-SparseTubeQp BuildSparseTubeQp(const TubeSets& sets, int N, const QpObjective& rl_objective, bool stop_row) {
+SparseTubeQp BuildSparseTubeQp(const TubeSets& sets, int N, const QpObjective& rl_objective, AppliedInputRows rows) {
   SparseTubeQp q;
   q.N = N;
   q.n = 3 * N + 2;
@@ -260,13 +268,16 @@ SparseTubeQp BuildSparseTubeQp(const TubeSets& sets, int N, const QpObjective& r
   add_rows(sets.Xf, 2 * N, 1.0);
   q.tube_offset = r;
   add_rows(sets.Z, 0, -1.0);
-  if (stop_row) {  // K x̄_0 − ū_0 ≤ v_c/τ + K x (both parts per request)
-    q.stop_row = r;
-    for (int b = 0; b < 2; ++b) q.G.emplace_back(r, b, sets.lqr.K(b));
-    q.G.emplace_back(r, u0, -1.0);
+  // The applied-input rows ±(K x̄_0 − ū_0) ≤ … (their right-hand sides per request).
+  auto add_applied_input_row = [&](double sign, int* index) {
+    *index = r;
+    for (int b = 0; b < 2; ++b) q.G.emplace_back(r, b, sign * sets.lqr.K(b));
+    q.G.emplace_back(r, u0, -sign);
     upper.push_back(0.0);
     ++r;
-  }
+  };
+  if (rows.stop) add_applied_input_row(1.0, &q.stop_row);         // ≤ v_c/τ + K x
+  if (rows.savable) add_applied_input_row(-1.0, &q.savable_row);  // ≤ u_sav − K x
   q.m = r;
   q.g_upper0 = Eigen::VectorXd::Zero(q.m);
   for (std::size_t k = 0; k < upper.size(); ++k) q.g_upper0(q.eq_rows + k) = upper[k];

@@ -16,9 +16,10 @@
 /// paper's plan among those applying u_L. Then f = ρPᵀF_a ā + t (ρPᵀH_p e − 2R_l a).
 /// and all constraints become G z ≤ h, h = h0 + H_a ā + H_x x(k), with rows
 ///   [X̄ rows of x̄_i, i = 0..N−1] [ū_i ≤ ū_max, −ū_i ≤ −ū_min] [X_f rows of x̄_N] [tube rows]
-///   [stop row, if mpc.stop_row]
-/// where the tube constraint x(k) ∈ x̄_0 ⊕ Z reads −F_Z x̄_0 ≤ g_Z − F_Z x(k), and the stop
-/// row u_s = ū_0 + K(x − x̄_0) ≥ −v_c/τ reads K x̄_0 − ū_0 ≤ v_c/τ + K x(k).
+///   [stop row, if mpc.stop_aware] [savable row, if mpc.brake_savable]
+/// where the tube constraint x(k) ∈ x̄_0 ⊕ Z reads −F_Z x̄_0 ≤ g_Z − F_Z x(k), the stop
+/// row u_s = ū_0 + K(x − x̄_0) ≥ −v_c/τ reads K x̄_0 − ū_0 ≤ v_c/τ + K x(k), and the
+/// savable row u_s ≤ u_sav (brake_backup.h) reads ū_0 − K x̄_0 ≤ u_sav − K x(k).
 /// H is positive definite (Q, R, P > 0), so the QP is strictly convex with a unique optimum.
 
 #include <Eigen/Dense>
@@ -31,7 +32,13 @@
 namespace ecodrive {
 
 /// What a constraint row constrains (for active-set shifting and reporting).
-enum class QpRowKind { kState, kInput, kTerminal, kTube, kStop };
+enum class QpRowKind { kState, kInput, kTerminal, kTube, kStop, kSavable };
+
+/// The optional rows on the applied input u_s, whose bounds come with each request.
+struct AppliedInputRows {
+  bool stop = false;     ///< u_s ≥ −v_c/τ (mpc.stop_aware)
+  bool savable = false;  ///< u_s ≤ u_sav (mpc.brake_savable)
+};
 
 /// The cost's pull towards the RL action u_L (r_l = 0: none, the pure RMPC).
 struct QpObjective {
@@ -71,6 +78,7 @@ struct CondensedQp {
   int terminal_offset = 0;          ///< first X_f row
   int tube_offset = 0;              ///< first tube row
   int stop_row = -1;                ///< index of the stop row (−1: none)
+  int savable_row = -1;             ///< index of the savable row (−1: none)
   double tau = 0.0;                 ///< τ (the stop row's v_c/τ)
   // The rows in stage form, for products in O(m + N) instead of O(m·n) (staged_rows.h):
   // row r of G z + (−H_a ā) is row_a_r·x̄_{s} + row_b_r·ū_{s}, s = row_stage[r], with x̄ the
@@ -78,7 +86,7 @@ struct CondensedQp {
   Eigen::Matrix2d A;
   Eigen::Vector2d Bc, B;
   Eigen::MatrixX2d row_a;           ///< m×2 (0 for input rows)
-  Eigen::VectorXd row_b;            ///< m (±1 for input rows, −1 for the stop row, else 0)
+  Eigen::VectorXd row_b;            ///< m (±1 for input rows, −1 stop row, +1 savable row, else 0)
   Eigen::VectorXd G_row_l1;         ///< ‖G_r‖₁ (the back-off margins' scale)
   // Factorisations shared by every solve (the fast path).
   Eigen::LLT<Eigen::MatrixXd> H_llt;
@@ -91,9 +99,9 @@ struct CondensedQp {
   int ShiftedRow(int row) const;
 };
 
-/// Builds the condensed QP for `sets`, horizon N and `objective`, with the stop row if
-/// `stop_row`. Throws std::invalid_argument for min_intervention without ρ > 0.
-CondensedQp BuildCondensedQp(const TubeSets& sets, int N, const QpObjective& objective, bool stop_row);
+/// Builds the condensed QP for `sets`, horizon N and `objective`, with the applied-input
+/// rows `rows`. Throws std::invalid_argument for min_intervention without ρ > 0.
+CondensedQp BuildCondensedQp(const TubeSets& sets, int N, const QpObjective& objective, AppliedInputRows rows);
 
 /// The objective of the RL-pull QP that `mpc` configures (mpc.objective, r_l, ρ).
 QpObjective RlObjective(const MpcConfig& mpc);
@@ -101,6 +109,8 @@ QpObjective RlObjective(const MpcConfig& mpc);
 /// The stop row's right-hand side when the CAV's speed is not given: u_s ≥ −1e3 m/s², far
 /// below U, so the row can never be active.
 constexpr double kStopRowInactiveSpeed = 1e3;
+/// The savable row's bound when it does not apply (v_c unknown): u_s ≤ 1e3 m/s², never active.
+constexpr double kSavableRowInactiveBound = 1e3;
 
 /// Per-request data of the QP: f and h for measured x, predictions ā and RL action u_L
 /// (ignored when qp.objective.r_l = 0); c0 is the constant of the cost.
@@ -112,9 +122,9 @@ struct QpInstance {
 };
 
 /// Fills `out` (reusing its storage) for one request; v_c (m/s, ≥ 0) is the CAV's speed
-/// of the stop row (ignored without one).
-void MakeQpInstance(const CondensedQp& qp, const Eigen::Vector2d& x,
-                    const Eigen::VectorXd& ap, double u_l, double v_c, QpInstance* out);
+/// of the stop row and u_savable the savable row's bound (each ignored without its row).
+void MakeQpInstance(const CondensedQp& qp, const Eigen::Vector2d& x, const Eigen::VectorXd& ap, double u_l,
+                    double v_c, double u_savable, QpInstance* out);
 
 }  // namespace ecodrive
 
@@ -132,6 +142,7 @@ struct SparseTubeQp {
   int eq_rows = 0;       ///< first 2N rows are the dynamics
   int tube_offset = 0;   ///< first tube row
   int stop_row = -1;     ///< the stop row K x̄_0 − ū_0 ≤ v_c/τ + K x (−1: none)
+  int savable_row = -1;  ///< the savable row ū_0 − K x̄_0 ≤ u_sav − K x (−1: none)
   std::vector<Eigen::Triplet<double>> H_pure, H_rl, G;
   Eigen::VectorXd f_t;   ///< the RL QP's linear term per unit pull target t (f = t f_t)
   bool min_intervention = false;  ///< t = u_L − K x (else t = u_L)
@@ -140,6 +151,6 @@ struct SparseTubeQp {
   Eigen::MatrixX2d tube_A;   ///< F_Z (rows of Z)
 };
 
-SparseTubeQp BuildSparseTubeQp(const TubeSets& sets, int N, const QpObjective& rl_objective, bool stop_row);
+SparseTubeQp BuildSparseTubeQp(const TubeSets& sets, int N, const QpObjective& rl_objective, AppliedInputRows rows);
 
 }  // namespace ecodrive

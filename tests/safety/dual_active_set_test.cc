@@ -140,7 +140,7 @@ class TubeQpSolverTest : public ::testing::Test {
   }
   static QpInstance Instance(const CertifyRequest& req) {
     QpInstance inst;
-    MakeQpInstance(mpc_->qp(req.u_rl.has_value()), req.x, req.predicted_ap, req.u_rl.value_or(0.0), kStopRowInactiveSpeed, &inst);
+    MakeQpInstance(mpc_->qp(req.u_rl.has_value()), req.x, req.predicted_ap, req.u_rl.value_or(0.0), kStopRowInactiveSpeed, kSavableRowInactiveBound, &inst);
     return inst;
   }
 };

@@ -96,7 +96,7 @@ TEST_F(MinInterventionTest, CondensedCostIsTheStatedCost) {
     for (int i = 0; i < qp.n; ++i) z(i) = 2 * U(rng);
     const double u_l = 3 * U(rng);
     QpInstance inst;
-    MakeQpInstance(qp, x, ap, u_l, kStopRowInactiveSpeed, &inst);
+    MakeQpInstance(qp, x, ap, u_l, kStopRowInactiveSpeed, kSavableRowInactiveBound, &inst);
     const double condensed = 0.5 * z.dot(qp.H * z) + inst.f.dot(z) + inst.c0;
     const double stated = StatedCost(s, c, x, ap, u_l, z);
     EXPECT_NEAR(condensed, stated, 1e-9 * (1 + std::abs(stated)));
@@ -154,7 +154,7 @@ TEST_F(MinInterventionTest, SmallActionsNearTheReferenceAreAppliedExactly) {
     EXPECT_NEAR(r.u_safe, u_l, 1e-9);
     const Eigen::VectorXd z = PlanVector(r);
     QpInstance inst;
-    MakeQpInstance(qp, req.x, req.predicted_ap, u_l, kStopRowInactiveSpeed, &inst);
+    MakeQpInstance(qp, req.x, req.predicted_ap, u_l, kStopRowInactiveSpeed, kSavableRowInactiveBound, &inst);
     const std::vector<int> act = ActiveRows(qp, inst.h, z);
     for (int row : act) EXPECT_EQ(qp.row_kind[row], QpRowKind::kTube);
     if (act.empty()) ++unconstrained;
@@ -192,7 +192,7 @@ TEST_F(MinInterventionTest, KktOfTheInputBoundCase) {
   ASSERT_EQ(r.status, CertificationStatus::kCertified) << r.message;
   const Eigen::VectorXd z = PlanVector(r);
   QpInstance inst;
-  MakeQpInstance(qp, req.x, req.predicted_ap, u_l, kStopRowInactiveSpeed, &inst);
+  MakeQpInstance(qp, req.x, req.predicted_ap, u_l, kStopRowInactiveSpeed, kSavableRowInactiveBound, &inst);
   const std::vector<int> act = ActiveRows(qp, inst.h, z);
   const int bound_row = qp.input_offset;  // ū₀ ≤ ū_max
   const auto it = std::find(act.begin(), act.end(), bound_row);

@@ -23,8 +23,9 @@ TEST(StagedRows, EqualTheDenseProductsForBothFormulationsAndRowSets) {
   std::mt19937_64 rng(11);
   for (const MpcConfig& mpc : {MpcConfig{}, MpcConfig::PaperFormulation()}) {
     const TubeSets sets = ComputeTubeSets(mpc, DynamicsConfig{});
-    for (bool stop_row : {false, true}) {
-      const CondensedQp qp = BuildCondensedQp(sets, mpc.horizon, RlObjective(mpc), stop_row);
+    for (const AppliedInputRows rows : {AppliedInputRows{false, false}, AppliedInputRows{true, false},
+                                        AppliedInputRows{true, true}, AppliedInputRows{false, true}}) {
+      const CondensedQp qp = BuildCondensedQp(sets, mpc.horizon, RlObjective(mpc), rows);
       ASSERT_TRUE(HasStageForm(qp));
       for (int trial = 0; trial < 20; ++trial) {
         const Eigen::VectorXd z = Random(qp.n, rng, 10.0), ap = Random(qp.N, rng, 3.0);
@@ -47,7 +48,7 @@ TEST(StagedRows, EqualTheDenseProductsForBothFormulationsAndRowSets) {
 TEST(StagedRows, AWrongStageFormIsRefused) {
   const MpcConfig mpc;
   const TubeSets sets = ComputeTubeSets(mpc, DynamicsConfig{});
-  CondensedQp qp = BuildCondensedQp(sets, mpc.horizon, RlObjective(mpc), true);
+  CondensedQp qp = BuildCondensedQp(sets, mpc.horizon, RlObjective(mpc), AppliedInputRows{true, true});
   EXPECT_NO_THROW(VerifyStagedRows(qp));
   CondensedQp wrong_row = qp;
   wrong_row.row_a(qp.terminal_offset, 0) += 1e-3;  // one terminal row

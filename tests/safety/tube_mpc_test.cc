@@ -140,7 +140,7 @@ TEST_F(TubeMpcTest, KktConditionsHoldWithActiveConstraints) {
     ++certified;
     const CondensedQp& qp = mpc_->qp(req.u_rl.has_value());
     QpInstance inst;
-    MakeQpInstance(qp, req.x, req.predicted_ap, req.u_rl.value_or(0.0), kStopRowInactiveSpeed, &inst);
+    MakeQpInstance(qp, req.x, req.predicted_ap, req.u_rl.value_or(0.0), kStopRowInactiveSpeed, kSavableRowInactiveBound, &inst);
     Eigen::VectorXd z(qp.n);
     z << r.xbar0, r.plan.ubar;
     const Eigen::VectorXd slack = inst.h - qp.G * z;
