@@ -7,6 +7,9 @@ name: sumo_cut_in
 world:
   scenario: C
 mpc:
+  # SUMO's humans brake at up to 4.5 m/s^2 with no preview: keep every state brake-savable
+  # (lib/safety/README.md "Brake-savability row").
+  brake_savable: true
   horizon: 20
   threads: 1
 cosim:

@@ -37,6 +37,12 @@ void CavAgent::RecordCollision(const std::string& other, bool as_collider) {
   ++(as_collider ? case_.collisions : case_.collisions_hit);
 }
 
+bool CavAgent::BrakeSaves(double gap, double v_c, double v_p) const {
+  const MpcConfig& mpc = ctx_->config->mpc;
+  return BrakeBackupMinGap(gap, v_c, v_p, mpc.u_min, mpc.leader_decel_max, ctx_->model.tau) >
+         ctx_->config->world.dynamics.collision_gap;
+}
+
 void CavAgent::AccountTransition(const CavObservation& now, const Eigen::Vector2d& x_now) {
   const double tau = ctx_->model.tau;
   const CavObservation& p = prev_.obs;
@@ -49,6 +55,8 @@ void CavAgent::AccountTransition(const CavObservation& now, const Eigen::Vector2
     ctx_->estimator->Update(&estimator_state_, p.v_h, p.follower.gap, p.v_c, now.v_h);
   }
   const bool same_real_leader = prev_.real_leader && p.leader.id == now.leader.id;
+  if (same_real_leader && BrakeSaves(p.leader.gap, p.v_c, p.v_p) && !BrakeSaves(now.leader.gap, now.v_c, now.v_p))
+    ++case_.savable_lost;
   if (same_real_leader) {
     const MpcConfig& mpc = ctx_->config->mpc;
     const bool w_in_W = !monitor_ || monitor_->Record(prev_.x, prev_.u, prev_.ap0, x_now).inside;
@@ -92,9 +100,7 @@ void CavAgent::DetectChanges(const CavObservation& now, const Eigen::Vector2d& x
   if (lc == LeaderChange::kCutIn || lc == LeaderChange::kCutOut) {
     CavEvent e = NewEvent(now, x_now, ToString(lc), p.leader.id, now.leader.id, old_gap, gap_now,
                           now.leader.id.empty() ? now.speed_limit : now.v_p, "plan+warm_start");
-    const auto& mpc = ctx_->config->mpc;
-    e.brake_saves = BrakeBackupMinGap(gap_now, now.v_c, e.v_new, mpc.u_min, mpc.leader_decel_max, tau) >
-                    ctx_->config->world.dynamics.collision_gap;
+    e.brake_saves = BrakeSaves(gap_now, now.v_c, e.v_new);
     if (lc == LeaderChange::kCutIn) {
       ++case_.cut_ins;
       if (!e.brake_saves) ++case_.cut_ins_unsavable;

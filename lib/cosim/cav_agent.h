@@ -68,6 +68,11 @@ struct CavCase {
   int cut_ins = 0, cut_outs = 0, follower_changes = 0;
   int cut_ins_backup = 0;       ///< cut-ins whose step applied the brake backup
   int cut_ins_unsavable = 0;    ///< cut-ins braking at u_min could not save (brake_saves false)
+  /// Transitions with the same leader from a brake-savable state (braking at u_min keeps the
+  /// gap above collision_gap while the leader brakes at leader_decel_max) to one that is not:
+  /// mpc.brake_savable says none for certified controllers, whatever the leader does within
+  /// that bound.
+  int savable_lost = 0;
   double min_gap = 0.0;         ///< to a real leader, m (NaN: none met)
   double min_ttc = 0.0;         ///< s (inf: never closing)
   int violations = 0;           ///< transitions x(k) ∈ X → x(k+1) ∉ X with the same leader
@@ -84,6 +89,24 @@ struct CavCase {
   double follower_energy_J = 0.0, follower_distance_m = 0.0, follower_kj_per_km = 0.0;
   double mean_T_hat = 0.0;      ///< over steps with a follower, s (NaN: never followed)
   double max_accel_error = 0.0; ///< max |realised − applied acceleration|, m/s² (ballistic exactness)
+
+  /// Calls f(column, member) for every cases.csv column of the case, in the file's order
+  /// (the CSV and the summary's totals both follow it).
+  template <class Case, class F>
+  static void ForEachField(Case& c, F&& f) {
+    f("run", c.run), f("controller", c.controller), f("cav", c.cav), f("depart_s", c.depart_s);
+    f("end_s", c.end_s), f("completed", c.completed), f("steps", c.steps), f("distance_m", c.distance_m);
+    f("mean_speed_m_s", c.mean_speed), f("collisions", c.collisions), f("collisions_hit_from_behind", c.collisions_hit);
+    f("cut_ins", c.cut_ins), f("cut_ins_backup", c.cut_ins_backup), f("cut_ins_unsavable", c.cut_ins_unsavable);
+    f("savable_lost", c.savable_lost), f("cut_outs", c.cut_outs), f("follower_changes", c.follower_changes);
+    f("min_gap_m", c.min_gap), f("min_ttc_s", c.min_ttc), f("violations", c.violations);
+    f("violations_certified_in_W", c.violations_certified_in_W), f("steps_outside_X", c.steps_outside_X);
+    f("input_violations", c.input_violations), f("fallbacks", c.fallbacks), f("backup_brakes", c.backup_brakes);
+    f("interventions", c.interventions), f("tube_flags", c.tube_flags), f("cav_energy_J", c.cav_energy_J);
+    f("cav_kj_per_km", c.cav_kj_per_km), f("follower_energy_J", c.follower_energy_J);
+    f("follower_distance_m", c.follower_distance_m), f("follower_kj_per_km", c.follower_kj_per_km);
+    f("mean_T_hat_s", c.mean_T_hat), f("max_accel_error_m_s2", c.max_accel_error);
+  }
 };
 
 /// Everything an agent shares with the others of one run.
@@ -128,6 +151,9 @@ class CavAgent {
   void AccountTransition(const CavObservation& now, const Eigen::Vector2d& x_now);
   void DetectChanges(const CavObservation& now, const Eigen::Vector2d& x_now, double gap_now);
   void FillEventOutcomes();
+  /// Braking at u_min keeps the gap above collision_gap while the leader brakes at
+  /// mpc.leader_decel_max (BrakeBackupMinGap, exact speeds and gap).
+  bool BrakeSaves(double gap, double v_c, double v_p) const;
   /// An event of this CAV at `now` with the state x_now right after the change.
   CavEvent NewEvent(const CavObservation& now, const Eigen::Vector2d& x_now, std::string kind, std::string old_id,
                     std::string new_id, double old_gap, double new_gap, double v_new, std::string reset) const;

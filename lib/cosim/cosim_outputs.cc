@@ -6,7 +6,9 @@
 #include <filesystem>
 #include <iomanip>
 #include <limits>
+#include <map>
 #include <sstream>
+#include <type_traits>
 
 #include "lib/experiment/atomic_file.h"
 
@@ -27,6 +29,12 @@ std::string Row(std::initializer_list<T> values) {
   return s + "\n";
 }
 
+// One cases.csv cell.
+std::string CaseText(const std::string& v) { return v; }
+std::string CaseText(double v) { return Num(v); }
+std::string CaseText(int v) { return std::to_string(v); }
+std::string CaseText(bool v) { return v ? "1" : "0"; }
+
 double Mean(const std::vector<double>& v) {
   double s = 0.0;
   int n = 0;
@@ -41,27 +49,15 @@ double Mean(const std::vector<double>& v) {
 }  // namespace
 
 void WriteCasesCsv(const std::vector<CosimRunResult>& runs, const std::string& path) {
-  std::string o = "run,controller,cav,depart_s,end_s,completed,steps,distance_m,mean_speed_m_s,collisions,"
-                  "collisions_hit_from_behind,cut_ins,cut_ins_backup,cut_ins_unsavable,cut_outs,follower_changes,"
-                  "min_gap_m,min_ttc_s,violations,violations_certified_in_W,steps_outside_X,input_violations,fallbacks,backup_brakes,"
-                  "interventions,tube_flags,cav_energy_J,cav_kj_per_km,follower_energy_J,follower_distance_m,"
-                  "follower_kj_per_km,mean_T_hat_s,max_accel_error_m_s2,traffic_throughput_veh_h,"
-                  "traffic_mean_speed_m_s\n";
+  std::string o;
+  const CavCase header_case;
+  CavCase::ForEachField(header_case, [&](const char* name, const auto&) { o += std::string(name) + ","; });
+  o += "traffic_throughput_veh_h,traffic_mean_speed_m_s\n";
   for (const auto& r : runs)
-    for (const auto& c : r.cases)
-      o += Row<std::string>({c.run, c.controller, c.cav, Num(c.depart_s), Num(c.end_s), c.completed ? "1" : "0",
-                             std::to_string(c.steps), Num(c.distance_m), Num(c.mean_speed), std::to_string(c.collisions),
-                             std::to_string(c.collisions_hit), std::to_string(c.cut_ins),
-                             std::to_string(c.cut_ins_backup), std::to_string(c.cut_ins_unsavable),
-                             std::to_string(c.cut_outs), std::to_string(c.follower_changes), Num(c.min_gap),
-                             Num(c.min_ttc), std::to_string(c.violations), std::to_string(c.violations_certified_in_W),
-                             std::to_string(c.steps_outside_X),
-                             std::to_string(c.input_violations), std::to_string(c.fallbacks),
-                             std::to_string(c.backup_brakes), std::to_string(c.interventions),
-                             std::to_string(c.tube_flags), Num(c.cav_energy_J), Num(c.cav_kj_per_km),
-                             Num(c.follower_energy_J), Num(c.follower_distance_m), Num(c.follower_kj_per_km),
-                             Num(c.mean_T_hat), Num(c.max_accel_error), Num(r.traffic.throughput_veh_h),
-                             Num(r.traffic.mean_speed)});
+    for (const auto& c : r.cases) {
+      CavCase::ForEachField(c, [&](const char*, const auto& value) { o += CaseText(value) + ","; });
+      o += Num(r.traffic.throughput_veh_h) + "," + Num(r.traffic.mean_speed) + "\n";
+    }
   WriteFileAtomically(path, o);
 }
 
@@ -122,29 +118,19 @@ std::string SummaryMarkdown(const std::vector<CosimRunResult>& runs, const Exper
     << "`; d0 = " << config.world.dynamics.standstill_distance << " m, h = " << config.world.dynamics.headway
     << " s.\n\n";
   o << "| controller | CAVs | completed | collisions | hit from behind | cut-ins | cut-ins -> backup | cut-ins "
-       "unsavable | min gap m | min TTC s | violations (certified, w in W) | steps outside X | fallbacks | backup brakes | "
+       "unsavable | savable lost | min gap m | min TTC s | violations (certified, w in W) | steps outside X | fallbacks | backup brakes | "
        "interventions | tube flags | CAV kJ/km | follower kJ/km | throughput veh/h | mean speed m/s |\n";
-  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : runs) {
-    int viol_w = 0;
-    int completed = 0, col = 0, hit = 0, cut = 0, cut_b = 0, cut_u = 0, viol = 0, outside = 0, fb = 0, bb = 0, iv = 0,
-        tf = 0;
+    // Totals of the integer and boolean columns of cases.csv, by column name.
+    std::map<std::string, int> total;
     double min_gap = std::numeric_limits<double>::infinity(), min_ttc = min_gap;
     std::vector<double> cav_e, fol_e;
     for (const auto& k : r.cases) {
-      completed += k.completed;
-      col += k.collisions;
-      hit += k.collisions_hit;
-      cut += k.cut_ins;
-      cut_b += k.cut_ins_backup;
-      cut_u += k.cut_ins_unsavable;
-      viol += k.violations;
-      viol_w += k.violations_certified_in_W;
-      outside += k.steps_outside_X;
-      fb += k.fallbacks;
-      bb += k.backup_brakes;
-      iv += k.interventions;
-      tf += k.tube_flags;
+      CavCase::ForEachField(k, [&](const char* name, const auto& value) {
+        using T = std::decay_t<decltype(value)>;
+        if constexpr (std::is_same_v<T, int> || std::is_same_v<T, bool>) total[name] += value;
+      });
       if (std::isfinite(k.min_gap)) min_gap = std::min(min_gap, k.min_gap);
       min_ttc = std::min(min_ttc, k.min_ttc);
       // Mean over completed trips (same road for every CAV); partial trips differ in length.
@@ -153,11 +139,16 @@ std::string SummaryMarkdown(const std::vector<CosimRunResult>& runs, const Exper
         fol_e.push_back(k.follower_kj_per_km);
       }
     }
-    o << "| " << r.spec.label << " | " << r.cases.size() << " | " << completed << " | " << col << " | " << hit
-      << " | " << cut << " | " << cut_b << " | " << cut_u << " | " << Fixed(min_gap, 2) << " | " << Fixed(min_ttc, 2)
-      << " | " << viol << " (" << viol_w << ") | " << outside << " | " << fb << " | " << bb << " | " << iv << " | " << tf << " | "
-      << Fixed(Mean(cav_e), 1) << " | " << Fixed(Mean(fol_e), 1) << " | " << Fixed(r.traffic.throughput_veh_h, 0)
-      << " | " << Fixed(r.traffic.mean_speed, 2) << " |\n";
+    o << "| " << r.spec.label << " | " << r.cases.size();
+    for (const char* name : {"completed", "collisions", "collisions_hit_from_behind", "cut_ins", "cut_ins_backup",
+                             "cut_ins_unsavable", "savable_lost"})
+      o << " | " << total[name];
+    o << " | " << Fixed(min_gap, 2) << " | " << Fixed(min_ttc, 2) << " | " << total["violations"] << " ("
+      << total["violations_certified_in_W"] << ")";
+    for (const char* name : {"steps_outside_X", "fallbacks", "backup_brakes", "interventions", "tube_flags"})
+      o << " | " << total[name];
+    o << " | " << Fixed(Mean(cav_e), 1) << " | " << Fixed(Mean(fol_e), 1) << " | "
+      << Fixed(r.traffic.throughput_veh_h, 0) << " | " << Fixed(r.traffic.mean_speed, 2) << " |\n";
   }
   o << "\nTraffic per run (traffic.csv): vehicles inserted, arrived, largest number at once:";
   for (const auto& r : runs)
@@ -184,8 +175,16 @@ std::string SummaryMarkdown(const std::vector<CosimRunResult>& runs, const Exper
        "that were not); the brake backup's guarantee (gap > 0) holds whenever the leader brakes no harder than "
        "mpc.leader_decel_max = "
     << config.mpc.leader_decel_max
-    << " m/s^2, which SUMO's drivers respect (decel = emergency decel). Neither covers a vehicle that cuts in "
-       "closer than braking can save (`unsavable`). RL actions are never applied uncertified in rmpc_rl.\n";
+    << " m/s^2, which SUMO's drivers respect (decel = emergency decel), from a state that braking can save. "
+       "`savable lost`: transitions behind the same leader from a brake-savable state to one that is not. "
+    << (config.mpc.brake_savable
+            ? "mpc.brake_savable is on: the certified input keeps the next state brake-savable (with the gap and "
+              "leader speed lowered by c_w and a margin), the fallback uses the shifted plan only within that bound "
+              "and brakes otherwise, so a certified controller loses no savable state and does not collide "
+              "behind a leader it kept savable. "
+            : "mpc.brake_savable is off: nothing keeps the state brake-savable. ")
+    << "None of this covers a vehicle that cuts in closer than braking can save (`unsavable`). RL actions are "
+       "never applied uncertified in rmpc_rl.\n";
   return o.str();
 }
 

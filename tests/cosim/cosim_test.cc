@@ -3,6 +3,8 @@
 // in traffic. Each run is a few hundred steps.
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -129,6 +131,33 @@ TEST(Cosim, CertifiedControllerSafetyCountsInTraffic) {
     EXPECT_GT(c.steps, 0) << c.cav;
   }
   for (const auto& e : r.events) EXPECT_FALSE(e.status.empty()) << e.cav << " " << e.kind << " at " << e.t_s;
+}
+
+// mpc.brake_savable in SUMO's traffic: behind the same leader a certified CAV never goes
+// from a brake-savable state to one that is not (the agent checks it on SUMO's own gaps and
+// speeds, independently of the certifier), and collides only after a cut-in that left a state
+// braking could not save. Without the row the same traffic loses savable states.
+TEST(Cosim, TheBrakeSavableRowKeepsCertifiedCavsSavableInTraffic) {
+  auto totals = [](const CosimRunResult& r) {
+    int lost = 0, collisions = 0, unsavable_cut_ins = 0;
+    for (const auto& c : r.cases) {
+      lost += c.savable_lost;
+      if (c.cut_ins_unsavable == 0) collisions += c.collisions;
+      unsavable_cut_ins += c.cut_ins_unsavable;
+    }
+    return std::array<int, 3>{lost, collisions, unsavable_cut_ins};
+  };
+  ExperimentConfig config = ShortTraffic();
+  config.mpc.brake_savable = true;
+  const CosimRunResult with_row = RunOne(config, "rmpc", FreshDir("savable_on"));
+  ASSERT_GE(with_row.cases.size(), 5u);
+  const auto on = totals(with_row);
+  EXPECT_EQ(on[0], 0);
+  EXPECT_EQ(on[1], 0);
+  for (const auto& c : with_row.cases) EXPECT_EQ(c.input_violations, 0) << c.cav;
+  config.mpc.brake_savable = false;
+  const auto off = totals(RunOne(config, "rmpc", FreshDir("savable_off")));
+  EXPECT_GT(off[0], 0);
 }
 
 TEST(Cosim, OneLibsumoSimulationAtATime) {
