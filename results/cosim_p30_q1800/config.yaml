@@ -76,6 +76,8 @@ world:
     pool_size: 8
     stitch: false
     stitch_blend: 5
+    stitch_accel_bound: 4.5
+    accel_limit: 30
     synthetic:
       duration: 200
       initial_speed: 10
@@ -84,6 +86,13 @@ world:
       max_decel: 3
       max_jerk: 2
       stop_probability: 0.14999999999999999
+    split:
+      modulus: 0
+      residues:
+        []
+    pool_files:
+      []
+    pool_synthetic: 0
 mpc:
   horizon: 50
   q1: 1
@@ -109,6 +118,8 @@ mpc:
   preview_memory: true
   backup: brake
   leader_decel_max: 4.5
+  brake_savable: true
+  brake_savable_margin: 0.5
   threads: 1
   ipopt:
     tol: 1e-08
@@ -134,6 +145,7 @@ td3:
   action_max: 3
   warmup_transitions: 16
   updates_per_transition: 1
+  update_threads: 1
   observation_offset:
     - 20
     - 20
@@ -161,6 +173,34 @@ train:
     start_episode: 0
     seed: 424242
     keep_policies: false
+    own_leader: false
+    leader:
+      source: synthetic
+      file: ""
+      ids:
+        []
+      window_start: 0
+      window_length: 0
+      pool_size: 8
+      stitch: false
+      stitch_blend: 5
+      stitch_accel_bound: 4.5
+      accel_limit: 30
+      synthetic:
+        duration: 200
+        initial_speed: 10
+        max_speed: 20
+        max_accel: 2
+        max_decel: 3
+        max_jerk: 2
+        stop_probability: 0.14999999999999999
+      split:
+        modulus: 0
+        residues:
+          []
+      pool_files:
+        []
+      pool_synthetic: 0
 eval:
   protocol: paper
   controllers:
@@ -169,6 +209,10 @@ eval:
   policies:
     []
   calibration_file: ngsim_i80_events/events.csv
+  event_split:
+    modulus: 0
+    residues:
+      []
   time_headway_min: 0.5
   time_headway_max: 3
   max_cases: 0
@@ -185,6 +229,8 @@ eval:
     pool_size: 8
     stitch: true
     stitch_blend: 5
+    stitch_accel_bound: 4.5
+    accel_limit: 30
     synthetic:
       duration: 200
       initial_speed: 10
@@ -193,6 +239,13 @@ eval:
       max_decel: 3
       max_jerk: 2
       stop_probability: 0.14999999999999999
+    split:
+      modulus: 0
+      residues:
+        []
+    pool_files:
+      []
+    pool_synthetic: 0
   leader_id: -1
   leader_files:
     []
@@ -202,6 +255,7 @@ eval:
   leader_window_length: 0
   episode_steps: 300
   gap_pc: 15
+  start: gap_pc
   standstill_distances:
     []
   transient_s: 10

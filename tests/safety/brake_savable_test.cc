@@ -95,14 +95,19 @@ struct ClosedLoopCounts {
   double min_gap = 1e9;
 };
 
-/// An RL action of u_max on every step (the most aggressive request) behind random leaders
-/// that start and drive at 15–30 m/s, certified with no preview (ā_p = 0), as in SUMO.
-ClosedLoopCounts RunClosedLoop(bool brake_savable) {
+/// The certifier of these tests: a minimal-intervention filter, with or without the row.
+MpcConfig SavableFilterConfig(bool brake_savable) {
   MpcConfig mpc;
   mpc.objective = "min_intervention";
   mpc.brake_savable = brake_savable;
+  return mpc;
+}
+
+/// An RL action of u_max on every step (the most aggressive request) behind random leaders
+/// that start and drive at 15–30 m/s, certified with no preview (ā_p = 0), as in SUMO.
+ClosedLoopCounts RunClosedLoop(bool brake_savable) {
   const DynamicsConfig dyn;
-  const TubeMpc certifier(mpc, dyn);
+  const TubeMpc certifier(SavableFilterConfig(brake_savable), dyn);
   TubeMpcWorkspace ws;
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> speed(15.0, 30.0);
@@ -145,11 +150,8 @@ TEST(BrakeSavableClosedLoop, TheRowKeepsEveryStateSavableAndTheGapAboveTheMargin
 }
 
 TEST(BrakeSavableRow, IpoptAndTheFastPathAgreeWhereTheRowBinds) {
-  MpcConfig mpc;
-  mpc.objective = "min_intervention";
-  mpc.brake_savable = true;
   const DynamicsConfig dyn;
-  const TubeMpc certifier(mpc, dyn);
+  const TubeMpc certifier(SavableFilterConfig(true), dyn);
   TubeMpcWorkspace ws;
   int binding = 0;
   for (double gap : {40.0, 45.0, 50.0, 60.0}) {
