@@ -5,6 +5,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <ctime>
 #include <memory>
 #include <optional>
 #include <string>
@@ -66,7 +67,6 @@ class BatchCertifier {
   py::dict Certify(const Array& x, const Array& u, const Mask& use_rl, const Array& ap, const Array& v_c,
                    const Mask& has_vc) {
     const int B = static_cast<int>(x.shape(0));
-    const int M = static_cast<int>(ap.shape(1));
     if (stateful_ && B != certifier_->num_envs()) {
       throw py::value_error("x: this Certifier keeps the state of " + std::to_string(certifier_->num_envs()) +
                             " envs, got " + std::to_string(B) + " rows");
@@ -81,13 +81,7 @@ class BatchCertifier {
         if (!certifier_ || certifier_->num_envs() != B) Resize(B);
         certifier_->ResetAll();  // every row from a fresh state
       }
-      for (int b = 0; b < B; ++b) {
-        CertifyRequest& r = requests_[static_cast<std::size_t>(b)];
-        r.x = Eigen::Vector2d(x.at(b, 0), x.at(b, 1));
-        r.u_rl = use_rl.at(b) ? std::optional<double>(u.at(b)) : std::nullopt;
-        r.predicted_ap = Eigen::Map<const Eigen::VectorXd>(ap.data() + static_cast<std::ptrdiff_t>(b) * M, M);
-        r.v_c = has_vc.at(b) ? std::optional<double>(v_c.at(b)) : std::nullopt;
-      }
+      FillRequests(x, u, use_rl, ap, v_c, has_vc);
       certifier_->CertifyBatch(requests_, &results_);
       for (int b = 0; b < B; ++b) {
         const CertifyResult& r = results_[static_cast<std::size_t>(b)];
@@ -124,7 +118,39 @@ class BatchCertifier {
     return out;
   }
 
+  /// The benchmark's in-process C++ reference (python/benchmarks): CPU µs per call of what
+  /// Certify does in C++ for a stateless batch (fresh states, CertifyBatch), without the
+  /// numpy conversions, over `calls` calls. Measured in the same process as the Python
+  /// calls, so that both see the same machine.
+  double CertifyBatchCpuMicros(const Array& x, const Array& u, const Mask& use_rl, const Array& ap, const Array& v_c,
+                               const Mask& has_vc, int calls) {
+    if (stateful_) throw py::value_error("a timing of independent rows needs a Certifier without num_envs");
+    if (calls < 1) throw py::value_error("calls: expected at least 1");
+    py::gil_scoped_release release;
+    const int B = static_cast<int>(x.shape(0));
+    if (!certifier_ || certifier_->num_envs() != B) Resize(B);
+    FillRequests(x, u, use_rl, ap, v_c, has_vc);
+    const std::clock_t c0 = std::clock();
+    for (int i = 0; i < calls; ++i) {
+      certifier_->ResetAll();
+      certifier_->CertifyBatch(requests_, &results_);
+    }
+    return 1e6 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC / calls;
+  }
+
  private:
+  void FillRequests(const Array& x, const Array& u, const Mask& use_rl, const Array& ap, const Array& v_c,
+                    const Mask& has_vc) {
+    const int B = static_cast<int>(x.shape(0)), M = static_cast<int>(ap.shape(1));
+    for (int b = 0; b < B; ++b) {
+      CertifyRequest& r = requests_[static_cast<std::size_t>(b)];
+      r.x = Eigen::Vector2d(x.at(b, 0), x.at(b, 1));
+      r.u_rl = use_rl.at(b) ? std::optional<double>(u.at(b)) : std::nullopt;
+      r.predicted_ap = Eigen::Map<const Eigen::VectorXd>(ap.data() + static_cast<std::ptrdiff_t>(b) * M, M);
+      r.v_c = has_vc.at(b) ? std::optional<double>(v_c.at(b)) : std::nullopt;
+    }
+  }
+
   void Resize(int rows) {
     certifier_ = std::make_unique<Certifier>(mpc_, rows, threads_);
     requests_.assign(static_cast<std::size_t>(rows), CertifyRequest{});
@@ -151,7 +177,9 @@ void BindCertifier(py::module_& m) {
       .def_property_readonly("K", [](const BatchCertifier& c) { return std::vector<double>{c.mpc().K()(0), c.mpc().K()(1)}; })
       .def("reset", &BatchCertifier::Reset, py::arg("env") = py::none())
       .def("certify", &BatchCertifier::Certify, py::arg("x"), py::arg("u_rl"), py::arg("use_rl"), py::arg("a_pred"),
-           py::arg("v_c"), py::arg("has_vc"));
+           py::arg("v_c"), py::arg("has_vc"))
+      .def("_certify_batch_cpu_us", &BatchCertifier::CertifyBatchCpuMicros, py::arg("x"), py::arg("u_rl"),
+           py::arg("use_rl"), py::arg("a_pred"), py::arg("v_c"), py::arg("has_vc"), py::arg("calls"));
 }
 
 }  // namespace ecodrive::python

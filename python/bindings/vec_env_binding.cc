@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <limits>
 #include <optional>
 #include <string>
@@ -181,6 +182,37 @@ void BindVecEnv(py::module_& m) {
                              })
       .def("reset", &ResetPy, py::arg("seed") = py::none(), py::arg("options") = py::none())
       .def("step", &StepPy, py::arg("actions"))
+      .def(
+          "_step_cpu_us",
+          // The benchmark's in-process C++ reference: CPU µs per VecEnv::Step with the same
+          // actions, without the Python wrapper and the array copies (python/benchmarks).
+          [](VecEnv& env, const py::array_t<double, py::array::c_style | py::array::forcecast>& actions, int calls) {
+            if (actions.ndim() != 1 || actions.shape(0) != env.num_envs())
+              throw py::value_error("actions: expected shape (" + std::to_string(env.num_envs()) + ",)");
+            if (calls < 1) throw py::value_error("calls: expected at least 1");
+            py::gil_scoped_release release;
+            const std::clock_t c0 = std::clock();
+            for (int i = 0; i < calls; ++i) env.Step(actions.data());
+            return 1e6 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC / calls;
+          },
+          py::arg("actions"), py::arg("calls"))
+      .def(
+          "_world_step_cpu_us",
+          // … and per VecWorld::Step alone (the uncertified target's reference), on a copy of
+          // this env's world, which stays as it was.
+          [](const VecEnv& env, const py::array_t<double, py::array::c_style | py::array::forcecast>& actions,
+             int calls) {
+            if (actions.ndim() != 1 || actions.shape(0) != env.num_envs())
+              throw py::value_error("actions: expected shape (" + std::to_string(env.num_envs()) + ",)");
+            if (calls < 1) throw py::value_error("calls: expected at least 1");
+            py::gil_scoped_release release;
+            VecWorld world = env.world();
+            StepBatch batch;
+            const std::clock_t c0 = std::clock();
+            for (int i = 0; i < calls; ++i) world.Step(actions.data(), &batch);
+            return 1e6 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC / calls;
+          },
+          py::arg("actions"), py::arg("calls"))
       .def("car_following_states",
            [](const VecEnv& e) {
              py::array_t<double> out({e.num_envs(), 2});
