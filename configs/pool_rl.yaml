@@ -33,6 +33,7 @@ world:
     window_length: 150.0
   reward:
     collision_penalty: -500.0
+    energy_clip: 10.0  # as configs/pool_rmpc_rl.yaml (paper: 1)
 mpc:
   horizon: 50
   threads: 1

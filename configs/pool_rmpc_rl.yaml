@@ -9,13 +9,20 @@
 # The split depends on the event id only, so it applies unchanged to other data of this layout.
 # Certification: the safe formulation (built-in defaults, lib/safety/README.md) with
 # mpc.objective = min_intervention, i.e. the applied u_s stays at the RL action u_L whenever
-# the constraints allow. Everything else as configs/paper_rmpc_rl.yaml.
+# the constraints allow. Everything else as configs/paper_rmpc_rl.yaml, except two choices
+# measured in results/eval_pool_s3 (seed 1, 5000 episodes, chosen on the validation split):
+#   - world.reward.energy_clip 10 (paper: 1): with the paper's clip of r_c at 60 kW the pool
+#     policies learned accelerate/brake cycles (validation 1693 kJ/km with u_s vs 1135 here);
+#   - train.stored_action u_s: the replay buffer holds the applied input (u_L under this clip:
+#     validation 1167 kJ/km and 3x the intervention behind the drive cycles).
 #   ecodrive train configs/pool_rmpc_rl.yaml --out runs/pool_rmpc_rl_s1   (seed 2: --set seed=2 --out runs/pool_rmpc_rl_s2)
 name: pool_rmpc_rl
 seed: 1
 world:
   scenario: C
   episode_steps: 300
+  reward:
+    energy_clip: 10.0
   leader:
     source: pool
     pool_files:
@@ -56,7 +63,7 @@ train:
   algorithm: rmpc_rl
   episodes: 5000
   num_envs: 1
-  stored_action: u_L
+  stored_action: u_s
   checkpoint:
     every_episodes: 100
     keep: 3

@@ -5,7 +5,8 @@ Families: every per_event evaluation is one family ("NGSIM events"); in a leader
 each drive cycle is its own family and the NGSIM platoon leaders (platoons_*) are one. Per
 family and controller: mean holistic kJ/km over its cases, whole episode and steady state
 (after eval.transient_s, the *_steady columns), the percentage below rmpc, idm_c and rl,
-mean |u_s - u_L|, collisions and constraint violations; per_event also the CAV's own
+mean |u_s - u_L| with its p95 and share of steps above 0.1 m/s^2 (means over the cases),
+collisions and constraint violations; per_event also the CAV's own
 consumption against the recorded follower. Prints markdown."""
 import csv
 import math
@@ -47,7 +48,8 @@ def f(x, d=2):
 
 def main(dirs):
     out = ["| family | controller | cases | mean | steady | below rmpc % (whole / steady) | below idm_c % | "
-           "vs rl % | mean abs(u_s - u_L) | collisions | violations |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+           "vs rl % | mean abs(u_s - u_L) | p95 | share > 0.1 | collisions | violations |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     follower = ["| family | controller | cases | own kJ/km (whole / steady) | recorded follower | below it % (whole / steady) |",
                 "|---|---|---|---|---|---|"]
     for d in dirs:
@@ -68,6 +70,8 @@ def main(dirs):
                 stats[c] = dict(n=len(rs), whole=mean([num(r, "holistic_kj_per_km") for r in rs]),
                                 steady=mean([num(r, "holistic_kj_per_km_steady") for r in rs]),
                                 corr=mean([num(r, "mean_abs_rl_correction") for r in rs]),
+                                p95=mean([num(r, "p95_abs_rl_correction") for r in rs]),
+                                frac=mean([num(r, "frac_rl_correction_above_0.1") for r in rs]),
                                 coll=sum(int(num(r, "collisions")) for r in rs),
                                 viol=sum(int(num(r, "constraint_violations")) for r in rs), rows=rs)
             for c in ctrls:
@@ -78,9 +82,10 @@ def main(dirs):
                     if b not in stats or b == c:
                         return "–"
                     return "%s / %s" % (f(pct(stats[b]["whole"], s["whole"])), f(pct(stats[b]["steady"], s["steady"])))
-                out.append("| %s | %s | %d | %s | %s | %s | %s | %s | %s | %d | %d |" % (
+                out.append("| %s | %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %d | %d |" % (
                     fam, c, s["n"], f(s["whole"]), f(s["steady"]), below("rmpc"), below("idm_c"), below("rl"),
-                    f(s["corr"], 3), s["coll"], s["viol"]))
+                    f(s["corr"], 3), f(s["p95"], 3), f(100.0 * s["frac"], 1) + (" %" if math.isfinite(s["frac"]) else ""),
+                    s["coll"], s["viol"]))
                 if per_event:
                     rs = [r for r in s["rows"] if math.isfinite(num(r, "recorded_follower_kj_per_km"))]
                     if rs:
