@@ -30,10 +30,19 @@ struct ValidationConfig {
   /// [time_headway_min, time_headway_max] (0: world.drivers.count, the training population),
   /// the training leader and initial state, no exploration noise, certified as in training.
   int cases = 0;
-  /// What "best" means: the mean episode return (the quantity TD3 maximises) or the mean
-  /// holistic consumption (lower is better). A validation with a collision or a constraint
-  /// violation is never the best.
+  /// What "best" means: the mean episode return (the quantity TD3 maximises), the mean
+  /// holistic consumption (lower is better), or the mean holistic consumption in steady
+  /// state, i.e. without the first `transient_s` seconds (the evaluation's
+  /// holistic_kj_per_km_steady; the whole-episode figure rewards the start transient from
+  /// s_pc(0)). A validation with a collision or a constraint violation is never the best.
   std::string metric = "return";
+  /// Seconds at the start of each validation episode left out of the steady-state metric
+  /// and of the gap bound below (the evaluation's eval.transient_s).
+  double transient_s = 10.0;
+  /// Guard against a policy that saves energy by dropping back from the leader: a
+  /// validation whose mean PV–CAV gap after `transient_s` (over all steps of all episodes)
+  /// exceeds this is never the best (m; 0: no bound).
+  double max_mean_gap_pc = 0.0;
   /// Validations before this many finished episodes are logged but never chosen as the best
   /// (early, still exploring policies can score well on one term of the reward).
   int start_episode = 0;
@@ -53,7 +62,9 @@ struct ValidationConfig {
   void Visit(V& v) {
     v.Field("every_episodes", every_episodes, AtLeast(0));
     v.Field("cases", cases, AtLeast(0));
-    v.Choice("metric", metric, {"return", "holistic_kj_per_km"});
+    v.Choice("metric", metric, {"return", "holistic_kj_per_km", "holistic_kj_per_km_steady"});
+    v.Field("transient_s", transient_s, NonNegative());
+    v.Field("max_mean_gap_pc", max_mean_gap_pc, NonNegative());
     v.Field("start_episode", start_episode, AtLeast(0));
     v.Field("seed", seed);
     v.Field("keep_policies", keep_policies);

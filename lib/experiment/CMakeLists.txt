@@ -26,6 +26,7 @@ add_library(ecodrive_experiment
   intervention_stats.cc
   policy_export.cc
   policy_validation.cc
+  steady_state_energy.cc
   validation_tracker.cc
   trainer.cc
   policy_controller.cc

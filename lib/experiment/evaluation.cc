@@ -24,6 +24,7 @@
 #include "lib/experiment/intervention_stats.h"
 #include "lib/experiment/model_assumptions.h"
 #include "lib/experiment/progress_reporter.h"
+#include "lib/experiment/steady_state_energy.h"
 #include "lib/rl/torchscript_policy.h"
 #include "lib/safety/tube_monitor.h"
 #include "lib/safety/tube_mpc.h"
@@ -269,7 +270,7 @@ CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& 
   r.final_T_hat = s.final_T_hat;
 
   // Energy without the initial transient: steps k ≥ k0, distance from the position at k0.
-  const int k0 = static_cast<int>(std::ceil(ctx.transient_s / tau - 1e-9));
+  const int k0 = FirstSteadyStep(ctx.transient_s, tau);
   r.cav_kj_per_km_steady = r.hdv_kj_per_km_steady = r.holistic_kj_per_km_steady = kNaN;
   if (k0 < n) {
     double e_c = 0.0, e_h = 0.0;

@@ -4,6 +4,7 @@
 
 #include "lib/experiment/certification_stage.h"
 #include "lib/experiment/constraint_check.h"
+#include "lib/experiment/steady_state_energy.h"
 #include "lib/world/vec_world.h"
 
 namespace ecodrive {
@@ -64,6 +65,9 @@ ValidationResult PolicyValidator::Run(const PolicyFunction& policy) {
   std::vector<double> u_rl(n), u(n);
   std::vector<std::uint8_t> running(n, 1);
   std::vector<CertifiedAction> certified(n);
+  const int k0 = FirstSteadyStep(m.config.train.validation.transient_s, m.config.world.dynamics.tau);
+  std::vector<SteadyStateTally> steady(static_cast<std::size_t>(n), SteadyStateTally(k0, m.config.world.dynamics.tau));
+  std::vector<PhysicalState> before(static_cast<std::size_t>(n));
   StepBatch batch;
   ValidationResult result;
   result.episodes = n;
@@ -78,10 +82,12 @@ ValidationResult PolicyValidator::Run(const PolicyFunction& policy) {
     } else {
       u = u_rl;
     }
+    for (int e = 0; e < n; ++e) before[e] = world.State(e);
     world.Step(u.data(), &batch);
     for (int e = 0; e < n; ++e) {
       if (!running[e]) continue;
       const StepInfo& info = batch.info[e];
+      steady[e].Add(info.k, before[e].s_c, before[e].s_h, info.power_c_W, info.power_h_W, info.gap_pc);
       if (!InStateSet(m.config.mpc, info.x_after) || !InInputSet(m.config.mpc, info.u_applied)) {
         ++result.constraint_violations;
       }
@@ -91,6 +97,13 @@ ValidationResult PolicyValidator::Run(const PolicyFunction& policy) {
       if (!running[s.env]) continue;  // an env past its end (no auto reset) reports again
       running[s.env] = 0;
       --remaining;
+      SteadyStateTally& t = steady[static_cast<std::size_t>(s.env)];
+      const PhysicalState end = world.State(s.env);
+      t.End(end.s_c, end.s_h);
+      // Scenario A has no CAV: its holistic figure is the HDV's (EpisodeSummary).
+      const double steady_kj = m.config.world.scenario == "A" ? t.hdv_kj_per_km() : t.holistic_kj_per_km();
+      result.mean_holistic_kj_per_km_steady += steady_kj / n;
+      result.mean_gap_pc_steady += t.mean_gap_pc() / n;
       result.mean_return += s.return_total / n;
       result.mean_holistic_kj_per_km += s.holistic_kj_per_km / n;
       result.mean_cav_kj_per_km += s.kj_per_km_c / n;
@@ -98,7 +111,10 @@ ValidationResult PolicyValidator::Run(const PolicyFunction& policy) {
       result.collisions += s.collisions;
     }
   }
-  result.score = m.config.train.validation.metric == "return" ? result.mean_return : -result.mean_holistic_kj_per_km;
+  const std::string& metric = m.config.train.validation.metric;
+  result.score = metric == "return"               ? result.mean_return
+                 : metric == "holistic_kj_per_km" ? -result.mean_holistic_kj_per_km
+                                                  : -result.mean_holistic_kj_per_km_steady;
   return result;
 }
 

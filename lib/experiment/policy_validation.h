@@ -22,11 +22,14 @@ struct ValidationResult {
   double mean_holistic_kj_per_km = 0.0;
   double mean_cav_kj_per_km = 0.0;
   double mean_hdv_kj_per_km = 0.0;
+  /// After train.validation.transient_s (SteadyStateTally; NaN if an episode is shorter).
+  double mean_holistic_kj_per_km_steady = 0.0;
+  double mean_gap_pc_steady = 0.0;  ///< mean over episodes of each one's mean gap, m
   int collisions = 0;             ///< steps with the PV–CAV gap ≤ collision_gap, all episodes
   int constraint_violations = 0;  ///< steps with x ∉ X or u ∉ U
   int fallbacks = 0;              ///< certification fallbacks (rmpc_rl)
   /// The score of train.validation.metric, oriented so that larger is better
-  /// (the return, or −holistic kJ/km).
+  /// (the return, or −holistic kJ/km of the whole episode or of its steady state).
   double score = 0.0;
 };
 

@@ -21,6 +21,7 @@ ValidationTracker::ValidationTracker(const ExperimentConfig& config, LeaderPoolP
       validator_(config, std::move(pool)),
       log_(run_root / "validation.csv",
            {"episode", "mean_return", "mean_holistic_kj_per_km", "mean_cav_kj_per_km", "mean_hdv_kj_per_km",
+            "mean_holistic_kj_per_km_steady", "mean_gap_pc_steady",
             "collisions", "constraint_violations", "fallbacks", "score", "best", "validation_time_s",
             "wall_time_s"}) {}
 
@@ -37,8 +38,11 @@ ValidationResult ValidationTracker::Validate(Td3Agent& agent, std::int64_t episo
       validator_.Run([&agent](const float* obs, int count, float* actions) { agent.Act(obs, count, actions); });
   last_validated_episodes_ = episodes_done;
   // A non-finite policy (the certifier replaces its NaN actions by the RMPC) is never the best.
+  const double gap_bound = config_.train.validation.max_mean_gap_pc;
+  const bool within_gap_bound = gap_bound <= 0.0 || r.mean_gap_pc_steady <= gap_bound;  // NaN: not within
   const bool eligible = episodes_done >= config_.train.validation.start_episode && r.collisions == 0 &&
-                        r.constraint_violations == 0 && std::isfinite(r.score) && agent.ParametersFinite();
+                        r.constraint_violations == 0 && within_gap_bound && std::isfinite(r.score) &&
+                        agent.ParametersFinite();
   const bool best = eligible && (!has_best() || r.score > best_.score);
   if (best) {
     best_.score = r.score;
@@ -54,7 +58,8 @@ ValidationResult ValidationTracker::Validate(Td3Agent& agent, std::int64_t episo
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   log_.Append({static_cast<double>(episodes_done), r.mean_return, r.mean_holistic_kj_per_km, r.mean_cav_kj_per_km,
-               r.mean_hdv_kj_per_km, static_cast<double>(r.collisions), static_cast<double>(r.constraint_violations),
+               r.mean_hdv_kj_per_km, r.mean_holistic_kj_per_km_steady, r.mean_gap_pc_steady,
+               static_cast<double>(r.collisions), static_cast<double>(r.constraint_violations),
                static_cast<double>(r.fallbacks), r.score, best ? 1.0 : 0.0, seconds, wall_time_s + seconds});
   return r;
 }

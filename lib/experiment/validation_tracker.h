@@ -40,8 +40,8 @@ class ValidationTracker {
   /// True once `episodes_done` reaches the next multiple of every_episodes.
   bool Due(std::int64_t episodes_done) const;
   /// Validates agent's current deterministic policy after `episodes_done` episodes, logs it
-  /// and, if it is eligible (from start_episode on, no collision, no constraint violation)
-  /// and the best so far (strictly), keeps it and rewrites best_policy.pt.
+  /// and, if it is eligible (from start_episode on, no collision, no constraint violation,
+  /// mean steady-state gap within max_mean_gap_pc) and the best so far (strictly), keeps it and rewrites best_policy.pt.
   ValidationResult Validate(Td3Agent& agent, std::int64_t episodes_done, double wall_time_s);
 
   bool has_best() const { return best_.episode >= 0; }

@@ -4,6 +4,7 @@ ecodrive_add_test(experiment_tests
     checkpoint_test.cc
     progress_reporter_test.cc
     run_directory_test.cc
+    steady_state_energy_test.cc
     trainer_test.cc
     validation_test.cc
   LIBS ecodrive_experiment)

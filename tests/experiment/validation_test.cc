@@ -3,9 +3,13 @@
 // exported best policy scores what validation.csv says it scored.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "lib/config/config_loader.h"
 #include "lib/experiment/atomic_file.h"
@@ -60,7 +64,8 @@ TEST(PolicyValidator, DriversAreTheTrainingPopulationsSpacing) {
 }
 
 TEST(PolicyValidator, EqualsEachEpisodeRunAlone) {
-  const ExperimentConfig c = SmallConfig("rl");
+  ExperimentConfig c = SmallConfig("rl");
+  c.train.validation.transient_s = 4.0;  // steady from k0 = 8 of the 20 steps
   const LeaderPoolPtr pool = Pool(c);
   PolicyValidator validator(c, pool);
   const int dim = 5;
@@ -68,7 +73,7 @@ TEST(PolicyValidator, EqualsEachEpisodeRunAlone) {
       validator.Run([&](const float* o, int n, float* a) { LinearPolicy(o, n, a, dim); });
 
   // Reference: episode i alone in a one-env world on the same stream, summed by hand.
-  double ret = 0, holistic = 0, cav = 0;
+  double ret = 0, holistic = 0, cav = 0, steady = 0, steady_gap = 0;
   int collisions = 0;
   const int n = validator.episodes();
   for (int i = 0; i < n; ++i) {
@@ -76,21 +81,38 @@ TEST(PolicyValidator, EqualsEachEpisodeRunAlone) {
     wo.seed = static_cast<std::uint64_t>(c.train.validation.seed);
     wo.first_env_index = i;
     wo.terminate_on_collision = true;
+    wo.auto_reset = false;  // the final positions stay readable
     VecWorld world(c.world, pool, wo);
     EnvResetOptions r;
     r.profile_index = i % pool->size();
     r.time_headway = validator.time_headways()[i];
     world.ResetEnv(0, r);
     StepBatch batch;
-    for (;;) {
+    // Steady state by hand: energy of steps k >= 8 over the distance from the positions at k = 8.
+    double e_c = 0, e_h = 0, s_c8 = 0, s_h8 = 0, gaps = 0;
+    int steady_steps = 0;
+    for (int k = 0;; ++k) {
       std::vector<float> obs(dim);
       world.Observations(obs.data());
       float a = 0;
       LinearPolicy(obs.data(), 1, &a, dim);
       const double u = a;
+      if (k == 8) {
+        s_c8 = world.State(0).s_c;
+        s_h8 = world.State(0).s_h;
+      }
       world.Step(&u, &batch);
+      if (k >= 8) {
+        e_c += batch.info[0].power_c_W * c.world.dynamics.tau;
+        e_h += batch.info[0].power_h_W * c.world.dynamics.tau;
+        gaps += world.State(0).s_p - world.State(0).s_c;
+        ++steady_steps;
+      }
       if (!batch.finished.empty()) break;
     }
+    ASSERT_EQ(steady_steps, 12);
+    steady += e_c / (world.State(0).s_c - s_c8) + e_h / (world.State(0).s_h - s_h8);
+    steady_gap += gaps / steady_steps;
     const EpisodeSummary& s = batch.finished[0];
     ret += s.return_total;
     holistic += s.holistic_kj_per_km;
@@ -100,6 +122,8 @@ TEST(PolicyValidator, EqualsEachEpisodeRunAlone) {
   EXPECT_NEAR(got.mean_return, ret / n, 1e-9 * std::abs(ret));
   EXPECT_NEAR(got.mean_holistic_kj_per_km, holistic / n, 1e-9 * std::abs(holistic));
   EXPECT_NEAR(got.mean_cav_kj_per_km, cav / n, 1e-9 * std::abs(cav));
+  EXPECT_NEAR(got.mean_holistic_kj_per_km_steady, steady / n, 1e-9 * std::abs(steady));
+  EXPECT_NEAR(got.mean_gap_pc_steady, steady_gap / n, 1e-9 * std::abs(steady_gap));
   EXPECT_EQ(got.collisions, collisions);
   EXPECT_EQ(got.score, got.mean_return);
 
@@ -119,6 +143,14 @@ TEST(PolicyValidator, CertifiedEpisodesNeverLeaveTheConstraintSet) {
   EXPECT_EQ(r.constraint_violations, 0);
   EXPECT_EQ(r.collisions, 0);
   EXPECT_EQ(r.score, -r.mean_holistic_kj_per_km);
+
+  c.train.validation.metric = "holistic_kj_per_km_steady";
+  c.train.validation.transient_s = 10.0;
+  PolicyValidator steady(c, Pool(c));
+  const ValidationResult rs = steady.Run([](const float*, int n, float* a) { std::fill(a, a + n, 3.0f); });
+  EXPECT_EQ(rs.mean_holistic_kj_per_km, r.mean_holistic_kj_per_km);  // the same episodes
+  EXPECT_TRUE(std::isfinite(rs.mean_holistic_kj_per_km_steady));
+  EXPECT_EQ(rs.score, -rs.mean_holistic_kj_per_km_steady);
 }
 
 TrainerOptions Options(const fs::path& dir, bool resume = false) {
@@ -185,6 +217,72 @@ TEST(TrainingValidation, LeavesTrainingUnchangedAndResumesExactly) {
   }
   EXPECT_THROW(ExportPolicyFromRun(a, a / "none.pt", /*best=*/true), std::runtime_error);
   for (const fs::path& d : {a, b, k}) fs::remove_all(d);
+}
+
+/// Column `name` of a CSV file written by the trainer, one value per row.
+std::vector<double> CsvColumn(const fs::path& file, const std::string& name) {
+  std::istringstream in(ReadFileBytes(file));
+  std::string line, cell;
+  std::getline(in, line);
+  std::istringstream header(line);
+  int index = -1;
+  for (int i = 0; std::getline(header, cell, ','); ++i) {
+    if (cell == name) index = i;
+  }
+  EXPECT_GE(index, 0) << name;
+  std::vector<double> out;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    for (int i = 0; std::getline(row, cell, ','); ++i) {
+      if (i == index) out.push_back(std::stod(cell));
+    }
+  }
+  return out;
+}
+
+TEST(TrainingValidation, SteadyStateMetricAndGapBoundChooseTheBest) {
+  ExperimentConfig c = SmallConfig("rmpc_rl");  // certified: no collision makes a validation ineligible
+  c.train.validation.metric = "holistic_kj_per_km_steady";
+  c.train.validation.transient_s = 2.0;  // k0 = 4 of 20 steps
+  const fs::path a = testing_support::ScratchPath("val_steady"), b = testing_support::ScratchPath("val_gap_bound"),
+                 z = testing_support::ScratchPath("val_gap_none");
+  const TrainResult free = Trainer(c, Options(a)).Run();
+  const fs::path log = a / "validation.csv";
+  const std::vector<double> score = CsvColumn(log, "score"), episode = CsvColumn(log, "episode");
+  const std::vector<double> steady = CsvColumn(log, "mean_holistic_kj_per_km_steady");
+  const std::vector<double> gap = CsvColumn(log, "mean_gap_pc_steady"), ret = CsvColumn(log, "mean_return");
+  ASSERT_EQ(score.size(), 3u);
+  for (std::size_t i = 0; i < score.size(); ++i) EXPECT_EQ(score[i], -steady[i]);
+  const auto argmax = [&](const std::vector<double>& v, double bound) {
+    std::int64_t best = -1;
+    double top = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (gap[i] <= bound && v[i] > top) {
+        top = v[i];
+        best = static_cast<std::int64_t>(episode[i]);
+      }
+    }
+    return best;
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(free.best_episode, argmax(score, inf));
+
+  // The bound also guards the return metric. At the smallest logged mean gap (plus a relative
+  // 1e-6: the CSV rounds) only that validation is eligible; training is unchanged by
+  // validation, so these are the same three policies.
+  const double bound = *std::min_element(gap.begin(), gap.end()) * (1.0 + 1e-6);
+  ASSERT_NE(argmax(ret, bound), argmax(ret, inf)) << "this run's best return must be at a larger gap";
+  ExperimentConfig bounded = c;
+  bounded.train.validation.metric = "return";
+  bounded.train.validation.max_mean_gap_pc = bound;
+  EXPECT_EQ(Trainer(bounded, Options(b)).Run().best_episode, argmax(ret, bound));
+  EXPECT_EQ(CsvColumn(b / "validation.csv", "mean_gap_pc_steady"), gap);
+
+  // A bound below every gap: nothing is ever the best.
+  bounded.train.validation.max_mean_gap_pc = 0.5 * bound;
+  EXPECT_EQ(Trainer(bounded, Options(z)).Run().best_episode, -1);
+  for (const double best : CsvColumn(z / "validation.csv", "best")) EXPECT_EQ(best, 0.0);
+  for (const fs::path& d : {a, b, z}) fs::remove_all(d);
 }
 
 }  // namespace
