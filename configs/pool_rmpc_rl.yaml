@@ -15,6 +15,11 @@
 #     policies learned accelerate/brake cycles (validation 1693 kJ/km with u_s vs 1135 here);
 #   - train.stored_action u_s: the replay buffer holds the applied input (u_L under this clip:
 #     validation 1167 kJ/km and 3x the intervention behind the drive cycles).
+#   - train.validation.metric holistic_kj_per_km_steady (results/eval_pool_s4): the policy is
+#     chosen by kJ/km after the first 10 s of each validation window, the evaluation's
+#     steady-state definition, not by the whole window (which also rewards the start from
+#     s_pc(0) = 20 m); max_mean_gap_pc 50 m (the r_t threshold 2.5 s at 20 m/s) keeps a
+#     policy that saves energy by dropping back from the leader from being chosen.
 #   ecodrive train configs/pool_rmpc_rl.yaml --out runs/pool_rmpc_rl_s1   (seed 2: --set seed=2 --out runs/pool_rmpc_rl_s2)
 name: pool_rmpc_rl
 seed: 1
@@ -72,7 +77,9 @@ train:
   validation:
     every_episodes: 50
     cases: 36
-    metric: holistic_kj_per_km
+    metric: holistic_kj_per_km_steady
+    transient_s: 10.0
+    max_mean_gap_pc: 50.0
     start_episode: 2500
     keep_policies: true
     own_leader: true
