@@ -18,8 +18,10 @@
 #   - train.validation.metric holistic_kj_per_km_steady (results/eval_pool_s4): the policy is
 #     chosen by kJ/km after the first 10 s of each validation window, the evaluation's
 #     steady-state definition, not by the whole window (which also rewards the start from
-#     s_pc(0) = 20 m); max_mean_gap_pc 50 m (the r_t threshold 2.5 s at 20 m/s) keeps a
-#     policy that saves energy by dropping back from the leader from being chosen.
+#     s_pc(0) = 20 m); max_mean_gap_pc 21 m (the r_t threshold 2.5 s at the validation
+#     leaders' mean speed, 8.4 m/s) keeps a policy that saves energy by dropping back from
+#     the leader from being chosen (it never binds for this config: gaps 10-18 m; with 50 m
+#     the unfiltered pool_rl arm chose a policy 37 m behind, results/eval_pool_s4/README.md).
 #   ecodrive train configs/pool_rmpc_rl.yaml --out runs/pool_rmpc_rl_s1   (seed 2: --set seed=2 --out runs/pool_rmpc_rl_s2)
 name: pool_rmpc_rl
 seed: 1
@@ -79,7 +81,7 @@ train:
     cases: 36
     metric: holistic_kj_per_km_steady
     transient_s: 10.0
-    max_mean_gap_pc: 50.0
+    max_mean_gap_pc: 21.0
     start_episode: 2500
     keep_policies: true
     own_leader: true
