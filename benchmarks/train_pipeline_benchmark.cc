@@ -87,10 +87,12 @@ void BM_TrainPipeline(benchmark::State& state) {
 
 // Args: E, certifier threads, certified (1) or unfiltered rl (0), td3.update_threads,
 // TrainerOptions::overlap_learning. E = 1 without overlap and one update thread is the plain
-// sequential loop: its CPU time per transition is the single-core figure.
+// sequential loop: its CPU time per transition is the single-core figure; with two update
+// threads it is the paper's exact loop on two cores (Q2's passes beside Q1's, bitwise equal).
 BENCHMARK(BM_TrainPipeline)
     ->ArgNames({"E", "threads", "certified", "update_threads", "overlap"})
     ->Args({1, 1, 1, 1, 0})
+    ->Args({1, 1, 1, 2, 0})
     ->Args({1, 1, 1, 1, 1})
     ->Args({1, 1, 1, 2, 1})
     ->Args({2, 2, 1, 1, 1})

@@ -2,6 +2,7 @@
 add_library(ecodrive_rl
   binary_io.cc
   observation_normalizer.cc
+  small_gemm.cc
   dense_layer.cc
   actor.cc
   twin_critic.cc

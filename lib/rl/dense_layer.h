@@ -1,6 +1,7 @@
 #pragma once
 /// @file Forward and backward passes of one fully connected layer over a batch, on raw float32
-/// storage (the parameters' own memory), with one BLAS call per matrix product. At the paper's
+/// storage (the parameters' own memory), with one packing-free product (lib/rl/small_gemm.h)
+/// per matrix product, or one BLAS matrix-vector product for a single row. At the paper's
 /// batch of 16 the ATen operator dispatch around each product cost more than the product.
 /// No LibTorch here: callers pass data pointers of their tensors.
 
