@@ -76,8 +76,8 @@ const torch::Tensor& ActorImpl::ForwardTape(const torch::Tensor& x, ActorTape& t
   return tape.action;
 }
 
-void ActorImpl::BackwardTape(ActorTape& tape, const torch::Tensor& grad_action,
-                             std::vector<torch::Tensor>& grads) const {
+void ActorImpl::BackwardTape(ActorTape& tape, const torch::Tensor& grad_action, std::vector<torch::Tensor>& grads,
+                             const dense::LayerDone& layer_done) const {
   const int b = static_cast<int>(tape.action.size(0));
   TORCH_CHECK(grad_action.is_contiguous() && grad_action.numel() == b && grads.size() == 2 * layers_.size(),
               "Actor::BackwardTape: dL/da [B, 1] and one gradient per parameter expected");
@@ -98,6 +98,7 @@ void ActorImpl::BackwardTape(ActorTape& tape, const torch::Tensor& grad_action,
       dense::InputGradient(layer, delta, b, tape.hidden[l - 1].data_ptr<float>(), grad_in);
       delta = grad_in;
     }
+    if (layer_done) layer_done(l);
   }
 }
 

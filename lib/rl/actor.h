@@ -51,7 +51,8 @@ class ActorImpl : public torch::nn::Module {
   /// Gradients of L with respect to the parameters given dL/da = `grad_action` [B, 1], for the
   /// pass recorded in `tape`; written (overwritten, not accumulated) into `grads`, which are
   /// tensors shaped like parameters(), in parameters() order.
-  void BackwardTape(ActorTape& tape, const torch::Tensor& grad_action, std::vector<torch::Tensor>& grads) const;
+  void BackwardTape(ActorTape& tape, const torch::Tensor& grad_action, std::vector<torch::Tensor>& grads,
+                    const dense::LayerDone& layer_done = {}) const;
 
   int obs_dim() const { return obs_dim_; }
   const std::vector<int>& hidden() const { return hidden_; }

@@ -5,7 +5,15 @@
 /// batch of 16 the ATen operator dispatch around each product cost more than the product.
 /// No LibTorch here: callers pass data pointers of their tensors.
 
+#include <cstddef>
+#include <functional>
+
 namespace ecodrive::dense {
+
+/// Called by a module's backward pass once layer l's parameter gradients are complete and the
+/// pass no longer reads that layer's parameters (layers come top-down). The TD3 update steps
+/// the layer's optimiser there, while its weights and gradients are still in cache.
+using LayerDone = std::function<void(std::size_t layer)>;
 
 /// Storage order of a layer's weight matrix (row-major).
 enum class WeightLayout {

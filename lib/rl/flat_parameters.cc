@@ -12,10 +12,16 @@ __attribute__((target_clones("avx2", "default"))) void SoftUpdateKernel(float* _
 }  // namespace
 
 void SoftUpdate(const torch::Tensor& target, const torch::Tensor& source, double tau) {
+  SoftUpdate(target, source, tau, 0, target.numel());
+}
+
+void SoftUpdate(const torch::Tensor& target, const torch::Tensor& source, double tau, int64_t begin, int64_t end) {
   TORCH_CHECK(target.is_contiguous() && source.is_contiguous() && target.numel() == source.numel() &&
-                  target.scalar_type() == torch::kFloat32 && source.scalar_type() == torch::kFloat32,
-              "SoftUpdate: contiguous float32 buffers of equal size expected");
-  SoftUpdateKernel(target.data_ptr<float>(), source.data_ptr<float>(), target.numel(), static_cast<float>(tau));
+                  target.scalar_type() == torch::kFloat32 && source.scalar_type() == torch::kFloat32 &&
+                  0 <= begin && begin <= end && end <= target.numel(),
+              "SoftUpdate: contiguous float32 buffers of equal size and a range inside them expected");
+  SoftUpdateKernel(target.data_ptr<float>() + begin, source.data_ptr<float>() + begin, end - begin,
+                   static_cast<float>(tau));
 }
 
 FlatParameters::FlatParameters(torch::nn::Module& module) {
@@ -35,6 +41,7 @@ FlatParameters::FlatParameters(torch::nn::Module& module) {
     slot.copy_(p);
     p.set_data(slot);  // the parameter now aliases its slot of flat_
     grads_.push_back(grad_flat_.narrow(0, offset, n).view(p.sizes()));
+    ranges_.emplace_back(offset, offset + n);
     offset += n;
   }
 }

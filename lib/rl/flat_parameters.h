@@ -3,6 +3,7 @@
 /// soft target update are a handful of passes over flat memory instead of one op per tensor.
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <torch/torch.h>
@@ -23,15 +24,20 @@ class FlatParameters {
   /// Views of grad_flat() shaped like the module's parameters(), in that order.
   std::vector<torch::Tensor>& grads() { return grads_; }
   int64_t numel() const { return flat_.numel(); }
+  /// Element range [begin, end) of parameters()[index] in flat().
+  std::pair<int64_t, int64_t> range(std::size_t index) const { return ranges_.at(index); }
 
  private:
   torch::Tensor flat_;
   torch::Tensor grad_flat_;
   std::vector<torch::Tensor> grads_;
+  std::vector<std::pair<int64_t, int64_t>> ranges_;
 };
 
 /// Soft target update θ' ← θ' + τ (θ − θ') in one fused pass over two flat float32 buffers
 /// of equal size (e.g. FlatParameters::flat() of a target and its online network).
 void SoftUpdate(const torch::Tensor& target, const torch::Tensor& source, double tau);
+/// The same on elements [begin, end) only (thread-safe for disjoint ranges).
+void SoftUpdate(const torch::Tensor& target, const torch::Tensor& source, double tau, int64_t begin, int64_t end);
 
 }  // namespace ecodrive

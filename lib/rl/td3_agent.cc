@@ -227,41 +227,46 @@ std::vector<MetricRecord> Td3Agent::UpdateFromWorkspace(int b) {
     q_sum += qp[j];
     gq[j] = 2.0f * diff / static_cast<float>(b);
   }
+  // Each layer's Adam step (and, on a policy step, its soft target update) runs as soon as the
+  // backward pass is done with that layer, while its weights and gradients are in cache; the
+  // values are those of stepping after the whole pass (both are elementwise).
   const FlatAdam::StepConstants critic_step = critic_adam_.BeginStep();
+  ++update_count_;
+  const bool policy_update = update_count_ % config_.policy_delay == 0;
+  const double tau = config_.target_rate;
   auto backward = [&](int k) {
-    critic_->BackwardOne(k, w.critic_tape, w.grad_q, critic_flat_->grads());
-    for (const auto& [begin, end] : critic_ranges_[k]) {
-      critic_adam_.Apply(critic_step, critic_flat_->flat(), critic_flat_->grad_flat(), begin, end);
-    }
+    critic_->BackwardOne(k, w.critic_tape, w.grad_q, critic_flat_->grads(), [&](std::size_t layer) {
+      for (const std::size_t p : {2 * layer, 2 * layer + 1}) {
+        const auto [begin, end] = critic_ranges_[k][p];
+        critic_adam_.Apply(critic_step, critic_flat_->flat(), critic_flat_->grad_flat(), begin, end);
+        if (policy_update) SoftUpdate(critic_target_flat_->flat(), critic_flat_->flat(), tau, begin, end);
+      }
+    });
   };
   SideThread::RunLanes(side_.get(), backward);
-  ++update_count_;
 
   std::vector<MetricRecord> metrics{{"critic_loss", loss / b}, {"q_mean", q_sum / (2.0 * b)},
                                     {"target_mean", target_sum / b}};
-  if (update_count_ % config_.policy_delay != 0) return metrics;
+  if (!policy_update) return metrics;
 
-  // Delayed policy step on L_π = −mean_i Q1(s_i, π(s_i)) with the just-updated critic (lane 0),
-  // beside the critic's soft target update θ' ← θ' + τ (θ − θ') (lane 1).
-  const double tau = config_.target_rate;
+  // Delayed policy step on L_π = −mean_i Q1(s_i, π(s_i)) with the just-updated critic (whose
+  // targets the critic's backward pass above has already moved by τ).
   double q1_sum = 0.0;
-  auto policy_step = [&](int lane) {
-    if (lane == 1) {
-      SoftUpdate(critic_target_flat_->flat(), critic_flat_->flat(), tau);
-      return;
+  const torch::Tensor& a = actor_->ForwardTape(w.obs_n, w.actor_tape);
+  const float* ap = a.data_ptr<float>();
+  float* pi = w.pi_in.data_ptr<float>();
+  for (int k = 0; k < b; ++k) pi[k * (d + 1) + d] = ap[k];
+  const torch::Tensor& q1 = critic_->ForwardQ1Tape(w.pi_in, w.q1_tape);
+  for (int k = 0; k < b; ++k) q1_sum += q1.data_ptr<float>()[k];
+  const torch::Tensor& grad_a = critic_->BackwardQ1ToAction(w.q1_tape, w.grad_q1);
+  const FlatAdam::StepConstants actor_step = actor_adam_.BeginStep();
+  actor_->BackwardTape(w.actor_tape, grad_a, actor_flat_->grads(), [&](std::size_t layer) {
+    for (const std::size_t p : {2 * layer, 2 * layer + 1}) {
+      const auto [begin, end] = actor_flat_->range(p);
+      actor_adam_.Apply(actor_step, actor_flat_->flat(), actor_flat_->grad_flat(), begin, end);
+      SoftUpdate(actor_target_flat_->flat(), actor_flat_->flat(), tau, begin, end);
     }
-    const torch::Tensor& a = actor_->ForwardTape(w.obs_n, w.actor_tape);
-    const float* ap = a.data_ptr<float>();
-    float* pi = w.pi_in.data_ptr<float>();
-    for (int k = 0; k < b; ++k) pi[k * (d + 1) + d] = ap[k];
-    const torch::Tensor& q1 = critic_->ForwardQ1Tape(w.pi_in, w.q1_tape);
-    for (int k = 0; k < b; ++k) q1_sum += q1.data_ptr<float>()[k];
-    const torch::Tensor& grad_a = critic_->BackwardQ1ToAction(w.q1_tape, w.grad_q1);
-    actor_->BackwardTape(w.actor_tape, grad_a, actor_flat_->grads());
-    actor_adam_.Step(actor_flat_->flat(), actor_flat_->grad_flat());
-    SoftUpdate(actor_target_flat_->flat(), actor_flat_->flat(), tau);
-  };
-  SideThread::RunLanes(side_.get(), policy_step);
+  });
   metrics.push_back({"actor_loss", -q1_sum / b});
   return metrics;
 }

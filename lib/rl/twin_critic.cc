@@ -91,7 +91,7 @@ void TwinCriticImpl::ForwardOne(int k, TwinCriticTape& tape) const {
 }
 
 void TwinCriticImpl::BackwardOne(int k, TwinCriticTape& tape, const torch::Tensor& grad_q,
-                                 std::vector<torch::Tensor>& grads) const {
+                                 std::vector<torch::Tensor>& grads, const dense::LayerDone& layer_done) const {
   const int b = static_cast<int>(tape.q.size(1));
   TORCH_CHECK(grad_q.is_contiguous() && grad_q.numel() == 2 * b && grads.size() == 2 * weights_.size(),
               "TwinCritic::BackwardTape: dL/dq [2, B, 1] and one gradient per parameter expected");
@@ -107,6 +107,7 @@ void TwinCriticImpl::BackwardOne(int k, TwinCriticTape& tape, const torch::Tenso
       dense::InputGradient(layer, delta, b, Slice(tape.hidden[l - 1], k), grad_in);
       delta = grad_in;
     }
+    if (layer_done) layer_done(l);
   }
 }
 

@@ -66,7 +66,8 @@ class TwinCriticImpl : public torch::nn::Module {
   // of `grads`.
   void BeginTape(const torch::Tensor& input, TwinCriticTape& tape) const;
   void ForwardOne(int k, TwinCriticTape& tape) const;
-  void BackwardOne(int k, TwinCriticTape& tape, const torch::Tensor& grad_q, std::vector<torch::Tensor>& grads) const;
+  void BackwardOne(int k, TwinCriticTape& tape, const torch::Tensor& grad_q, std::vector<torch::Tensor>& grads,
+                   const dense::LayerDone& layer_done = {}) const;
   /// Element ranges [begin, end) of critic k's parameters in the concatenation of
   /// parameters() (FlatParameters' layout): the k-th half of every stacked parameter.
   std::vector<std::pair<int64_t, int64_t>> ParameterRanges(int k) const;
