@@ -7,9 +7,10 @@
 namespace ecodrive {
 namespace {
 
-// One fused pass over memory instead of five tensor ops; compiled for AVX2 and a generic
-// x86-64 fallback (chosen once at load time), so a checkpoint resumes bitwise on the same machine.
-__attribute__((target_clones("avx2", "default"))) void AdamKernel(
+// One fused pass over memory instead of five tensor ops; compiled for AVX-512, AVX2 and a
+// generic x86-64 fallback (chosen once at load time). Built without contracting a · b + c into
+// fused multiply-adds (CMakeLists.txt), so every clone rounds alike and gives the same bits.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void AdamKernel(
     float* __restrict p, const float* __restrict g, float* __restrict m, float* __restrict v, int64_t n, float b1,
     float b2, float one_minus_b1, float one_minus_b2, float step_size, float inv_sqrt_bias2, float eps) {
   for (int64_t i = 0; i < n; ++i) {

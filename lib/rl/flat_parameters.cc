@@ -3,7 +3,7 @@
 namespace ecodrive {
 namespace {
 
-__attribute__((target_clones("avx2", "default"))) void SoftUpdateKernel(float* __restrict t,
+__attribute__((target_clones("avx512f", "avx2", "default"))) void SoftUpdateKernel(float* __restrict t,
                                                                        const float* __restrict s, int64_t n,
                                                                        float tau) {
   for (int64_t i = 0; i < n; ++i) t[i] += tau * (s[i] - t[i]);

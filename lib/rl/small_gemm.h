@@ -2,9 +2,9 @@
 /// @file A packing-free single-precision matrix product for the TD3 update's small shapes
 /// (one side is the batch of 16). OpenBLAS copies ("packs") both operands before every product
 /// on its AVX2 kernels; at these sizes the copies and its per-call set-up cost about a quarter
-/// of each product. Here one operand is read in place as 8-float vectors, the other as scalars
-/// broadcast from any strides, and a 6 × 16 block of the result stays in registers over the
-/// whole inner dimension. No LibTorch here.
+/// of each product. Here one operand is read in place as vectors, the other as scalars
+/// broadcast from any strides, and a block of the result stays in registers over the whole
+/// inner dimension (6 × 16 with AVX2, 12 × 32 with AVX-512). No LibTorch here.
 
 namespace ecodrive::gemm {
 
@@ -23,13 +23,20 @@ struct StridedOut {
 };
 
 /// C = A · B for A [m, k] (any strides), B [k, n] row-major with leading dimension ldb (rows
-/// contiguous), C [m, n] (any strides; fastest with col_stride 1). C is overwritten. Every
-/// C(i, j) is the sum over p = 0 … k−1 in increasing order, in single precision with fused
-/// multiply-adds where the CPU has them, so results do not depend on m, n or the blocking.
+/// contiguous), C [m, n] (any strides; fastest with col_stride 1). C is overwritten. Runs
+/// BestKernel().
 void Multiply(int m, int n, int k, Strided a, const float* b, long ldb, StridedOut c);
 
-/// True if Multiply runs the AVX2/FMA kernel on this CPU (else a portable loop of the same
-/// order of operations, without fused multiply-adds).
-bool HasVectorKernel();
+/// The kernels. kAvx512 and kAvx2 compute every C(i, j) as the same chain of fused
+/// multiply-adds over p = 0 … k−1 in increasing order, so their results are bitwise equal, and
+/// do not depend on m, n or the blocking. kPortable (CPUs without AVX2/FMA) sums in the same
+/// order with separate multiplies and adds.
+enum class Kernel { kPortable, kAvx2, kAvx512 };
+
+/// The fastest kernel this CPU and OS support (AVX-512 F, else AVX2 with FMA, else portable).
+Kernel BestKernel();
+
+/// Multiply with a given kernel, which the CPU must support (for tests and benchmarks).
+void MultiplyWith(Kernel kernel, int m, int n, int k, Strided a, const float* b, long ldb, StridedOut c);
 
 }  // namespace ecodrive::gemm
