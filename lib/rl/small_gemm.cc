@@ -71,7 +71,15 @@ void Multiply(int m, int n, int k, Strided a, const float* b, long ldb, StridedO
 
 void MultiplyWith(Kernel kernel, int m, int n, int k, Strided a, const float* b, long ldb, StridedOut c) {
   switch (kernel) {
-    case Kernel::kAvx512: avx512::MultiplyKernel(m, n, k, a, b, ldb, c); return;
+    case Kernel::kAvx512: {
+      // 16-float vectors for the first n − n mod 16 columns, 8-float ones after them (acting
+      // on 8 environments gives n = 8); both kernels give the same bits.
+      const int wide = n - n % avx512::Isa::kLanes;
+      avx512::MultiplyKernel(m, wide, k, a, b, ldb, c);
+      avx2::MultiplyKernel(m, n - wide, k, a, b + wide, ldb,
+                           {c.data + wide * c.col_stride, c.row_stride, c.col_stride});
+      return;
+    }
     case Kernel::kAvx2: avx2::MultiplyKernel(m, n, k, a, b, ldb, c); return;
     case Kernel::kPortable: MultiplyPortable(m, n, k, a, b, ldb, c); return;
   }
