@@ -11,10 +11,6 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void SoftUpdateKern
 
 }  // namespace
 
-void SoftUpdate(const torch::Tensor& target, const torch::Tensor& source, double tau) {
-  SoftUpdate(target, source, tau, 0, target.numel());
-}
-
 void SoftUpdate(const torch::Tensor& target, const torch::Tensor& source, double tau, int64_t begin, int64_t end) {
   TORCH_CHECK(target.is_contiguous() && source.is_contiguous() && target.numel() == source.numel() &&
                   target.scalar_type() == torch::kFloat32 && source.scalar_type() == torch::kFloat32 &&

@@ -34,10 +34,9 @@ class FlatParameters {
   std::vector<std::pair<int64_t, int64_t>> ranges_;
 };
 
-/// Soft target update θ' ← θ' + τ (θ − θ') in one fused pass over two flat float32 buffers
-/// of equal size (e.g. FlatParameters::flat() of a target and its online network).
-void SoftUpdate(const torch::Tensor& target, const torch::Tensor& source, double tau);
-/// The same on elements [begin, end) only (thread-safe for disjoint ranges).
+/// Soft target update θ' ← θ' + τ (θ − θ') on elements [begin, end) of two flat float32
+/// buffers of equal size (e.g. FlatParameters::flat() of a target and its online network), in
+/// one fused pass; thread-safe for disjoint ranges.
 void SoftUpdate(const torch::Tensor& target, const torch::Tensor& source, double tau, int64_t begin, int64_t end);
 
 }  // namespace ecodrive
