@@ -19,4 +19,4 @@ find_package(Threads REQUIRED)
 target_link_libraries(ecodrive_rl PUBLIC ecodrive_core ecodrive_config ecodrive_torch PRIVATE ecodrive_cblas Threads::Threads ecodrive_warnings ${CMAKE_DL_LIBS})
 # Lets the fused Adam loop vectorise std::sqrt (no errno side effect needed); no FMA
 # contraction, so that its AVX-512, AVX2 and generic clones give the same bits.
-set_source_files_properties(flat_adam.cc flat_parameters.cc PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
+set_source_files_properties(flat_adam.cc PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")

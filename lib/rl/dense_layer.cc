@@ -27,6 +27,21 @@ const float* Transposed(const float* src, int rows, int cols) {
   return scratch.data();
 }
 
+/// C [m, n] = Pᵀ Q (row-major) for row-major P [batch, m] and Q [batch, n]: the batch is the inner
+/// dimension, so the transposed operand is read in place, column-wise. The kernels vectorise
+/// along C's columns; when n is narrower than a vector (a first layer's inputs, a last layer's
+/// single output) and m is wider, Cᵀ = Qᵀ P is computed instead and stored transposed. Each
+/// element is the same chain of multiply-adds over the batch either way (a · b = b · a), so
+/// the bits are the same, without the scalar loop over narrow columns.
+void BatchSumOfOuterProducts(const float* p, int m, const float* q, int n, int batch, float* c) {
+  constexpr int kVectorWidth = 16;
+  if (n < kVectorWidth && m > n) {
+    gemm::Multiply(n, m, batch, {q, 1, n}, p, m, {c, 1, n});
+  } else {
+    gemm::Multiply(m, n, batch, {p, 1, m}, q, n, RowMajorOut(c, n));
+  }
+}
+
 }  // namespace
 
 void Forward(const LayerParams& layer, const float* x, int batch, bool relu, float* y) {
@@ -36,34 +51,30 @@ void Forward(const LayerParams& layer, const float* x, int batch, bool relu, flo
     const int rows = layer.layout == WeightLayout::kOutIn ? out : in;
     const int cols = layer.layout == WeightLayout::kOutIn ? in : out;
     cblas_sgemv(CblasRowMajor, t, rows, cols, 1.0f, layer.weight, cols, x, 1, 0.0f, y, 1);
-  } else if (layer.layout == WeightLayout::kOutIn) {  // yᵀ [out, batch] = W [out, in] · xᵀ
-    gemm::Multiply(out, batch, in, RowMajor(layer.weight, in), Transposed(x, batch, in), batch, {y, 1, out});
-  } else {  // y [batch, out] = x [batch, in] · W [in, out]
-    gemm::Multiply(batch, out, in, RowMajor(x, in), layer.weight, out, RowMajorOut(y, out));
-  }
-  const float* b = layer.bias;
-  for (int i = 0; i < batch; ++i) {
-    float* row = y + static_cast<long>(i) * out;
-    if (relu) {
-      for (int j = 0; j < out; ++j) {
-        const float v = row[j] + b[j];
-        row[j] = v < 0.0f ? 0.0f : v;  // NaN passes through, as torch::relu (divergence checks see it)
-      }
-    } else {
-      for (int j = 0; j < out; ++j) row[j] += b[j];
+    for (int j = 0; j < out; ++j) {
+      const float v = y[j] + layer.bias[j];
+      y[j] = relu && v < 0.0f ? 0.0f : v;  // NaN passes through, as torch::relu (divergence checks see it)
     }
+    return;
+  }
+  // The bias and the ReLU are applied as the product is stored (the same operations, one pass).
+  if (layer.layout == WeightLayout::kOutIn) {  // yᵀ [out, batch] = W [out, in] · xᵀ
+    gemm::Multiply(out, batch, in, RowMajor(layer.weight, in), Transposed(x, batch, in), batch, {y, 1, out},
+                   {layer.bias, /*bias_per_row=*/true, relu});
+  } else {  // y [batch, out] = x [batch, in] · W [in, out]
+    gemm::Multiply(batch, out, in, RowMajor(x, in), layer.weight, out, RowMajorOut(y, out),
+                   {layer.bias, /*bias_per_row=*/false, relu});
   }
 }
 
 void ParameterGradients(const LayerParams& layer, const float* x, const float* delta, int batch, float* grad_weight,
                         float* grad_bias) {
-  const int in = layer.in, out = layer.out;
-  // The batch is the inner dimension: the transposed operand is read in place, column-wise.
   if (layer.layout == WeightLayout::kOutIn) {  // dW [out, in] = δᵀ x
-    gemm::Multiply(out, in, batch, {delta, 1, out}, x, in, RowMajorOut(grad_weight, in));
+    BatchSumOfOuterProducts(delta, layer.out, x, layer.in, batch, grad_weight);
   } else {  // dW [in, out] = xᵀ δ
-    gemm::Multiply(in, out, batch, {x, 1, in}, delta, out, RowMajorOut(grad_weight, out));
+    BatchSumOfOuterProducts(x, layer.in, delta, layer.out, batch, grad_weight);
   }
+  const int out = layer.out;
   for (int j = 0; j < out; ++j) grad_bias[j] = 0.0f;
   for (int i = 0; i < batch; ++i) {
     const float* row = delta + static_cast<long>(i) * out;

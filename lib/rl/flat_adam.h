@@ -41,6 +41,10 @@ class FlatAdam {
   /// Thread-safe for disjoint ranges.
   void Apply(const StepConstants& step, const torch::Tensor& param_flat, const torch::Tensor& grad_flat,
              int64_t begin, int64_t end);
+  /// Apply, then on the same elements the soft target update θ' ← θ' + τ (θ − θ') of
+  /// `target_flat` (laid out like param_flat) towards the stepped θ, in one pass over memory.
+  void ApplyAndSoftUpdate(const StepConstants& step, const torch::Tensor& param_flat, const torch::Tensor& grad_flat,
+                          const torch::Tensor& target_flat, double tau, int64_t begin, int64_t end);
 
   int64_t step_count() const { return step_; }
   const torch::Tensor& exp_avg() const { return exp_avg_; }

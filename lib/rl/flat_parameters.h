@@ -1,6 +1,6 @@
 #pragma once
 /// @file All parameters of a module in one contiguous buffer, so the optimiser step and the
-/// soft target update are a handful of passes over flat memory instead of one op per tensor.
+/// soft target update (FlatAdam) are a few passes over flat memory instead of one op per tensor.
 
 #include <cstdint>
 #include <utility>
@@ -33,10 +33,5 @@ class FlatParameters {
   std::vector<torch::Tensor> grads_;
   std::vector<std::pair<int64_t, int64_t>> ranges_;
 };
-
-/// Soft target update θ' ← θ' + τ (θ − θ') on elements [begin, end) of two flat float32
-/// buffers of equal size (e.g. FlatParameters::flat() of a target and its online network), in
-/// one fused pass; thread-safe for disjoint ranges.
-void SoftUpdate(const torch::Tensor& target, const torch::Tensor& source, double tau, int64_t begin, int64_t end);
 
 }  // namespace ecodrive

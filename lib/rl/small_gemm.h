@@ -22,10 +22,20 @@ struct StridedOut {
   long col_stride;
 };
 
+/// What happens to each element of A · B on its way to C, while it is still in a register:
+/// + bias[i] (bias_per_row) or + bias[j], then, with relu, max(·, 0) (NaN and −0 pass, as
+/// `v < 0 ? 0 : v`). Each is one IEEE operation, so C is bitwise what adding the bias and
+/// clamping afterwards would give, without a second pass over C.
+struct Epilogue {
+  const float* bias = nullptr;
+  bool bias_per_row = false;
+  bool relu = false;
+};
+
 /// C = A · B for A [m, k] (any strides), B [k, n] row-major with leading dimension ldb (rows
-/// contiguous), C [m, n] (any strides; fastest with col_stride 1). C is overwritten. Runs
-/// BestKernel().
-void Multiply(int m, int n, int k, Strided a, const float* b, long ldb, StridedOut c);
+/// contiguous), C [m, n] (any strides; fastest with col_stride 1), then the epilogue. C is
+/// overwritten. Runs BestKernel().
+void Multiply(int m, int n, int k, Strided a, const float* b, long ldb, StridedOut c, const Epilogue& epilogue = {});
 
 /// The kernels. kAvx512 and kAvx2 compute every C(i, j) as the same chain of fused
 /// multiply-adds over p = 0 … k−1 in increasing order, so their results are bitwise equal, and
@@ -37,6 +47,7 @@ enum class Kernel { kPortable, kAvx2, kAvx512 };
 Kernel BestKernel();
 
 /// Multiply with a given kernel, which the CPU must support (for tests and benchmarks).
-void MultiplyWith(Kernel kernel, int m, int n, int k, Strided a, const float* b, long ldb, StridedOut c);
+void MultiplyWith(Kernel kernel, int m, int n, int k, Strided a, const float* b, long ldb, StridedOut c,
+                  const Epilogue& epilogue = {});
 
 }  // namespace ecodrive::gemm

@@ -1,11 +1,13 @@
 // The kernel of gemm::Multiply, written once over an instruction set `Isa` and compiled once
 // per instruction set by small_gemm.cc (#include inside a `#pragma GCC target` region and a
 // namespace of its own). Isa provides: Vec, kLanes, kRows (register-block rows), Zero, Load,
-// Broadcast, Fma (a · b + c, one rounding), Store.
+// Broadcast, Fma (a · b + c, one rounding), Add, Max (returns its second operand when either is
+// NaN or both are zeros), Store. Finished (small_gemm.cc) is the epilogue of one scalar.
 
 /// C(i0 … i0+MR−1, j0 … j0+kLanes·V−1) = A(rows, :) · B(:, cols), kept in registers over all k.
 template <int MR, int V>
-inline void VectorBlock(int k, const Strided& a, int i0, const float* b, long ldb, int j0, const StridedOut& c) {
+inline void VectorBlock(int k, const Strided& a, int i0, const float* b, long ldb, int j0, const StridedOut& c,
+                        const Epilogue& e) {
   // Fully unrolled, so that the accumulators live in registers (an indexed array would spill).
   typename Isa::Vec acc[MR][V];
 #pragma GCC unroll 16
@@ -28,6 +30,14 @@ inline void VectorBlock(int k, const Strided& a, int i0, const float* b, long ld
   }
 #pragma GCC unroll 16
   for (int r = 0; r < MR; ++r) {
+#pragma GCC unroll 2
+    for (int v = 0; v < V; ++v) {
+      if (e.bias != nullptr) {
+        const float* bias = e.bias_per_row ? e.bias + i0 + r : e.bias + j0 + Isa::kLanes * v;
+        acc[r][v] = Isa::Add(acc[r][v], e.bias_per_row ? Isa::Broadcast(bias) : Isa::Load(bias));
+      }
+      if (e.relu) acc[r][v] = Isa::Max(Isa::Zero(), acc[r][v]);
+    }
     float* out = c.data + (i0 + r) * c.row_stride + j0 * c.col_stride;
     if (c.col_stride == 1) {
       for (int v = 0; v < V; ++v) Isa::Store(out + Isa::kLanes * v, acc[r][v]);
@@ -42,12 +52,12 @@ inline void VectorBlock(int k, const Strided& a, int i0, const float* b, long ld
 /// Rows i0 … i0+rows−1 (rows ≤ MR) of a column block, in one register block of that height.
 template <int V, int MR>
 inline void RowBlock(int rows, int k, const Strided& a, int i0, const float* b, long ldb, int j0,
-                     const StridedOut& c) {
+                     const StridedOut& c, const Epilogue& e) {
   if constexpr (MR > 0) {
     if (rows == MR) {
-      VectorBlock<MR, V>(k, a, i0, b, ldb, j0, c);
+      VectorBlock<MR, V>(k, a, i0, b, ldb, j0, c, e);
     } else {
-      RowBlock<V, MR - 1>(rows, k, a, i0, b, ldb, j0, c);
+      RowBlock<V, MR - 1>(rows, k, a, i0, b, ldb, j0, c, e);
     }
   }
 }
@@ -55,18 +65,20 @@ inline void RowBlock(int rows, int k, const Strided& a, int i0, const float* b, 
 /// Columns j0 … j0+kLanes·V−1 of C, in as few row blocks as kRows allows, of balanced heights
 /// (the batch of 16 is 8 + 8, not 12 + 4: a short block does few multiply-adds per load).
 template <int V>
-void VectorColumns(int m, int k, const Strided& a, const float* b, long ldb, int j0, const StridedOut& c) {
+void VectorColumns(int m, int k, const Strided& a, const float* b, long ldb, int j0, const StridedOut& c,
+                   const Epilogue& e) {
   const int blocks = (m + Isa::kRows - 1) / Isa::kRows;
   for (int block = 0, i = 0; block < blocks; ++block) {
     const int rows = (m - i) / (blocks - block);
-    RowBlock<V, Isa::kRows>(rows, k, a, i, b, ldb, j0, c);
+    RowBlock<V, Isa::kRows>(rows, k, a, i, b, ldb, j0, c, e);
     i += rows;
   }
 }
 
 /// Column j of C (one of the last n mod kLanes), eight rows at a time: eight independent chains
 /// of fused multiply-adds, in the same order of operations as the vector blocks.
-void ScalarColumn(int m, int k, const Strided& a, const float* b, long ldb, int j, const StridedOut& c) {
+void ScalarColumn(int m, int k, const Strided& a, const float* b, long ldb, int j, const StridedOut& c,
+                  const Epilogue& e) {
   constexpr int kChains = 8;
   int i = 0;
   for (; i + kChains <= m; i += kChains) {
@@ -77,18 +89,19 @@ void ScalarColumn(int m, int k, const Strided& a, const float* b, long ldb, int 
       for (int r = 0; r < kChains; ++r) s[r] = std::fma(a.data[(i + r) * a.row_stride + p * a.col_stride], bp, s[r]);
     }
 #pragma GCC unroll 8
-    for (int r = 0; r < kChains; ++r) c.data[(i + r) * c.row_stride + j * c.col_stride] = s[r];
+    for (int r = 0; r < kChains; ++r) c.data[(i + r) * c.row_stride + j * c.col_stride] = Finished(s[r], e, i + r, j);
   }
   for (; i < m; ++i) {
     float s = 0.0f;
     for (int p = 0; p < k; ++p) s = std::fma(a.data[i * a.row_stride + p * a.col_stride], b[p * ldb + j], s);
-    c.data[i * c.row_stride + j * c.col_stride] = s;
+    c.data[i * c.row_stride + j * c.col_stride] = Finished(s, e, i, j);
   }
 }
 
-void MultiplyKernel(int m, int n, int k, const Strided& a, const float* b, long ldb, const StridedOut& c) {
+void MultiplyKernel(int m, int n, int k, const Strided& a, const float* b, long ldb, const StridedOut& c,
+                    const Epilogue& e) {
   int j = 0;
-  for (; j + 2 * Isa::kLanes <= n; j += 2 * Isa::kLanes) VectorColumns<2>(m, k, a, b, ldb, j, c);
-  for (; j + Isa::kLanes <= n; j += Isa::kLanes) VectorColumns<1>(m, k, a, b, ldb, j, c);
-  for (; j < n; ++j) ScalarColumn(m, k, a, b, ldb, j, c);
+  for (; j + 2 * Isa::kLanes <= n; j += 2 * Isa::kLanes) VectorColumns<2>(m, k, a, b, ldb, j, c, e);
+  for (; j + Isa::kLanes <= n; j += Isa::kLanes) VectorColumns<1>(m, k, a, b, ldb, j, c, e);
+  for (; j < n; ++j) ScalarColumn(m, k, a, b, ldb, j, c, e);
 }

@@ -238,8 +238,12 @@ std::vector<MetricRecord> Td3Agent::UpdateFromWorkspace(int b) {
     critic_->BackwardOne(k, w.critic_tape, w.grad_q, critic_flat_->grads(), [&](std::size_t layer) {
       for (const std::size_t p : {2 * layer, 2 * layer + 1}) {
         const auto [begin, end] = critic_ranges_[k][p];
-        critic_adam_.Apply(critic_step, critic_flat_->flat(), critic_flat_->grad_flat(), begin, end);
-        if (policy_update) SoftUpdate(critic_target_flat_->flat(), critic_flat_->flat(), tau, begin, end);
+        if (policy_update) {
+          critic_adam_.ApplyAndSoftUpdate(critic_step, critic_flat_->flat(), critic_flat_->grad_flat(),
+                                          critic_target_flat_->flat(), tau, begin, end);
+        } else {
+          critic_adam_.Apply(critic_step, critic_flat_->flat(), critic_flat_->grad_flat(), begin, end);
+        }
       }
     });
   };
@@ -263,8 +267,8 @@ std::vector<MetricRecord> Td3Agent::UpdateFromWorkspace(int b) {
   actor_->BackwardTape(w.actor_tape, grad_a, actor_flat_->grads(), [&](std::size_t layer) {
     for (const std::size_t p : {2 * layer, 2 * layer + 1}) {
       const auto [begin, end] = actor_flat_->range(p);
-      actor_adam_.Apply(actor_step, actor_flat_->flat(), actor_flat_->grad_flat(), begin, end);
-      SoftUpdate(actor_target_flat_->flat(), actor_flat_->flat(), tau, begin, end);
+      actor_adam_.ApplyAndSoftUpdate(actor_step, actor_flat_->flat(), actor_flat_->grad_flat(),
+                                     actor_target_flat_->flat(), tau, begin, end);
     }
   });
   metrics.push_back({"actor_loss", -q1_sum / b});

@@ -204,6 +204,33 @@ TEST(FlatAdamTest, MatchesTorchOptimAdamOverSteps) {
   EXPECT_LT(MaxAbsDiff(mine, ref.detach()), 1e-6);
 }
 
+TEST(FlatAdamTest, FusedSoftUpdateMovesTheTargetTowardsTheSteppedParameters) {
+  // Over a sub-range, in one pass: θ and the moments exactly as Apply's, and the target as the
+  // three tensor operations θ' + τ (θ_new − θ') (each one IEEE operation, so exact too); the
+  // target outside the range is untouched.
+  torch::manual_seed(9);
+  const int64_t n = 1003, begin = 17, end = 990;  // a vector tail at each end
+  const double tau = 0.005;
+  FlatAdam fused(n, AdamOptions{1e-3}), plain(n, AdamOptions{1e-3});
+  torch::Tensor p_fused = torch::randn({n}), target = torch::randn({n});
+  torch::Tensor p_plain = p_fused.clone(), target_ref = target.clone();
+  const torch::Tensor target0 = target.clone();
+  for (int s = 0; s < 3; ++s) {
+    const torch::Tensor g = torch::randn({n});
+    fused.ApplyAndSoftUpdate(fused.BeginStep(), p_fused, g, target, tau, begin, end);
+    plain.Apply(plain.BeginStep(), p_plain, g, begin, end);
+    torch::Tensor t = target_ref.narrow(0, begin, end - begin);
+    t.copy_(t + static_cast<float>(tau) * (p_plain.narrow(0, begin, end - begin) - t));
+  }
+  EXPECT_TRUE(torch::equal(p_fused, p_plain));
+  EXPECT_TRUE(torch::equal(fused.exp_avg(), plain.exp_avg()));
+  EXPECT_TRUE(torch::equal(fused.exp_avg_sq(), plain.exp_avg_sq()));
+  EXPECT_TRUE(torch::equal(target, target_ref));
+  EXPECT_TRUE(torch::equal(target.narrow(0, 0, begin), target0.narrow(0, 0, begin)));
+  EXPECT_TRUE(torch::equal(target.narrow(0, end, n - end), target0.narrow(0, end, n - end)));
+  EXPECT_GT(MaxAbsDiff(target.narrow(0, begin, end - begin), target0.narrow(0, begin, end - begin)), 1e-4);
+}
+
 TEST(FlatAdamTest, SaveLoadRoundTripAndTruncation) {
   FlatAdam a(10, AdamOptions{1e-2});
   torch::Tensor p = torch::zeros({10});

@@ -95,6 +95,45 @@ TEST_P(SmallGemmTest, Avx2AndAvx512KernelsAgreeBitwise) {
   EXPECT_EQ(std::memcmp(c2.data(), c512.data(), c2.size() * sizeof(float)), 0);
 }
 
+TEST_P(SmallGemmTest, TheEpilogueEqualsAddingTheBiasAndClampingAfterwards) {
+  // Bias per row and per column, with and without ReLU, on a result stored as is and
+  // transposed: bitwise what a separate pass over the plain product gives, including a NaN bias
+  // (it passes the ReLU) and a zero product with bias −0 (max keeps −0, as `v < 0 ? 0 : v`).
+  const auto [m, n, k] = GetParam();
+  std::mt19937 rng(13u);
+  std::vector<float> a = Random(static_cast<std::size_t>(m) * k, rng);
+  const std::vector<float> b = Random(static_cast<std::size_t>(k) * n, rng);
+  for (int p = 0; p < k; ++p) a[p] = 0.0f;  // row 0 of A · B is exactly +0
+  for (const Kernel kernel : Kernels()) {
+    for (const bool per_row : {false, true}) {
+      std::vector<float> bias = Random(static_cast<std::size_t>(per_row ? m : n), rng);
+      bias[0] = -0.0f;
+      bias.back() = std::nanf("");
+      for (const bool relu : {false, true}) {
+        for (const bool c_transposed : {false, true}) {
+          std::vector<float> fused(static_cast<std::size_t>(m) * n), separate(fused.size());
+          const auto view = [&](std::vector<float>& c) {
+            return c_transposed ? StridedOut{c.data(), 1, m} : StridedOut{c.data(), n, 1};
+          };
+          MultiplyWith(kernel, m, n, k, {a.data(), k, 1}, b.data(), n, view(fused), {bias.data(), per_row, relu});
+          MultiplyWith(kernel, m, n, k, {a.data(), k, 1}, b.data(), n, view(separate));
+          const StridedOut s = view(separate);
+          for (int i = 0; i < m; ++i) {
+            for (int j = 0; j < n; ++j) {
+              float& v = s.data[i * s.row_stride + j * s.col_stride];
+              v += per_row ? bias[i] : bias[j];
+              if (relu) v = v < 0.0f ? 0.0f : v;
+            }
+          }
+          EXPECT_EQ(std::memcmp(fused.data(), separate.data(), fused.size() * sizeof(float)), 0)
+              << m << "x" << n << "x" << k << " per_row " << per_row << " relu " << relu << " c_T " << c_transposed
+              << " kernel " << static_cast<int>(kernel);
+        }
+      }
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(UpdateShapesAndTails, SmallGemmTest,
                          ::testing::Values(std::make_tuple(16, 256, 6), std::make_tuple(16, 128, 256),
                                            std::make_tuple(256, 16, 128), std::make_tuple(128, 1, 16),
