@@ -3,6 +3,7 @@ add_library(ecodrive_rl
   binary_io.cc
   observation_normalizer.cc
   small_gemm.cc
+  transpose.cc
   dense_layer.cc
   actor.cc
   twin_critic.cc

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "lib/rl/small_gemm.h"
+#include "lib/rl/transpose.h"
 
 namespace ecodrive::dense {
 namespace {
@@ -21,9 +22,7 @@ StridedOut RowMajorOut(float* data, int cols) { return {data, cols, 1}; }
 const float* Transposed(const float* src, int rows, int cols) {
   thread_local std::vector<float> scratch;
   scratch.resize(static_cast<std::size_t>(rows) * cols);
-  for (int i = 0; i < rows; ++i) {
-    for (int j = 0; j < cols; ++j) scratch[static_cast<std::size_t>(j) * rows + i] = src[static_cast<long>(i) * cols + j];
-  }
+  Transpose(src, rows, cols, scratch.data());
   return scratch.data();
 }
 
