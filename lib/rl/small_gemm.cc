@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "lib/rl/transpose.h"
+
 namespace ecodrive::gemm {
 namespace {
 
@@ -22,9 +24,12 @@ struct Isa {
   using Vec = __m256;
   static constexpr int kLanes = 8;
   static constexpr int kRows = 6;  // 6 × 2 accumulators + 2 B vectors + 1 broadcast ≤ 16 registers
+  static constexpr int kRowsOneVector = 8;  // a square block: a transposed result is one 8 × 8 transpose
+  static constexpr int kLaneBroadcastRows = 0;  // measured: no gain with 8 lanes (LaneBroadcast unused)
   static Vec Zero() { return _mm256_setzero_ps(); }
   static Vec Load(const float* p) { return _mm256_loadu_ps(p); }
   static Vec Broadcast(const float* p) { return _mm256_broadcast_ss(p); }
+  static Vec LaneBroadcast(Vec v, int q) { return _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(q)); }
   static Vec Fma(Vec a, Vec b, Vec c) { return _mm256_fmadd_ps(a, b, c); }
   static Vec Add(Vec a, Vec b) { return _mm256_add_ps(a, b); }
   static Vec Max(Vec a, Vec b) { return _mm256_max_ps(a, b); }
@@ -41,12 +46,19 @@ struct Isa {
   using Vec = __m512;
   static constexpr int kLanes = 16;
   static constexpr int kRows = 12;  // 12 × 2 accumulators + 2 B vectors + 1 broadcast ≤ 32 registers
+  static constexpr int kRowsOneVector = 16;  // square: a transposed result is four 8 × 8 transposes
+  // Of 16 rows: +16–19 % on the update's [256 | 128] × 16 products (4 and 6 about equal, 8 and 12
+  // slower: the shuffles then compete with the multiply-adds).
+  static constexpr int kLaneBroadcastRows = 4;
   static Vec Zero() { return _mm512_setzero_ps(); }
   static Vec Load(const float* p) { return _mm512_loadu_ps(p); }
   static Vec Broadcast(const float* p) { return _mm512_set1_ps(*p); }
+  static Vec LaneBroadcast(Vec v, int q) {
+    return _mm512_mask_permutexvar_ps(v, static_cast<__mmask16>(0xFFFF), _mm512_set1_epi32(q), v);
+  }
   static Vec Fma(Vec a, Vec b, Vec c) { return _mm512_fmadd_ps(a, b, c); }
   static Vec Add(Vec a, Vec b) { return _mm512_add_ps(a, b); }
-  // The masked form: GCC 12's _mm512_max_ps passes an "undefined" source that -Wall flags.
+  // Masked forms here: GCC 12's unmasked ones pass an "undefined" source that -Wall flags.
   static Vec Max(Vec a, Vec b) { return _mm512_mask_max_ps(a, static_cast<__mmask16>(0xFFFF), a, b); }
   static void Store(float* p, Vec v) { _mm512_storeu_ps(p, v); }
 };

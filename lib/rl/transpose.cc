@@ -5,18 +5,19 @@
 namespace ecodrive {
 namespace {
 
-void TransposeScalar(const float* src, int rows, int cols, int i0, int j0, float* dst) {
+/// Rows i0 … rows−1, columns j0 … cols−1.
+void TransposeScalar(const float* src, int rows, int cols, long ld_src, float* dst, long ld_dst, int i0, int j0) {
   for (int i = i0; i < rows; ++i) {
-    for (int j = j0; j < cols; ++j) dst[static_cast<long>(j) * rows + i] = src[static_cast<long>(i) * cols + j];
+    for (int j = j0; j < cols; ++j) dst[j * ld_dst + i] = src[i * ld_src + j];
   }
 }
 
 #pragma GCC push_options
 #pragma GCC target("avx2")
 /// The 8 × 8 block at (i0, j0): rows interleaved pairwise, then in fours, then 128-bit halves.
-void TransposeBlock8(const float* src, int rows, int cols, int i0, int j0, float* dst) {
+void TransposeBlock8(const float* src, long ld_src, float* dst, long ld_dst, int i0, int j0) {
   __m256 r[8], t[8], s[8];
-  for (int k = 0; k < 8; ++k) r[k] = _mm256_loadu_ps(src + static_cast<long>(i0 + k) * cols + j0);
+  for (int k = 0; k < 8; ++k) r[k] = _mm256_loadu_ps(src + (i0 + k) * ld_src + j0);
   for (int k = 0; k < 8; k += 2) {
     t[k] = _mm256_unpacklo_ps(r[k], r[k + 1]);      // a0 b0 a1 b1 | a4 b4 a5 b5
     t[k + 1] = _mm256_unpackhi_ps(r[k], r[k + 1]);  // a2 b2 a3 b3 | a6 b6 a7 b7
@@ -28,23 +29,21 @@ void TransposeBlock8(const float* src, int rows, int cols, int i0, int j0, float
     }
   }
   for (int k = 0; k < 4; ++k) {
-    float* lo = dst + static_cast<long>(j0 + k) * rows + i0;
-    float* hi = dst + static_cast<long>(j0 + k + 4) * rows + i0;
+    float* lo = dst + (j0 + k) * ld_dst + i0;
+    float* hi = dst + (j0 + k + 4) * ld_dst + i0;
     _mm256_storeu_ps(lo, _mm256_permute2f128_ps(s[k], s[k + 4], 0x20));
     _mm256_storeu_ps(hi, _mm256_permute2f128_ps(s[k], s[k + 4], 0x31));
   }
 }
 
-void TransposeAvx2(const float* src, int rows, int cols, float* dst) {
+void TransposeAvx2(const float* src, int rows, int cols, long ld_src, float* dst, long ld_dst) {
   const int rows8 = rows - rows % 8, cols8 = cols - cols % 8;
   for (int i = 0; i < rows8; i += 8) {
-    for (int j = 0; j < cols8; j += 8) TransposeBlock8(src, rows, cols, i, j, dst);
+    for (int j = 0; j < cols8; j += 8) TransposeBlock8(src, ld_src, dst, ld_dst, i, j);
   }
   // The edges: the last cols mod 8 columns of the blocked rows, then the last rows mod 8 rows.
-  for (int i = 0; i < rows8; ++i) {
-    for (int j = cols8; j < cols; ++j) dst[static_cast<long>(j) * rows + i] = src[static_cast<long>(i) * cols + j];
-  }
-  TransposeScalar(src, rows, cols, rows8, 0, dst);
+  TransposeScalar(src, rows8, cols, ld_src, dst, ld_dst, 0, cols8);
+  TransposeScalar(src, rows, cols, ld_src, dst, ld_dst, rows8, 0);
 }
 #pragma GCC pop_options
 
@@ -55,12 +54,12 @@ bool HasAvx2() {
 
 }  // namespace
 
-void Transpose(const float* src, int rows, int cols, float* dst) {
+void Transpose(const float* src, int rows, int cols, long ld_src, float* dst, long ld_dst) {
   static const bool avx2 = HasAvx2();
   if (avx2) {
-    TransposeAvx2(src, rows, cols, dst);
+    TransposeAvx2(src, rows, cols, ld_src, dst, ld_dst);
   } else {
-    TransposeScalar(src, rows, cols, 0, 0, dst);
+    TransposeScalar(src, rows, cols, ld_src, dst, ld_dst, 0, 0);
   }
 }
 

@@ -5,8 +5,11 @@
 
 namespace ecodrive {
 
-/// dst [cols, rows] (row-major, leading dimension rows) = srcᵀ for row-major src [rows, cols].
-/// src and dst must not overlap.
-void Transpose(const float* src, int rows, int cols, float* dst);
+/// dst [cols, rows] = srcᵀ for src [rows, cols], both row-major with leading dimensions (row
+/// strides) ld_src ≥ cols and ld_dst ≥ rows. src and dst must not overlap.
+void Transpose(const float* src, int rows, int cols, long ld_src, float* dst, long ld_dst);
+
+/// The same with contiguous rows: ld_src = cols, ld_dst = rows.
+inline void Transpose(const float* src, int rows, int cols, float* dst) { Transpose(src, rows, cols, cols, dst, rows); }
 
 }  // namespace ecodrive

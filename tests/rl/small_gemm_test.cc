@@ -140,7 +140,8 @@ INSTANTIATE_TEST_SUITE_P(UpdateShapesAndTails, SmallGemmTest,
                                            std::make_tuple(256, 128, 16), std::make_tuple(1, 16, 128),
                                            std::make_tuple(7, 29, 5), std::make_tuple(13, 8, 1),
                                            std::make_tuple(5, 41, 33), std::make_tuple(25, 47, 9),
-                                           std::make_tuple(12, 32, 3)));
+                                           std::make_tuple(12, 32, 3), std::make_tuple(256, 16, 5),
+                                           std::make_tuple(21, 24, 7)));
 
 }  // namespace
 }  // namespace ecodrive::gemm
