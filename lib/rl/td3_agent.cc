@@ -62,21 +62,40 @@ struct Td3Agent::Workspace {
     target.assign(b, 0.0f);
   }
 
-  /// Writes transition k of the minibatch (physical observations) into the network inputs.
-  void SetRow(const ObservationNormalizer& norm, int k, const float* obs, const float* next, float action,
-              float r, float d_flag) {
-    const int d = norm.obs_dim();
-    float* on = obs_n.data_ptr<float>() + k * d;
-    float* nn = next_obs_n.data_ptr<float>() + k * d;
-    norm.NormalizeRow(obs, on);
-    norm.NormalizeRow(next, nn);
-    std::copy(on, on + d, critic_in.data_ptr<float>() + k * (d + 1));
-    std::copy(on, on + d, pi_in.data_ptr<float>() + k * (d + 1));
-    std::copy(nn, nn + d, target_in.data_ptr<float>() + k * (d + 1));
-    critic_in.data_ptr<float>()[k * (d + 1) + d] = action;
-    reward[k] = r;
-    done[k] = d_flag;
-  }
+  /// Writes transitions of the minibatch (physical observations) into the network inputs, with
+  /// the tensors' data pointers taken once per minibatch (each data_ptr is a library call).
+  class RowWriter {
+   public:
+    RowWriter(Workspace& w, const ObservationNormalizer& norm)
+        : norm_(norm),
+          d_(norm.obs_dim()),
+          obs_n_(w.obs_n.data_ptr<float>()),
+          next_obs_n_(w.next_obs_n.data_ptr<float>()),
+          critic_in_(w.critic_in.data_ptr<float>()),
+          pi_in_(w.pi_in.data_ptr<float>()),
+          target_in_(w.target_in.data_ptr<float>()),
+          reward_(w.reward.data()),
+          done_(w.done.data()) {}
+
+    /// Transition k.
+    void Set(int k, const float* obs, const float* next, float action, float r, float d_flag) const {
+      float* on = obs_n_ + k * d_;
+      float* nn = next_obs_n_ + k * d_;
+      norm_.NormalizeRow(obs, on);
+      norm_.NormalizeRow(next, nn);
+      std::copy(on, on + d_, critic_in_ + k * (d_ + 1));
+      std::copy(on, on + d_, pi_in_ + k * (d_ + 1));
+      std::copy(nn, nn + d_, target_in_ + k * (d_ + 1));
+      critic_in_[k * (d_ + 1) + d_] = action;
+      reward_[k] = r;
+      done_[k] = d_flag;
+    }
+
+   private:
+    const ObservationNormalizer& norm_;
+    int d_;
+    float *obs_n_, *next_obs_n_, *critic_in_, *pi_in_, *target_in_, *reward_, *done_;
+  };
 };
 
 Td3Agent::Td3Agent(const Td3Config& config, int obs_dim, std::uint64_t seed)
@@ -154,10 +173,10 @@ std::vector<MetricRecord> Td3Agent::Update() {
   Workspace& w = *ws_;
   w.Resize(b, d);
   replay_.SampleIndices(b, replay_rng_, w.idx);
+  const Workspace::RowWriter rows(w, normalizer_);
   for (int k = 0; k < b; ++k) {
     const int i = w.idx[k];
-    w.SetRow(normalizer_, k, replay_.obs(i), replay_.next_obs(i), replay_.action(i), replay_.reward(i),
-             replay_.done(i));
+    rows.Set(k, replay_.obs(i), replay_.next_obs(i), replay_.action(i), replay_.reward(i), replay_.done(i));
   }
   return UpdateFromWorkspace(b);
 }
@@ -173,8 +192,9 @@ std::vector<MetricRecord> Td3Agent::Update(const ReplayBatch& batch) {
   const torch::Tensor act = batch.action.to(torch::kFloat32).contiguous();
   const torch::Tensor rew = batch.reward.to(torch::kFloat32).contiguous();
   const torch::Tensor dn = batch.done.to(torch::kFloat32).contiguous();
+  const Workspace::RowWriter rows(w, normalizer_);
   for (int k = 0; k < b; ++k) {
-    w.SetRow(normalizer_, k, obs.data_ptr<float>() + k * d, next.data_ptr<float>() + k * d, act.data_ptr<float>()[k],
+    rows.Set(k, obs.data_ptr<float>() + k * d, next.data_ptr<float>() + k * d, act.data_ptr<float>()[k],
              rew.data_ptr<float>()[k], dn.data_ptr<float>()[k]);
   }
   return UpdateFromWorkspace(b);
@@ -261,7 +281,8 @@ std::vector<MetricRecord> Td3Agent::UpdateFromWorkspace(int b) {
   float* pi = w.pi_in.data_ptr<float>();
   for (int k = 0; k < b; ++k) pi[k * (d + 1) + d] = ap[k];
   const torch::Tensor& q1 = critic_->ForwardQ1Tape(w.pi_in, w.q1_tape);
-  for (int k = 0; k < b; ++k) q1_sum += q1.data_ptr<float>()[k];
+  const float* q1p = q1.data_ptr<float>();
+  for (int k = 0; k < b; ++k) q1_sum += q1p[k];
   const torch::Tensor& grad_a = critic_->BackwardQ1ToAction(w.q1_tape, w.grad_q1);
   const FlatAdam::StepConstants actor_step = actor_adam_.BeginStep();
   actor_->BackwardTape(w.actor_tape, grad_a, actor_flat_->grads(), [&](std::size_t layer) {

@@ -1,5 +1,6 @@
 #include "lib/rl/twin_critic.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -171,11 +172,12 @@ const torch::Tensor& TwinCriticImpl::BackwardQ1ToAction(CriticInputGradTape& tap
   // dQ1/da_i = Σ_j δ_ij W0[obs_dim, j]: the action row of the first layer's [in, out] weights.
   const dense::LayerParams first = Layer(0, 0);
   const float* w_action = first.weight + static_cast<int64_t>(obs_dim_) * first.out;
+  // Rows inside, so the B sums advance side by side instead of one long dependent chain each;
+  // every sum still adds its terms in the order j = 0, 1, … (the same bits).
   float* ga = tape.grad_action.data_ptr<float>();
-  for (int i = 0; i < b; ++i) {
-    float sum = 0.0f;
-    for (int j = 0; j < first.out; ++j) sum += delta[static_cast<int64_t>(i) * first.out + j] * w_action[j];
-    ga[i] = sum;
+  std::fill(ga, ga + b, 0.0f);
+  for (int j = 0; j < first.out; ++j) {
+    for (int i = 0; i < b; ++i) ga[i] += delta[static_cast<int64_t>(i) * first.out + j] * w_action[j];
   }
   return tape.grad_action;
 }
