@@ -118,7 +118,12 @@ OnDemandShare RunAsRoot(Communicator& comm, const std::vector<std::size_t>& orde
                         const OnProgress& progress) {
   const int ranks = comm.size();
   Workers workers(threads, run);
-  std::atomic<std::size_t> next{0};
+  // Rank r > 0's first item is kept for it (order[r − 1]): every rank runs one even when it
+  // starts late (slower to launch or calibrate on a loaded machine). Rank 0's workers take
+  // the items after those.
+  const std::size_t reserved = std::min(order.size(), static_cast<std::size_t>(ranks - 1));
+  std::vector<bool> served(static_cast<std::size_t>(ranks), false);
+  std::atomic<std::size_t> next{reserved};
   std::atomic<bool> stop{false};  // an error here or on another rank: hand out nothing more
   std::mutex mutex;               // the share's item list, progress, the other ranks' counts
   OnDemandShare share;
@@ -192,7 +197,16 @@ OnDemandShare RunAsRoot(Communicator& comm, const std::vector<std::size_t>& orde
       continue;
     }
     std::string reply;
-    for (std::int64_t n = 0; n < want; ++n) {
+    std::int64_t n = 0;
+    if (!served[static_cast<std::size_t>(from)]) {
+      served[static_cast<std::size_t>(from)] = true;
+      const auto first = static_cast<std::size_t>(from - 1);
+      if (first < reserved && !stop) {
+        reply = std::to_string(order[first]);
+        ++n;
+      }
+    }
+    for (; n < want; ++n) {
       const std::size_t i = take();
       if (i >= order.size()) break;
       reply += (reply.empty() ? "" : " ") + std::to_string(order[i]);

@@ -28,9 +28,11 @@ struct OnDemandShare {
 /// so the last ones to finish are short): a worker that becomes free takes the next one.
 /// - One rank: the calling thread is one of the workers.
 /// - Several ranks: rank 0's calling thread hands out the items (taking them from the same
-///   counter as rank 0's own workers); every other rank keeps a few items from rank 0 in
-///   hand, so a worker does not wait for a round trip (with one worker, the calling thread
-///   is the worker and asks for more between items; with more, it only fetches items).
+///   counter as rank 0's own workers, except that rank r's first item is order[r − 1], kept
+///   for it, so that every rank runs at least one however late it starts); every other rank
+///   keeps a few items from rank 0 in hand, so a worker does not wait for a round trip (with
+///   one worker, the calling thread is the worker and asks for more between items; with
+///   more, it only fetches items).
 ///   Waiting threads sleep (Communicator::kPollInterval) instead of spinning.
 /// The first exception of `run` on a rank stops that rank's workers and is rethrown there once
 /// they have joined; rank 0 then hands out no more items, and throws std::runtime_error when

@@ -1,11 +1,12 @@
 // A small MPI program for work_on_demand_test.cc: RunOnDemand over every rank of mpirun, with
 // work that costs each rank a different time, reporting on rank 0 which rank ran each item.
 //
-//   on_demand_probe ITEMS THREADS MS_RANK0 MS_RANK1 ... [--fail-rank R]
+//   on_demand_probe ITEMS THREADS MS_RANK0 MS_RANK1 ... [--fail-rank R] [--late-rank R MS]
 //
 // Rank r sleeps MS_RANKr ms per item (the item itself does not matter: with a static split
 // every rank would get the same number of items whatever its speed); with --fail-rank R,
-// rank R's second item throws. Every rank then gathers what it ran and its error, so a rank
+// rank R's second item throws; with --late-rank R MS, rank R sleeps MS ms before it joins
+// (a rank slow to launch or to set up). Every rank then gathers what it ran and its error, so a rank
 // left waiting would hang the probe. Rank 0 prints "ran ITEM RANK" per item run, "progress
 // ITEMS UNITS" (the last progress call; item i is i+1 units) and "error: rank R: WHAT" per
 // failed rank; the exit code is 3 if any rank failed, else 0.
@@ -27,15 +28,24 @@ int main(int argc, char** argv) {
   MpiSession session(&argc, &argv);
   Communicator& comm = ProcessCommunicator();
   std::size_t items = 0;
-  int threads = 1, fail_rank = -1;
+  int threads = 1, fail_rank = -1, late_rank = -1, late_ms = 0;
   std::vector<int> ms;
   try {
-    if (argc < 4) throw std::invalid_argument("usage: on_demand_probe ITEMS THREADS MS_RANK0 MS_RANK1 ... [--fail-rank R]");
+    if (argc < 4) {
+      throw std::invalid_argument(
+          "usage: on_demand_probe ITEMS THREADS MS_RANK0 MS_RANK1 ... [--fail-rank R] [--late-rank R MS]");
+    }
     items = std::stoul(argv[1]);
     threads = std::stoi(argv[2]);
     for (int a = 3; a < argc; ++a) {
-      if (std::string(argv[a]) == "--fail-rank" && a + 1 < argc) fail_rank = std::stoi(argv[++a]);
-      else ms.push_back(std::stoi(argv[a]));
+      if (std::string(argv[a]) == "--fail-rank" && a + 1 < argc) {
+        fail_rank = std::stoi(argv[++a]);
+      } else if (std::string(argv[a]) == "--late-rank" && a + 2 < argc) {
+        late_rank = std::stoi(argv[++a]);
+        late_ms = std::stoi(argv[++a]);
+      } else {
+        ms.push_back(std::stoi(argv[a]));
+      }
     }
     if (static_cast<int>(ms.size()) != comm.size()) throw std::invalid_argument("one MS per rank");
   } catch (const std::exception& e) {
@@ -49,6 +59,7 @@ int main(int argc, char** argv) {
   std::atomic<int> started{0};
   OnDemandShare share;
   std::string error;
+  if (comm.rank() == late_rank) std::this_thread::sleep_for(std::chrono::milliseconds(late_ms));
   try {
     share = RunOnDemand(
         comm, order, threads,

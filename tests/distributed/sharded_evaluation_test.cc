@@ -77,9 +77,8 @@ TEST(CaseResultBytesTest, TruncatedBytesAreRejected) {
 
 TEST(ShardedEvaluationTest, TwoRanksWriteTheOneProcessFilesByteForByte) {
   const fs::path single = Scratch("eval_single"), sharded = Scratch("eval_sharded");
-  // 8 cases x 3 controllers x 2 d0 = 48 jobs, handed out on demand. The paper's N = 50
-  // makes the tube MPC episodes long enough (~25 ms) that rank 1, which starts together with
-  // rank 0 (both calibrate), gets some of them even on a loaded machine.
+  // 8 cases x 3 controllers x 2 d0 = 48 jobs, handed out on demand; rank 1's first job is
+  // kept for it (RunOnDemand), so both ranks run jobs however late rank 1 starts.
   const std::vector<std::string> common = {"evaluate", std::string(ECODRIVE_SOURCE_DIR) + "/configs/eval_paper.yaml",
                                            "--data-dir", ECODRIVE_SHARED_DATA, "--quiet", "--threads", "1",
                                            "--set", "eval.max_cases=8",

@@ -67,6 +67,20 @@ TEST(WorkOnDemandTest, ASlowRankGetsFewerItemsAndEveryItemRunsOnce) {
   }
 }
 
+TEST(WorkOnDemandTest, ARankThatJoinsAfterTheOthersFinishedStillRunsItsFirstItem) {
+  // Rank 1 joins 1 s late, after rank 0 alone could have run all 20 items of 5 ms. Its first
+  // item (order[0]: item 19 of the probe's reversed order) was kept for it, so it runs exactly
+  // that one and every item still runs once: a sharded run always uses every rank.
+  const ProbeRun run = Probe({"20", "1", "5", "5", "--late-rank", "1", "1000"}, "probe_late");
+  ASSERT_EQ(run.code, 0) << run.output;
+  ASSERT_EQ(run.ranks_of_item.size(), 20u) << run.output;
+  for (const auto& [item, ranks] : run.ranks_of_item) {
+    ASSERT_EQ(ranks.size(), 1u) << "item " << item << " ran more than once";
+    EXPECT_EQ(ranks[0], item == 19 ? 1 : 0) << "item " << item << "\n" << run.output;
+  }
+  EXPECT_EQ(run.progress_items, 20);
+}
+
 TEST(WorkOnDemandTest, AFailureOnEitherRankEndsBothRanks) {
   // The failing rank's second item throws; both ranks must return (the probe gathers from
   // both afterwards) and rank 0 must report another rank's failure as its own error.
