@@ -1,10 +1,11 @@
 // The kernel of gemm::Multiply, written once over an instruction set `Isa` and compiled once
 // per instruction set by small_gemm.cc (#include inside a `#pragma GCC target` region and a
-// namespace of its own). Isa provides: Vec, kLanes, kRows (register-block rows with two vectors
-// per row), kRowsOneVector (with one), kLaneBroadcastRows (rows of a one-vector block whose A
-// elements are broadcast from a register, 0 for none), Zero, Load, Broadcast (from memory),
-// LaneBroadcast (lane q of a register), Fma (a · b + c, one rounding), Add, Max (returns its
-// second operand when either is NaN or both are zeros), Store. Finished (small_gemm.cc) is the epilogue of one scalar.
+// namespace of its own). Isa provides: Vec, kLanes, kRows (register-block rows with two
+// vectors per row), kRowsOneVector (with one), kLaneBroadcastRows (rows of a one-vector block
+// whose A elements are broadcast from a register, 0 for none), Zero, Load, Broadcast (from
+// memory), LaneBroadcast (lane q of a register), Fma (a · b + c, one rounding), Add, Max
+// (returns its second operand when either is NaN or both are zeros), Store. Finished
+// (small_gemm.cc) is the epilogue of one scalar.
 
 /// C(i0 … i0+MR−1, j0 … j0+kLanes·V−1) = A(rows, :) · B(:, cols), kept in registers over all k.
 template <int MR, int V>
