@@ -192,11 +192,10 @@ std::vector<MetricRecord> Td3Agent::Update(const ReplayBatch& batch) {
   const torch::Tensor act = batch.action.to(torch::kFloat32).contiguous();
   const torch::Tensor rew = batch.reward.to(torch::kFloat32).contiguous();
   const torch::Tensor dn = batch.done.to(torch::kFloat32).contiguous();
+  const float *op = obs.data_ptr<float>(), *np = next.data_ptr<float>(), *ap = act.data_ptr<float>();
+  const float *rp = rew.data_ptr<float>(), *dp = dn.data_ptr<float>();
   const Workspace::RowWriter rows(w, normalizer_);
-  for (int k = 0; k < b; ++k) {
-    rows.Set(k, obs.data_ptr<float>() + k * d, next.data_ptr<float>() + k * d, act.data_ptr<float>()[k],
-             rew.data_ptr<float>()[k], dn.data_ptr<float>()[k]);
-  }
+  for (int k = 0; k < b; ++k) rows.Set(k, op + k * d, np + k * d, ap[k], rp[k], dp[k]);
   return UpdateFromWorkspace(b);
 }
 
@@ -251,8 +250,8 @@ std::vector<MetricRecord> Td3Agent::UpdateFromWorkspace(int b) {
   // backward pass is done with that layer, while its weights and gradients are in cache; the
   // values are those of stepping after the whole pass (both are elementwise).
   const FlatAdam::StepConstants critic_step = critic_adam_.BeginStep();
+  const bool policy_update = NextUpdateIsPolicyUpdate();
   ++update_count_;
-  const bool policy_update = update_count_ % config_.policy_delay == 0;
   const double tau = config_.target_rate;
   auto backward = [&](int k) {
     critic_->BackwardOne(k, w.critic_tape, w.grad_q, critic_flat_->grads(), [&](std::size_t layer) {
