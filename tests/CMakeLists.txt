@@ -31,3 +31,10 @@ add_subdirectory(app)
 if(ECODRIVE_HAVE_SUMO)
   add_subdirectory(cosim)
 endif()
+
+# Issue 22's bitwise check against the references of 48c5bb6 (tests/data/bitwise_48c5bb6):
+# training + validation, evaluation, SUMO and the Python VecEnv, ~20 s.
+if(ECODRIVE_HAVE_SUMO AND ECODRIVE_BUILD_PYTHON)
+  add_test(NAME bitwise_48c5bb6 COMMAND ${ECODRIVE_ROOT}/scripts/check_bitwise.sh --build ${CMAKE_BINARY_DIR})
+  set_tests_properties(bitwise_48c5bb6 PROPERTIES LABELS slow TIMEOUT 600)
+endif()
