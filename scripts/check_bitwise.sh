@@ -87,11 +87,49 @@ import csv, os, sys
 ref_dir, out_dir, files = sys.argv[1], sys.argv[2], sys.argv[3:]
 # Wall-clock measurements: they differ between any two runs.
 TIMING = {"cert_ms_mean", "cert_ms_max", "wall_time_s", "validation_time_s", "solve_time_ms"}
+
+
+def same_policy(ref, cur):
+    """An exported policy: the same bytes, or else the same weights (bit for bit), TorchScript
+    code, attributes and metadata.json except config_hash, which hashes the resolved config's
+    YAML and so changes with every config key a later commit adds."""
+    if open(ref, "rb").read() == open(cur, "rb").read():
+        return True, "bytes"
+    import json, zipfile
+    import torch
+    a, b = torch.jit.load(ref, map_location="cpu"), torch.jit.load(cur, map_location="cpu")
+    sa, sb = a.state_dict(), b.state_dict()
+    if list(sa) != list(sb):
+        return False, "parameter names differ"
+    for k in sa:
+        if sa[k].dtype != sb[k].dtype or sa[k].shape != sb[k].shape or \
+                sa[k].contiguous().numpy().tobytes() != sb[k].contiguous().numpy().tobytes():
+            return False, f"parameter {k} differs"
+    if a.code != b.code:
+        return False, "TorchScript code differs"
+    for attr in ("obs_dim", "action_max", "state_names", "state_units", "algorithm", "weights_checksum"):
+        if getattr(a, attr) != getattr(b, attr):
+            return False, f"attribute {attr} differs"
+    def metadata(path):
+        with zipfile.ZipFile(path) as z:
+            m = json.loads(z.read(next(n for n in z.namelist() if n.endswith("extra/metadata.json"))))
+        m.pop("config_hash")
+        return m
+    if metadata(ref) != metadata(cur):
+        return False, "metadata.json differs"
+    return True, "bytes differ only in config_hash: weights, code, attributes and metadata the same"
+
+
 failed = 0
 for name in files:
     ref, cur = f"{ref_dir}/{name}", f"{out_dir}/{name}"
     if not os.path.exists(cur):
         print(f"DIFFERENT: {name}: not written"); failed += 1; continue
+    if name.endswith(".pt"):
+        same, how = same_policy(ref, cur)
+        print(f"{'same' if same else 'DIFFERENT'}: {name} ({how})")
+        failed += not same
+        continue
     if not name.endswith(".csv"):
         same = open(ref, "rb").read() == open(cur, "rb").read()
         print(f"{'same' if same else 'DIFFERENT'}: {name} (bytes)")
