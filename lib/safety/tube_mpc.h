@@ -175,6 +175,14 @@ class TubeMpc {
   /// Whether x can be in x̄₀ ⊕ Z for some x̄₀ ∈ X̄ (necessary for feasibility).
   bool InTightenedTubeRegion(const Eigen::Vector2d& x) const;
 
+  /// Whether this formulation reads the CAV speed CertifyRequest::v_c: the stop row and the
+  /// standstill-aware preview (mpc.stop_aware), the brake backup's input and guarantee
+  /// (mpc.backup = brake) and the savable row (mpc.brake_savable). Without it they are
+  /// inactive or unguaranteed, so callers should not leave it out.
+  bool NeedsCavSpeed() const {
+    return config_.stop_aware || config_.backup == "brake" || config_.brake_savable;
+  }
+
  private:
   enum class Mode { kConfigured, kIpoptOnly };
   CertifyResult Solve(const CertifyRequest& request, TubeMpcState* state, TubeMpcWorkspace& ws,

@@ -72,7 +72,8 @@ def main():
     u_rl = 3.0 * np.sin(i)
     ap = np.zeros((E, certifier.horizon))
     use_rl, vc, has_vc = np.ones(E, bool), np.zeros(E), np.zeros(E, bool)
-    paired(f"Certifier.certify batch {E}", lambda: certifier.certify(x, u_rl, ap),
+    unknown_vc = np.ma.masked_array(vc, mask=~has_vc)  # speeds unknown, as in the C++ reference call
+    paired(f"Certifier.certify batch {E}", lambda: certifier.certify(x, u_rl, ap, v_c=unknown_vc),
            {"C++ Certifier::CertifyBatch": lambda n: certifier._core._certify_batch_cpu_us(
                x, u_rl, use_rl, ap, vc, has_vc, n)}, 100)
 

@@ -1,12 +1,14 @@
 // ecodrive._core.Certifier: batches of tube-MPC certifications on the safety room's
 // Certifier (thread pool, one state per row). Stateless mode resets every row's state before
 // each batch (rows are independent, as in `ecodrive certify`); stateful mode keeps row e's
-// plan and warm start across calls (row e = env e of a closed loop).
+// plan and warm start across calls (row e = env e of a closed loop). One object may be shared
+// by Python threads: its calls release the GIL and are serialised by its own mutex.
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
 #include <ctime>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,6 +54,8 @@ class BatchCertifier {
   const TubeMpc& mpc() const { return *mpc_; }
 
   void Reset(std::optional<int> env) {
+    py::gil_scoped_release release;  // never wait for the mutex while holding the GIL
+    const std::lock_guard<std::mutex> lock(mutex_);
     if (!certifier_) return;
     if (env) {
       if (*env < 0 || *env >= certifier_->num_envs())
@@ -76,7 +80,8 @@ class BatchCertifier {
     py::array_t<std::int32_t> status(B), qp(B), iterations(B), plan_age(B);
     py::array_t<bool> fast_path(B), leader_outside_bounds(B), backup_guaranteed(B);
     {
-      py::gil_scoped_release release;
+      py::gil_scoped_release release;  // first: a thread holding the mutex may be waiting for the GIL
+      const std::lock_guard<std::mutex> lock(mutex_);
       if (!stateful_) {
         if (!certifier_ || certifier_->num_envs() != B) Resize(B);
         certifier_->ResetAll();  // every row from a fresh state
@@ -127,6 +132,7 @@ class BatchCertifier {
     if (stateful_) throw py::value_error("a timing of independent rows needs a Certifier without num_envs");
     if (calls < 1) throw py::value_error("calls: expected at least 1");
     py::gil_scoped_release release;
+    const std::lock_guard<std::mutex> lock(mutex_);
     const int B = static_cast<int>(x.shape(0));
     if (!certifier_ || certifier_->num_envs() != B) Resize(B);
     FillRequests(x, u, use_rl, ap, v_c, has_vc);
@@ -157,6 +163,9 @@ class BatchCertifier {
   }
 
   std::shared_ptr<const TubeMpc> mpc_;
+  // Guards everything below (the certifier, its per-row states, the request and result
+  // buffers): two threads certifying at once would resize and overwrite them under each other.
+  std::mutex mutex_;
   int threads_;
   bool stateful_;
   std::unique_ptr<Certifier> certifier_;
@@ -174,6 +183,7 @@ void BindCertifier(py::module_& m) {
            py::arg("config"), py::arg("num_envs") = py::none())
       .def_property_readonly("horizon", &BatchCertifier::horizon)
       .def_property_readonly("num_envs", &BatchCertifier::num_envs)
+      .def_property_readonly("needs_v_c", [](const BatchCertifier& c) { return c.mpc().NeedsCavSpeed(); })
       .def_property_readonly("K", [](const BatchCertifier& c) { return std::vector<double>{c.mpc().K()(0), c.mpc().K()(1)}; })
       .def("reset", &BatchCertifier::Reset, py::arg("env") = py::none())
       .def("certify", &BatchCertifier::Certify, py::arg("x"), py::arg("u_rl"), py::arg("use_rl"), py::arg("a_pred"),

@@ -22,11 +22,15 @@ class Certifier:
         masked rows.
       a_pred: [B, M] predicted PV accelerations a_p(0..M-1 | k) in m/s^2, M <= horizon
         (missing entries are 0, as missing ap_ columns of the CLI); None: all 0.
-      v_c: [B] CAV speeds v_c in m/s (the CLI's optional v_c column), or None: unknown for
-        every row. Known, they enable the first-step stop row u_s >= -v_c/tau, the
-        standstill-aware preview (leader speed v_c + x2) and the brake backup's guarantee check,
-        exactly as in `ecodrive certify`. A numpy masked array marks rows whose speed is
-        unknown (an empty CLI cell).
+      v_c: [B] CAV speeds v_c in m/s (the CLI's optional v_c column; obs[:, 3] of a scenario-C
+        VecEnv). Known, they enable the first-step stop row u_s >= -v_c/tau, the
+        standstill-aware preview (leader speed v_c + x2), the brake backup's input and
+        guarantee check and the brake-savable row, exactly as in `ecodrive certify`. Required
+        (ValueError without it) when the config's formulation uses it: mpc.stop_aware,
+        mpc.backup = brake or mpc.brake_savable (the default formulation does); None is
+        accepted only by a formulation that needs no speed (the paper's). A numpy masked
+        array marks rows whose speed is unknown (an empty CLI cell): those rows are certified
+        without the rows above, explicitly.
       on_invalid: "raise" -- a NaN/inf in a used input raises ValueError naming the row;
         "status" -- the row is certified as invalid input (status "invalid_input", u = K x
         clipped to U, as the C++ certifier does).
@@ -45,6 +49,8 @@ class Certifier:
             raise ValueError(f"num_envs: expected None or an integer >= 1, got {num_envs!r}")
         self._core = _core.Certifier(self.config, None if num_envs is None else int(num_envs))
         self.horizon = self._core.horizon
+        # Whether the formulation uses the CAV speed (TubeMpc::NeedsCavSpeed): certify needs v_c.
+        self.needs_v_c = self._core.needs_v_c
         self.num_envs = self._core.num_envs
         self.status_names = np.array(_core.certification_status_names())
         self.qp_names = np.array(_core.qp_outcome_names())
@@ -95,6 +101,12 @@ class Certifier:
                                  f"N = {self.horizon}")
         has_vc = np.zeros(B, dtype=bool)
         vc = np.zeros(B)
+        if v_c is None and self.needs_v_c:
+            mpc = {k: self.config[f"mpc.{k}"] for k in ("stop_aware", "backup", "brake_savable")}
+            raise ValueError(f"v_c: this config's formulation needs the CAV speed of every row (mpc.stop_aware = "
+                             f"{mpc['stop_aware']}, mpc.backup = {mpc['backup']}, mpc.brake_savable = "
+                             f"{mpc['brake_savable']}); pass v_c=[B] speeds in m/s (obs[:, 3] of a scenario-C "
+                             f"VecEnv), or a numpy masked array to mark rows whose speed is unknown")
         if v_c is not None:
             has_vc[:] = True
             if isinstance(v_c, np.ma.MaskedArray):

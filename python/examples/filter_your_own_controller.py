@@ -5,9 +5,10 @@ is certified by ecodrive's tube MPC before it reaches the car.
     PYTHONPATH=build/python /usr/bin/python3 python/examples/filter_your_own_controller.py \
         --config configs/quick_train.yaml --episodes 4
 
-Each step: read the measured car-following states x(k) and the PV acceleration predictions
-from the environment, ask the controller for u, certify u with ecodrive.Certifier (one row
-per env, each env's plan kept across steps), apply the certified u_s. The same loop is what
+Each step: read the measured car-following states x(k), the PV acceleration predictions and
+the CAV speed v_c from the environment, ask the controller for u, certify u with
+ecodrive.Certifier (one row per env, each env's plan kept across steps), apply the certified
+u_s. The same loop is what
 VecEnv(certified=True) does inside C++; the script checks that both give the same actions.
 """
 
@@ -18,11 +19,19 @@ import numpy as np
 import ecodrive
 
 
+def split_observation(obs):
+    """(s_pc m, v_p - v_c m/s, v_c m/s) from the raw observation: [s_pc, s_ch, v_p - v_c, v_c,
+    v_h] in scenario C, [s_pc, v_p - v_c, v_c] in scenarios A and B."""
+    if obs.shape[1] == 5:
+        return obs[:, 0], obs[:, 2], obs[:, 3]
+    return obs[:, 0], obs[:, 1], obs[:, 2]
+
+
 def my_controller(obs, time_gap=1.0, standstill=5.0):
-    """A constant-time-gap ACC on the raw observation [s_pc, s_ch, v_p - v_c, v_c, v_h]:
-    drive the gap to standstill + time_gap * v_c, damp the relative speed. Aggressive on
-    purpose (short gap), so the certifier has something to correct."""
-    s_pc, dv, v_c = obs[:, 0], obs[:, 2], obs[:, 3]
+    """A constant-time-gap ACC: drive the gap to standstill + time_gap * v_c, damp the
+    relative speed. Aggressive on purpose (short gap), so the certifier has something to
+    correct."""
+    s_pc, dv, v_c = split_observation(obs)
     return 0.45 * (s_pc - standstill - time_gap * v_c) + 0.9 * dv
 
 
@@ -41,7 +50,8 @@ def run(config, num_envs=4, episodes=4, seed=None):
         u = my_controller(obs)
         x = env.car_following_states()  # measured x(k) = [x1 m, x2 m/s]
         a_pred = env.leader_predictions()  # a_p(0..N-1 | k), what the certifier needs
-        u_safe, status, _ = certifier.certify(x, u, a_pred)
+        v_c = split_observation(obs)[2]  # the CAV speed: the stop row, standstill preview, brake backup
+        u_safe, status, _ = certifier.certify(x, u, a_pred, v_c=v_c)
         obs, reward, terminated, truncated, info = env.step(u_safe)
         # The built-in certified environment, driven by the same controller.
         ref_obs, _, _, _, ref_info = reference.step(my_controller(ref_obs))

@@ -23,6 +23,16 @@ def test_filter_your_own_controller_equals_the_certified_vec_env():
     assert stats["violations"] == 0 and stats["collisions"] == 0
 
 
+def test_filter_your_own_controller_on_the_default_config():
+    """The embedded defaults (N = 50, the safe formulation, 300-step episodes): the loop in
+    Python, which passes the CAV speed, applies exactly what VecEnv(certified=True) applies."""
+    config = ecodrive.load_config(None)
+    stats = filter_your_own_controller.run(config, num_envs=2, episodes=1)
+    assert stats["same_as_certified_vec_env"] is True
+    assert sum(stats["statuses"].values()) == stats["steps"] == 2 * config["world.episode_steps"]
+    assert stats["collisions"] == 0
+
+
 def test_td3_example_trains_and_exports_a_policy_the_cli_runs(ecodrive_bin, tmp_path):
     torch.set_num_threads(1)
     config = ecodrive.load_config(QUICK_CONFIG)
