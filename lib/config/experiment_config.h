@@ -7,6 +7,7 @@
 #include "lib/config/bounds.h"
 #include "lib/config/cosim_config.h"
 #include "lib/config/eval_config.h"
+#include "lib/config/falsify_config.h"
 #include "lib/config/mpc_config.h"
 #include "lib/config/td3_config.h"
 #include "lib/config/train_config.h"
@@ -26,6 +27,7 @@ struct ExperimentConfig {
   TrainConfig train;
   EvalConfig eval;  ///< `ecodrive evaluate`
   CosimConfig cosim;  ///< `ecodrive cosim` (SUMO co-simulation)
+  FalsifyConfig falsify;  ///< `ecodrive falsify`
 
   template <class V>
   void Visit(V& v) {
@@ -38,6 +40,7 @@ struct ExperimentConfig {
     v.Field("train", train);
     v.Field("eval", eval);
     v.Field("cosim", cosim);
+    v.Field("falsify", falsify);
   }
 };
 

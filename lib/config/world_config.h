@@ -58,6 +58,14 @@ struct DisturbanceConfig {
   double prediction_bound = 0.2;   ///< truncation n_p of Δa_p, m/s²
   double measurement_bound_s = 0.1;  ///< b_s of Δs ~ U[−b_s, b_s], m
   double measurement_bound_v = 0.2;  ///< b_v of Δv ~ U[−b_v, b_v], m/s
+  /// Where the PV noise Δ_p = [Δs, Δv] enters. "transition" (SPEC §3, the paper): the PV's own
+  /// motion, x_p(k+1) = A (x_p + Δ_p) + B a_p, so a stopped PV moves by up to b_s + τ b_v per
+  /// step. Otherwise the PV moves exactly by its profile and Δ_p enters only what the CAV
+  /// measures (observation, car-following state x; the true gap decides collisions):
+  /// "measurement" (Δ_p drawn as for transition), "measurement_vertices" (each component at
+  /// ±its bound, the sign of that draw), "measurement_optimistic" (+b_s, +b_v at every step:
+  /// the CAV sees a larger gap and a faster leader than the truth; the falsifier's worst sign).
+  std::string pv_noise = "transition";
   double hdv_sigma = 0.1;          ///< σ of the HDV multiplicative noise Δa_h
   double hdv_bound = 0.05;         ///< truncation of Δa_h
   /// true: the noise above may exceed the MPC's W (mpc.disturbance_bound) on purpose, a
@@ -72,6 +80,8 @@ struct DisturbanceConfig {
     v.Field("prediction_bound", prediction_bound, NonNegative());
     v.Field("measurement_bound_s", measurement_bound_s, NonNegative());
     v.Field("measurement_bound_v", measurement_bound_v, NonNegative());
+    v.Choice("pv_noise", pv_noise,
+             {"transition", "measurement", "measurement_vertices", "measurement_optimistic"});
     v.Field("hdv_sigma", hdv_sigma, NonNegative());
     v.Field("hdv_bound", hdv_bound, NonNegative());
     v.Field("beyond_mpc_bound", beyond_mpc_bound);

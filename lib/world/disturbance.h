@@ -29,6 +29,21 @@ PvNoise SamplePvNoise(Rng& rng, const DisturbanceConfig& c) {
   return n;
 }
 
+/// Whether world.disturbance.pv_noise puts Δ_p into the CAV's measurement (not the PV's motion).
+inline bool PvNoiseInMeasurement(const DisturbanceConfig& c) { return c.pv_noise != "transition"; }
+
+/// The measurement error of a measurement mode from the step's draw n (SamplePvNoise):
+/// "measurement" n itself, "measurement_vertices" each component at ±its bound with the sign
+/// of n, "measurement_optimistic" (+b_s, +b_v). Zero when disturbances are disabled.
+inline PvNoise MeasurementError(const PvNoise& n, const DisturbanceConfig& c) {
+  if (!c.enabled) return {};
+  if (c.pv_noise == "measurement_vertices")
+    return {n.ds >= 0.0 ? c.measurement_bound_s : -c.measurement_bound_s,
+            n.dv >= 0.0 ? c.measurement_bound_v : -c.measurement_bound_v};
+  if (c.pv_noise == "measurement_optimistic") return {c.measurement_bound_s, c.measurement_bound_v};
+  return n;
+}
+
 /// The factor (1 + Δa_h), Δa_h ~ N(0, σ_h²) truncated to [−n_h, n_h], that multiplies the
 /// HDV's IDM acceleration (1 without drawing when disturbances are disabled).
 template <class Rng>

@@ -55,6 +55,9 @@ VecWorld::VecWorld(const WorldConfig& config, LeaderPoolPtr pool, const WorldOpt
   for (auto* v : {&s_p_, &v_p_, &s_c_, &v_c_, &s_h_, &v_h_, &T_, &return_, &min_gap_pc_, &min_gap_ch_,
                   &abs_T_err_})
     v->assign(n, 0.0);
+  noise_in_measurement_ = PvNoiseInMeasurement(config.disturbance);
+  measured_ds_.assign(n, 0.0);
+  measured_dv_.assign(n, 0.0);
   k_.assign(n, 0);
   profile_.assign(n, 0);
   episode_.assign(n, 0);
@@ -87,6 +90,11 @@ void VecWorld::ResetEnv(int env, const EnvResetOptions& o) {
   if (std::isnan(T)) {
     T = config_.drivers.sample ? T_values_[static_cast<std::size_t>(UniformIndex(rng, static_cast<int>(T_values_.size())))]
                                : config_.idm.time_headway;
+  }
+  if (noise_in_measurement_) {
+    const PvNoise error = MeasurementError(SamplePvNoise(rng, config_.disturbance), config_.disturbance);
+    measured_ds_[e] = error.ds;
+    measured_dv_[e] = error.dv;
   }
   const auto& init = config_.initial;
   const double gap_pc = std::isnan(o.gap_pc) ? init.gap_pc : o.gap_pc;
@@ -131,19 +139,26 @@ void VecWorld::ResetEnv(int env, const EnvResetOptions& o) {
   ended_by_collision_[e] = 0;
 }
 
+VehicleState VecWorld::MeasuredPv(std::size_t e) const {
+  // Without a measurement mode the truth itself (no + 0.0, which would turn −0.0 into 0.0).
+  if (!noise_in_measurement_) return {s_p_[e], v_p_[e]};
+  return {s_p_[e] + measured_ds_[e], v_p_[e] + measured_dv_[e]};
+}
+
 void VecWorld::WriteObservation(std::size_t e, double* out) const {
+  const VehicleState p = MeasuredPv(e);
   if (scenario_ == 'A') {
-    out[0] = s_p_[e] - s_h_[e];
-    out[1] = v_p_[e] - v_h_[e];
+    out[0] = p.s - s_h_[e];
+    out[1] = p.v - v_h_[e];
     out[2] = v_h_[e];
   } else if (scenario_ == 'B') {
-    out[0] = s_p_[e] - s_c_[e];
-    out[1] = v_p_[e] - v_c_[e];
+    out[0] = p.s - s_c_[e];
+    out[1] = p.v - v_c_[e];
     out[2] = v_c_[e];
   } else {
-    out[0] = s_p_[e] - s_c_[e];
+    out[0] = p.s - s_c_[e];
     out[1] = s_c_[e] - s_h_[e];
-    out[2] = v_p_[e] - v_c_[e];
+    out[2] = p.v - v_c_[e];
     out[3] = v_c_[e];
     out[4] = v_h_[e];
   }
@@ -166,8 +181,9 @@ void VecWorld::Observation(int env, double* out) const { WriteObservation(Idx(en
 
 Eigen::Vector2d VecWorld::CarFollowingState(int env) const {
   const std::size_t e = Idx(env);
-  if (scenario_ == 'A') return model_.State(s_p_[e], v_p_[e], s_h_[e], v_h_[e]);
-  return model_.State(s_p_[e], v_p_[e], s_c_[e], v_c_[e]);
+  const VehicleState p = MeasuredPv(e);
+  if (scenario_ == 'A') return model_.State(p.s, p.v, s_h_[e], v_h_[e]);
+  return model_.State(p.s, p.v, s_c_[e], v_c_[e]);
 }
 
 void VecWorld::PredictLeaderAcceleration(int env, int horizon, double* out) const {
@@ -224,7 +240,8 @@ void VecWorld::Step(const double* u_applied, StepBatch* out, const std::uint8_t*
     const VehicleState lead0 = has_cav ? c0 : p0;
     // The PV's follower, whose car-following state x is reported: the CAV, or the HDV in A.
     const VehicleState follower0 = has_cav ? c0 : h0;
-    info.x_before = model_.State(p0.s, p0.v, follower0.s, follower0.v);
+    const VehicleState measured0 = MeasuredPv(e);
+    info.x_before = model_.State(measured0.s, measured0.v, follower0.s, follower0.v);
     abs_T_err_[e] += std::abs(est_[e].estimate - T_[e]);
 
     // Random draws, always in this order.
@@ -252,7 +269,7 @@ void VecWorld::Step(const double* u_applied, StepBatch* out, const std::uint8_t*
     info.a_h_estimated = idm_.Acceleration(est_[e].estimate, h0.v, gap_h, dv_h);
     const VehicleState h1 = StepVehicle(h0, info.a_h, tau);
     // PV.
-    const VehicleState p1 = StepPv(p0, info.a_p, pv_noise, tau);
+    const VehicleState p1 = StepPv(p0, info.a_p, noise_in_measurement_ ? PvNoise{} : pv_noise, tau);
 
     // Rewards (energy terms on step k, gap terms on the state after the step).
     info.terms = RewardTerms();
@@ -272,8 +289,14 @@ void VecWorld::Step(const double* u_applied, StepBatch* out, const std::uint8_t*
     s_p_[e] = p1.s; v_p_[e] = p1.v;
     s_h_[e] = h1.s; v_h_[e] = h1.v;
     if (has_cav) { s_c_[e] = c1.s; v_c_[e] = c1.v; }
+    if (noise_in_measurement_) {
+      const PvNoise error = MeasurementError(pv_noise, dist);
+      measured_ds_[e] = error.ds;
+      measured_dv_[e] = error.dv;
+    }
     const VehicleState follower1 = has_cav ? c1 : h1;
-    info.x_after = model_.State(p1.s, p1.v, follower1.s, follower1.v);
+    const VehicleState measured1 = MeasuredPv(e);
+    info.x_after = model_.State(measured1.s, measured1.v, follower1.s, follower1.v);
     info.gap_pc = p1.s - follower1.s;
     info.gap_ch = has_cav ? c1.s - h1.s : kNaN;
     info.collision = info.gap_pc <= collision_gap;
@@ -352,6 +375,10 @@ void VecWorld::Save(std::ostream& out) const {
   io::WriteVector(out, ended_by_collision_);
   io::WriteVector(out, acc_c_);
   io::WriteVector(out, acc_h_);
+  if (noise_in_measurement_) {  // only then: the transition-mode state keeps its bytes
+    io::WriteVector(out, measured_ds_);
+    io::WriteVector(out, measured_dv_);
+  }
   for (std::size_t e = 0; e < rng_.size(); ++e) {
     io::WriteEngine(out, rng_[e]);
     est_[e].Save(out);
@@ -385,6 +412,10 @@ void VecWorld::Load(std::istream& in) {
   io::ReadVector(in, &ended_by_collision_, kState);
   io::ReadVector(in, &acc_c_, kState);
   io::ReadVector(in, &acc_h_, kState);
+  if (noise_in_measurement_) {
+    io::ReadVector(in, &measured_ds_, kState);
+    io::ReadVector(in, &measured_dv_, kState);
+  }
   for (std::size_t e = 0; e < rng_.size(); ++e) {
     io::ReadEngine(in, &rng_[e], kState);
     est_[e].Load(in);
@@ -392,7 +423,8 @@ void VecWorld::Load(std::istream& in) {
   const std::size_t count = rng_.size();
   bool sizes_ok = k_.size() == count && profile_.size() == count && episode_.size() == count &&
                   collisions_.size() == count && collisions_ch_.size() == count &&
-                  ended_by_collision_.size() == count && acc_c_.size() == count && acc_h_.size() == count;
+                  ended_by_collision_.size() == count && acc_c_.size() == count && acc_h_.size() == count &&
+                  measured_ds_.size() == count && measured_dv_.size() == count;
   for (const auto* v : {&s_p_, &v_p_, &s_c_, &v_c_, &s_h_, &v_h_, &T_, &return_, &min_gap_pc_, &min_gap_ch_,
                         &abs_T_err_})
     sizes_ok = sizes_ok && v->size() == count;

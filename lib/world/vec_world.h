@@ -16,6 +16,7 @@
 #include "lib/world/leader_profile.h"
 #include "lib/world/reward.h"
 #include "lib/world/time_headway_estimator.h"
+#include "lib/world/vehicle.h"
 
 namespace ecodrive {
 
@@ -110,7 +111,10 @@ struct StepBatch {
 /// One transition (env e, step k):
 ///  1. CAV: u_eff = max(u_applied[e], −v_c/τ) (stop clamp), x_c ← A x_c + B u_eff.
 ///  2. HDV: a_h = (1 + Δa_h) f_IDM(T, v_h, s_ch, v_h − v_c), stop-clamped, x_h ← A x_h + B a_h.
-///  3. PV: x_p ← A (x_p + Δ_p) + B a_p(k) (StepPv).
+///  3. PV: x_p ← A (x_p + Δ_p) + B a_p(k) (StepPv). With a measurement mode of
+///     world.disturbance.pv_noise the PV moves by its profile alone (Δ_p = 0 in StepPv) and
+///     MeasurementError(Δ_p) is what the CAV's measurement of the PV at k+1 is off by
+///     (at reset the error is drawn after the profile and T draws).
 ///  4. T̂ update from (v_h(k), s_ch(k), v_c(k), v_h(k+1)).
 ///  5. r_c from P(v_c(k), u_eff), r_h from P(v_h(k), â_h(k)) with â_h = f_IDM(T̂(k), …);
 ///     r_t, r_s and the collision check on the state after the step (k+1).
@@ -144,7 +148,9 @@ class VecWorld {
   /// Writes env `env`'s observation to out[0..dim−1].
   void Observation(int env, double* out) const;
 
-  /// x(k) = [s_pc − h v_c − d0, v_p − v_c] that the CAV measures (A: of the HDV).
+  /// x(k) = [s_pc − h v_c − d0, v_p − v_c] that the CAV measures (A: of the HDV). With a
+  /// measurement mode of world.disturbance.pv_noise, s_p and v_p carry the measurement
+  /// error (as do the observation and StepInfo::x_before / x_after); State() is the truth.
   Eigen::Vector2d CarFollowingState(int env) const;
   /// ā_p(0..N−1 | k) written to out[0..N−1] (DisturbanceConfig::predictor). Deterministic:
   /// derived from (env stream, episode serial, k), so repeated calls agree and asking for
@@ -180,6 +186,8 @@ class VecWorld {
 
  private:
   std::size_t Idx(int env) const;
+  /// The PV as the follower measures it (the truth unless pv_noise is a measurement mode).
+  VehicleState MeasuredPv(std::size_t e) const;
   void WriteObservation(std::size_t e, double* out) const;
   EpisodeSummary Summarise(std::size_t e) const;
 
@@ -198,6 +206,8 @@ class VecWorld {
   std::vector<std::uint64_t> stream_seed_;  // constant
   std::vector<std::mt19937_64> rng_;
   std::vector<double> s_p_, v_p_, s_c_, v_c_, s_h_, v_h_, T_;
+  bool noise_in_measurement_ = false;           ///< world.disturbance.pv_noise != transition
+  std::vector<double> measured_ds_, measured_dv_;  ///< its current measurement error (else 0)
   std::vector<int> k_, profile_;
   std::vector<std::uint64_t> episode_;
   std::vector<TimeHeadwayEstimatorState> est_;
