@@ -14,6 +14,7 @@ void RegisterCertifyCommand(CLI::App& app);
 void RegisterTrainCommand(CLI::App& app);
 void RegisterExportCommand(CLI::App& app);
 void RegisterSweepCommand(CLI::App& app);
+void RegisterFalsifyCommand(CLI::App& app);
 #ifdef ECODRIVE_HAVE_SUMO
 void RegisterCosimCommand(CLI::App& app);
 #endif

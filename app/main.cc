@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   ecodrive::app::RegisterTrainCommand(app);
   ecodrive::app::RegisterExportCommand(app);
   ecodrive::app::RegisterSweepCommand(app);
+  ecodrive::app::RegisterFalsifyCommand(app);
 #ifdef ECODRIVE_HAVE_SUMO
   ecodrive::app::RegisterCosimCommand(app);
 #endif
