@@ -33,8 +33,12 @@ std::string FalsifyArm::Label() const {
   return o.str();
 }
 
-bool FalsifyOutcome::any_collision() const {
-  return std::any_of(candidates.begin(), candidates.end(), [](const FalsifyCandidate& c) { return c.result.collision; });
+bool FalsifyOutcome::any_collision() const { return first_collision() >= 0; }
+
+int FalsifyOutcome::first_collision() const {
+  for (std::size_t j = 0; j < candidates.size(); ++j)
+    if (candidates[j].result.collision) return static_cast<int>(j);
+  return -1;
 }
 
 struct Falsifier::Arm {
@@ -129,19 +133,21 @@ FalsifyOutcome Falsifier::Run(const std::function<void(const FalsifyCandidate&, 
   out.bounds = bounds_;
   const auto seed = static_cast<std::uint64_t>(f.seed);
   auto record = [&](FalsifyCandidate c) -> const FalsifyCandidate& {
+    c.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     out.candidates.push_back(std::move(c));
     if (progress) progress(out.candidates.back(), static_cast<int>(out.candidates.size()));
     return out.candidates.back();
   };
 
-  // Random search: arms round-robin, families in turn, θ uniform.
+  // Random search: families round-robin, arms in turn (every arm x family pair once in
+  // each block of A·F candidates), θ uniform.
   const int A = static_cast<int>(arms_.size()), F = static_cast<int>(f.families.size());
   for (int i = 0; i < f.random_candidates; ++i) {
-    const std::string& family = f.families[static_cast<std::size_t>((i / A) % F)];
+    const std::string& family = f.families[static_cast<std::size_t>(i % F)];
     std::mt19937_64 rng(StreamSeed(seed, static_cast<std::uint64_t>(i)));
     std::vector<double> theta(static_cast<std::size_t>(FamilyParameterCount(family) + kStartParameters));
     for (double& t : theta) t = Uniform01(rng);
-    record(Evaluate(i % A, family, std::move(theta), StreamSeed(seed ^ 0x5eedULL, static_cast<std::uint64_t>(i)),
+    record(Evaluate((i / F) % A, family, std::move(theta), StreamSeed(seed ^ 0x5eedULL, static_cast<std::uint64_t>(i)),
                     "random", i));
   }
 

@@ -35,6 +35,7 @@ struct FalsifyCandidate {
   std::string origin;           ///< "random", "improve_gap", "improve_x"
   StartState start;
   CaseRobustness result;
+  double elapsed_s = 0.0;       ///< wall time from the start of the search to the end of this case
 };
 
 /// What the search did.
@@ -47,6 +48,8 @@ struct FalsifyOutcome {
   int improvements_gap = 0, improvements_x = 0;  ///< accepted hill-climbing steps
   double seconds = 0.0;         ///< wall time of the search
   bool any_collision() const;
+  /// Index of the first candidate with a collision (−1: none).
+  int first_collision() const;
 };
 
 class Falsifier {

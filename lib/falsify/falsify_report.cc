@@ -40,14 +40,14 @@ std::string CandidateLine(const FalsifyOutcome& o, const FalsifyCandidate& c) {
 
 std::string CandidatesCsv(const FalsifyOutcome& o) {
   std::ostringstream s;
-  s << "index,origin,controller,predictor,noise,d0,family,theta,seed,gap0_m,v_c0_mps,v_p0_mps,min_gap_m,"
+  s << "index,origin,elapsed_s,controller,predictor,noise,d0,family,theta,seed,gap0_m,v_c0_mps,v_p0_mps,min_gap_m,"
        "min_gap_step,gap_robustness_m,collision,x_excursion,steps,certified_steps,certified_in_W,w_outside_W\n";
   for (const auto& c : o.candidates) {
     const FalsifyArm& a = o.arms[static_cast<std::size_t>(c.arm)];
     std::string theta;
     for (double t : c.theta) theta += (theta.empty() ? "" : ";") + Exact(t);
     const CaseRobustness& r = c.result;
-    s << c.index << "," << c.origin << "," << a.controller << "," << a.predictor << "," << a.noise << "," << a.d0
+    s << c.index << "," << c.origin << "," << Num(c.elapsed_s, 6) << "," << a.controller << "," << a.predictor << "," << a.noise << "," << a.d0
       << "," << c.family << "," << theta << "," << c.seed << "," << Exact(c.start.gap) << "," << Exact(c.start.v_c)
       << "," << Exact(c.start.v_p) << "," << Exact(r.min_gap) << "," << r.min_gap_step << ","
       << Exact(r.gap_robustness) << "," << (r.collision ? 1 : 0) << "," << Exact(r.x_excursion) << "," << r.steps
@@ -103,13 +103,24 @@ std::string SummaryMarkdown(const Falsifier& f, const FalsifyOutcome& o, const s
   s << "## How hard it looked\n"
     << "- " << o.arms.size() << " arms (controller × predictor × noise × d0), families:";
   for (const auto& fam : fc.families) s << " " << fam;
+  std::map<std::string, int> per_family;
+  for (const auto& c : o.candidates) ++per_family[c.family];
+  s << " (candidates:";
+  for (const auto& [family, n] : per_family) s << " " << family << " " << n;
+  s << ")";
   s << "\n- " << o.candidates.size() << " candidates: " << CountOrigin(o, "random") << " random, "
     << CountOrigin(o, "improve_gap") << " improving the worst gap (" << o.improvements_gap << " accepted), "
     << CountOrigin(o, "improve_x") << " improving the worst X excursion (" << o.improvements_x << " accepted)\n"
     << "- " << Num(o.seconds, 4) << " s wall time, one thread\n\n";
   int collisions = 0;
   for (const auto& c : o.candidates) collisions += c.result.collision ? 1 : 0;
-  s << "## Found\n- candidates with a collision: " << collisions << "\n";
+  s << "## Found\n- candidates with a collision: " << collisions;
+  if (o.first_collision() >= 0) {
+    const FalsifyCandidate& first = o.candidates[static_cast<std::size_t>(o.first_collision())];
+    s << "; the first is candidate " << first.index << " (" << first.origin << "), found after " << Num(first.elapsed_s, 4)
+      << " s";
+  }
+  s << "\n";
   if (o.worst_gap >= 0)
     s << "- worst gap: " << CandidateLine(o, o.candidates[static_cast<std::size_t>(o.worst_gap)]) << "\n";
   if (o.worst_x >= 0)

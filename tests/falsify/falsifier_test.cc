@@ -5,7 +5,14 @@
 #include <gtest/gtest.h>
 
 #include "lib/config/config_loader.h"
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
 #include "lib/falsify/falsifier.h"
+#include "lib/falsify/falsify_report.h"
+#include "lib/world/leader_loaders.h"
 
 namespace ecodrive {
 namespace {
@@ -41,6 +48,24 @@ TEST(Falsifier, NegativeControlInvariantOffFindsACollision) {
   EXPECT_TRUE(o.any_collision());
   // A collision is a gap <= collision_gap, i.e. a robustness <= −margin.
   EXPECT_LE(WorstGapRobustness(o), -c.mpc.brake_savable_margin);
+  const int first = o.first_collision();
+  ASSERT_GE(first, 0);
+  for (int j = 0; j < first; ++j) EXPECT_FALSE(o.candidates[static_cast<std::size_t>(j)].result.collision);
+
+  // The report: one CSV row per candidate; the worst profile replays through the drive-cycle
+  // loader (what eval.leader_files reads) with the same speeds and accelerations.
+  const std::string csv = CandidatesCsv(o);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), o.candidates.size() + 1);
+  const LeaderProfile worst = f.ProfileOf(o.candidates[static_cast<std::size_t>(o.worst_gap)]);
+  const std::string path = ::testing::TempDir() + "/falsify_worst_gap.csv";
+  std::ofstream(path) << LeaderProfileCsv(worst);
+  const LeaderProfile replayed = LoadDriveCycle(path, worst.tau);
+  std::remove(path.c_str());
+  ASSERT_EQ(replayed.size(), worst.size());
+  for (int k = 0; k < worst.size(); ++k) {
+    EXPECT_NEAR(replayed.Speed(k), worst.Speed(k), 1e-12) << k;
+    EXPECT_NEAR(replayed.Accel(k), worst.Accel(k), 1e-10) << k;
+  }
 }
 
 TEST(Falsifier, NegativeControlLeaderBeyondTheBoundFindsACollisionWithTheInvariantOn) {
