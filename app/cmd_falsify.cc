@@ -83,8 +83,12 @@ void RunFalsify(const FalsifyOptions& o) {
     const std::string file = "drive_cycles/" + name + ".csv";
     WriteFileAtomically(out / file, LeaderProfileCsv(falsifier.ProfileOf(c)));
     const std::string controller = outcome.arms[static_cast<std::size_t>(c.arm)].controller;
+    std::string run_overrides;  // this run's own (e.g. mpc.brake_savable=false); falsify.* do not matter there
+    for (const auto& set : o.config.overrides)
+      if (set.rfind("falsify.", 0) != 0) run_overrides += " --set '" + set + "'";
     replay += "- `" + file + "` (candidate " + std::to_string(c.index) + ", " + controller + "): `ecodrive evaluate " +
-              o.config.path + " --data-dir " + o.out + " --out EVAL_DIR " + ReplayOverrides(falsifier, c, file) +
+              o.config.path + " --data-dir " + o.out + " --out EVAL_DIR" + run_overrides + " " +
+              ReplayOverrides(falsifier, c, file) +
               " --set 'eval.controllers=[" +
               (controller.rfind("adversarial", 0) == 0 ? std::string("rmpc") : controller) + "]'`" +
               (controller.rfind("adversarial", 0) == 0
