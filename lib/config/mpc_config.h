@@ -34,9 +34,11 @@ struct MpcConfig {
   double r_l = 50.0;            ///< weight pulling ū₀ (paper) or u_s (min_intervention) towards the RL action
   /// Cost of the certification QP with an RL action: "paper" (SPEC §9: R_l(ū₀ − u_L)² plus
   /// the RMPC's tracking cost; the applied u_s = ū₀ + K(x − x̄₀) can be far from u_L) or
-  /// "min_intervention" (a safety filter: R_l(u_s − u_L)² plus intervention_regularizer
-  /// times the tracking cost of the plan whose applied input is u_L, so u_s = u_L whenever
-  /// the constraints allow; lib/safety/tube_qp.h). The pure RMPC always uses the paper's cost.
+  /// "min_intervention" (a safety filter: u_s = u_L whenever some feasible plan applies u_L,
+  /// else the closest achievable input; the QP R_l(u_s − u_L)² plus intervention_regularizer
+  /// times the tracking cost of the plan whose applied input is u_L, lib/safety/tube_qp.h,
+  /// then a second solve where that QP misses u_L, lib/safety/exact_intervention.h). The pure
+  /// RMPC always uses the paper's cost.
   std::string objective = "paper";
   /// ρ of the min_intervention regulariser (> 0; small: it only shapes the plan).
   double intervention_regularizer = 1e-3;

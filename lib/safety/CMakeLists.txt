@@ -7,6 +7,7 @@ add_library(ecodrive_safety
   tube_qp.cc
   staged_rows.cc
   dual_active_set.cc
+  exact_intervention.cc
   ipopt_qp_solver.cc
   tube_mpc.cc
   thread_pool.cc

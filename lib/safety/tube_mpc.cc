@@ -10,6 +10,7 @@
 
 #include "lib/core/binary_io.h"
 #include "lib/safety/brake_backup.h"
+#include "lib/safety/exact_intervention.h"
 #include "lib/safety/ipopt_qp_solver.h"
 #include "lib/safety/staged_rows.h"
 
@@ -403,6 +404,9 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
                         mode == Mode::kConfigured ? state : nullptr,
                         /*polish=*/mode == Mode::kConfigured, ws, &res, &z);
   }
+  if (solved && with_rl && qp.objective.min_intervention)  // u_s = u_L where achievable (exact_intervention.h)
+    res.iterations += MakeInterventionExact(qp, &ws.inst_, u_pull - K().dot(request.x), ws.dres_.active,
+                                            das_options_, &ws.das_, &z).iterations;
 
   if (solved) {
     res.status = rl_invalid ? CertificationStatus::kInvalidInput : CertificationStatus::kCertified;

@@ -11,9 +11,11 @@
 /// input u_s = a z + K x(k), a = [−K, 1, 0…]:
 ///   R_l (u_s − u_L)² + ρ J_p(P z + e_{u0} t),   t = u_L − K x(k),  P = I − e_{u0} aᵀ.
 /// P z + e_{u0} t is the same plan with ū_0 moved so that its applied input is u_L, so the
-/// regulariser (ρ = mpc.intervention_regularizer) does not depend on u_s: whenever the
-/// constraints allow it, u_s = u_L exactly; it makes H positive definite and chooses the
-/// paper's plan among those applying u_L. Then f = ρPᵀF_a ā + t (ρPᵀH_p e − 2R_l a).
+/// regulariser (ρ = mpc.intervention_regularizer) does not depend on u_s: where no active
+/// row involves u_s, u_s = u_L exactly; it makes H positive definite and chooses the
+/// paper's plan among those applying u_L. (Where such a row is active this optimum can miss
+/// u_L: exact_intervention.h makes the applied input exact.) Then
+/// f = ρPᵀF_a ā + t (ρPᵀH_p e − 2R_l a).
 /// and all constraints become G z ≤ h, h = h0 + H_a ā + H_x x(k), with rows
 ///   [X̄ rows of x̄_i, i = 0..N−1] [ū_i ≤ ū_max, −ū_i ≤ −ū_min] [X_f rows of x̄_N] [tube rows]
 ///   [stop row, if mpc.stop_aware] [savable row, if mpc.brake_savable]

@@ -175,8 +175,10 @@ TEST_F(MinInterventionTest, SmallActionsNearTheReferenceAreAppliedExactly) {
 
 TEST_F(MinInterventionTest, KktOfTheInputBoundCase) {
   // At the reference, the RL action above Ū's bound: ū₀ ≤ ū_max is active (with the first
-  // stages' gap rows: accelerating closes the gap). The KKT system of that active set is
-  // the reference; the bound's multiplier is positive.
+  // stages' gap rows: accelerating closes the gap) at the weighted QP's optimum. The KKT
+  // system of that active set is the reference; the bound's multiplier is positive. The
+  // certified step then applies u_L exactly (exact_intervention.h): a plan reaches it
+  // through K(x − x̄₀).
   const TubeSets& s = mpc_->sets();
   const MpcConfig& c = mpc_->config();
   const int N = c.horizon;
@@ -186,13 +188,13 @@ TEST_F(MinInterventionTest, KktOfTheInputBoundCase) {
   req.predicted_ap = Eigen::VectorXd::Zero(N);
   const double u_l = s.Ubar(1) + 0.3 * (s.U(1) - s.Ubar(1));  // reachable only through K(x − x̄₀)
   req.u_rl = u_l;
-  TubeMpcState st;
-  TubeMpcWorkspace ws;
-  const CertifyResult r = mpc_->Certify(req, st, ws);
-  ASSERT_EQ(r.status, CertificationStatus::kCertified) << r.message;
-  const Eigen::VectorXd z = PlanVector(r);
   QpInstance inst;
   MakeQpInstance(qp, req.x, req.predicted_ap, u_l, kStopRowInactiveSpeed, kSavableRowInactiveBound, &inst);
+  DualActiveSetWorkspace das;
+  DualActiveSetResult weighted;
+  SolveDualActiveSet(qp, inst, {}, DualActiveSetOptions{}, &das, &weighted);
+  ASSERT_TRUE(weighted.solved);
+  const Eigen::VectorXd& z = weighted.z;
   const std::vector<int> act = ActiveRows(qp, inst.h, z);
   const int bound_row = qp.input_offset;  // ū₀ ≤ ū_max
   const auto it = std::find(act.begin(), act.end(), bound_row);
@@ -201,10 +203,18 @@ TEST_F(MinInterventionTest, KktOfTheInputBoundCase) {
   EXPECT_GT(ref.lambda(it - act.begin()), 1e-6);
   EXPECT_GE(ref.lambda.minCoeff(), -1e-9);
   EXPECT_LE((z - ref.z).cwiseAbs().maxCoeff(), 1e-6 * (1 + ref.z.cwiseAbs().maxCoeff()));
-  EXPECT_NEAR(r.ubar0, s.Ubar(1), 1e-8);
-  // The tube lets u_s exceed Ū: the filter moves x̄₀ towards the RL action.
-  EXPECT_GT(r.u_safe, s.Ubar(1) + 1e-3);
-  EXPECT_LE(r.u_safe, u_l);
+  EXPECT_NEAR(z(2), s.Ubar(1), 1e-8);
+  // The tube lets u_s exceed Ū: the weighted filter moves x̄₀ towards the RL action, but
+  // stops short of it.
+  const double u_weighted = z(2) + s.lqr.K.dot(req.x - z.head<2>());
+  EXPECT_GT(u_weighted, s.Ubar(1) + 1e-3);
+  EXPECT_LT(u_weighted, u_l - 1e-6);
+  TubeMpcState st;
+  TubeMpcWorkspace ws;
+  const CertifyResult r = mpc_->Certify(req, st, ws);
+  ASSERT_EQ(r.status, CertificationStatus::kCertified) << r.message;
+  EXPECT_NEAR(r.u_safe, u_l, 1e-9);
+  EXPECT_GE((inst.h - qp.G * PlanVector(r)).minCoeff(), 0.0);  // a feasible plan applies it
 }
 
 TEST_F(MinInterventionTest, IpoptAndActiveSetSolveTheSameProblem) {
@@ -224,12 +234,22 @@ TEST_F(MinInterventionTest, IpoptAndActiveSetSolveTheSameProblem) {
     const CertifyResult ri = mpc_->SolveWithIpopt(req, ws);
     if (ri.status != CertificationStatus::kCertified) continue;
     ++compared;
-    if (std::abs(r.u_safe - *req.u_rl) > 1e-3) ++intervened;
+    // Where the weighted QP alone moves u_s off u_L, both paths take the second solve of
+    // exact_intervention.h.
+    QpInstance inst;
+    MakeQpInstance(mpc_->qp(true), req.x, req.predicted_ap, *req.u_rl, kStopRowInactiveSpeed,
+                   kSavableRowInactiveBound, &inst);
+    DualActiveSetWorkspace das;
+    DualActiveSetResult weighted;
+    SolveDualActiveSet(mpc_->qp(true), inst, {}, DualActiveSetOptions{}, &das, &weighted);
+    if (weighted.solved &&
+        std::abs(weighted.z(2) + mpc_->K().dot(req.x - weighted.z.head<2>()) - *req.u_rl) > 1e-6)
+      ++intervened;
     EXPECT_NEAR(ri.u_safe, r.u_safe, 1e-5) << "trial " << trial;
     EXPECT_NEAR(ri.cost, r.cost, 1e-5 * (1 + std::abs(r.cost)));
   }
   EXPECT_GE(compared, 12);
-  EXPECT_GE(intervened, 3);  // cases where the constraints moved u_s
+  EXPECT_GE(intervened, 3);  // cases where the constraints moved the weighted QP's u_s
 }
 
 TEST_F(MinInterventionTest, InterventionIsSmallerThanThePapersAndPureRmpcIsUnchanged) {
