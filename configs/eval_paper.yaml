@@ -11,9 +11,20 @@
 name: eval_paper
 seed: 1
 world:
+  disturbance:
+    # The paper's preview (SPEC §3): the recorded leader's own future accelerations plus
+    # noise (pinned here before the built-in default changes).
+    predictor: noisy_truth
   scenario: C
   episode_steps: 300
 mpc:
+  # The paper's certification formulation (SPEC §9; lib/safety/README.md). The built-in
+  # defaults are the safe formulation.
+  x2_max_hard: true
+  terminal_set: nominal
+  stop_aware: false
+  preview_memory: false
+  backup: linear_feedback
   horizon: 50
 eval:
   protocol: paper

@@ -6,6 +6,10 @@
 name: paper_rl_d0
 seed: 1
 world:
+  disturbance:
+    # The paper's preview (SPEC §3): the recorded leader's own future accelerations plus
+    # noise (pinned here before the built-in default changes).
+    predictor: noisy_truth
   scenario: C
   dynamics:
     standstill_distance: 0.0   # the paper's d0 (the only difference)
@@ -22,6 +26,15 @@ world:
     window_length: 150.0
   reward:
     collision_penalty: -500.0
+mpc:
+  # Unused by the unfiltered agent; pinned so that its resolved config matches the
+  # paper_rmpc_rl runs. The paper's certification formulation (SPEC §9; lib/safety/README.md). The built-in
+  # defaults are the safe formulation.
+  x2_max_hard: true
+  terminal_set: nominal
+  stop_aware: false
+  preview_memory: false
+  backup: linear_feedback
 td3:
   replay_capacity: 20000
   gamma: 0.9

@@ -5,6 +5,10 @@
 name: paper_rmpc_rl
 seed: 1
 world:
+  disturbance:
+    # The paper's preview (SPEC §3): the recorded leader's own future accelerations plus
+    # noise (pinned here before the built-in default changes).
+    predictor: noisy_truth
   scenario: C
   episode_steps: 300
   leader:

@@ -4,6 +4,10 @@
 name: paper_rmpc_rl_b
 seed: 1
 world:
+  disturbance:
+    # The paper's preview (SPEC §3): the recorded leader's own future accelerations plus
+    # noise (pinned here before the built-in default changes).
+    predictor: noisy_truth
   scenario: B
   episode_steps: 300
   leader:

@@ -6,6 +6,10 @@
 name: paper_rmpc_rl_d0
 seed: 1
 world:
+  disturbance:
+    # The paper's preview (SPEC §3): the recorded leader's own future accelerations plus
+    # noise (pinned here before the built-in default changes).
+    predictor: noisy_truth
   scenario: C
   dynamics:
     standstill_distance: 0.0   # the paper's d0 (the only difference)
