@@ -2,7 +2,8 @@
 // (robust on a shared machine) and wall time. Rows:
 //  * closed loop: the states of a real closed-loop run behind an EPA drive cycle (UDDS, US06)
 //    with the SPEC §3 noise (noisy PV predictions, measurement noise) and an RL-like action
-//    proxy pulling towards the constraints; warm = one env's rows in order, each warm-started
+//    proxy pulling towards the constraints, with the CAV's speed (so the default's stop row and
+//    brake-savable bound act); warm = one env's rows in order, each warm-started
 //    from the previous step (the real use), cold = every row from an empty active set;
 //  * infeasible: closing at 3.5–4.5 m/s at x1 ∈ [−1.5, 2.5] m behind a braking preview
 //    (ā = −1…−3 m/s² for 10 steps): inside X̄ ⊕ Z, so the solver must decide, mostly
@@ -101,6 +102,7 @@ const std::vector<CertifyRequest>& Recorded(const std::string& cycle) {
   for (std::size_t k = 0; k + 1 < vp.size(); ++k) {
     CertifyRequest r;
     r.x = x;
+    r.v_c = v_c;  // the stop row, the brake-savable bound and the backup all need it
     r.u_rl = std::clamp(0.5 * x(0) + 0.8 * x(1) + 1.5 * std::sin(0.05 * k), -3.0, 3.0);
     r.predicted_ap.resize(N);
     for (int i = 0; i < N; ++i) {

@@ -13,18 +13,20 @@ seed: 1
 world:
   disturbance:
     # The paper's preview (SPEC §3): the recorded leader's own future accelerations plus
-    # noise (pinned here before the built-in default changes).
+    # noise. The built-in default is a predictor a CAV can run (constant_speed).
     predictor: noisy_truth
   scenario: C
   episode_steps: 300
 mpc:
   # The paper's certification formulation (SPEC §9; lib/safety/README.md). The built-in
-  # defaults are the safe formulation.
+  # defaults are the safe formulation (brake-savability invariant, realizable predictor).
   x2_max_hard: true
   terminal_set: nominal
   stop_aware: false
   preview_memory: false
   backup: linear_feedback
+  brake_savable: false
+  respect_speed_limit: false
   horizon: 50
 eval:
   protocol: paper

@@ -6,7 +6,7 @@ seed: 1
 world:
   disturbance:
     # The paper's preview (SPEC §3): the recorded leader's own future accelerations plus
-    # noise (pinned here before the built-in default changes).
+    # noise. The built-in default is a predictor a CAV can run (constant_speed).
     predictor: noisy_truth
   scenario: C
   episode_steps: 300
@@ -25,12 +25,14 @@ world:
 mpc:
   # Unused by the unfiltered agent; pinned so that its resolved config matches the
   # paper_rmpc_rl runs. The paper's certification formulation (SPEC §9; lib/safety/README.md). The built-in
-  # defaults are the safe formulation.
+  # defaults are the safe formulation (brake-savability invariant, realizable predictor).
   x2_max_hard: true
   terminal_set: nominal
   stop_aware: false
   preview_memory: false
   backup: linear_feedback
+  brake_savable: false
+  respect_speed_limit: false
 td3:
   replay_capacity: 20000
   gamma: 0.9

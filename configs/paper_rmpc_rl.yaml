@@ -7,7 +7,7 @@ seed: 1
 world:
   disturbance:
     # The paper's preview (SPEC §3): the recorded leader's own future accelerations plus
-    # noise (pinned here before the built-in default changes).
+    # noise. The built-in default is a predictor a CAV can run (constant_speed).
     predictor: noisy_truth
   scenario: C
   episode_steps: 300
@@ -32,6 +32,8 @@ mpc:
   stop_aware: false
   preview_memory: false
   backup: linear_feedback
+  brake_savable: false
+  respect_speed_limit: false
 td3:
   replay_capacity: 20000
   gamma: 0.9

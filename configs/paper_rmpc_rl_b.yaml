@@ -6,7 +6,7 @@ seed: 1
 world:
   disturbance:
     # The paper's preview (SPEC §3): the recorded leader's own future accelerations plus
-    # noise (pinned here before the built-in default changes).
+    # noise. The built-in default is a predictor a CAV can run (constant_speed).
     predictor: noisy_truth
   scenario: B
   episode_steps: 300
@@ -28,6 +28,8 @@ mpc:
   stop_aware: false
   preview_memory: false
   backup: linear_feedback
+  brake_savable: false
+  respect_speed_limit: false
   horizon: 50
   r_l: 50.0
 td3:

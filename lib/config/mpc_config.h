@@ -59,7 +59,7 @@ struct MpcConfig {
   int active_set_max_iterations = 0;
   // Safe formulation (lib/safety/README.md "What is guaranteed"). The paper's formulation is
   // x2_max_hard: true, terminal_set: nominal, stop_aware: false, preview_memory: false,
-  // backup: linear_feedback.
+  // backup: linear_feedback, brake_savable: false, respect_speed_limit: false.
   /// x2 ≤ x2_max (CAV slower than the PV by at most 5 m/s) as a hard constraint. It is not a
   /// safety constraint and a leader that accelerates harder than U allows must break it, so
   /// the safe formulation drops it.
@@ -89,14 +89,21 @@ struct MpcConfig {
   /// switches to the backup and is labelled. 4.5 covers every EPA cycle (LA92: −3.93 m/s² at
   /// 0.5 s) with the preview noise; NGSIM platoon leaders reach −5.8.
   double leader_decel_max = 4.5;
-  /// Brake-savability row (an extension; off in the paper's and the default formulation): the
-  /// applied input is bounded, u_s ≤ u_sav(k), so that after it the CAV braking at u_min
-  /// (BrakeBackupInput) still keeps the gap above collision_gap + brake_savable_margin while
-  /// the leader brakes at leader_decel_max, with gap and leader speed lowered by
-  /// disturbance_bound (lib/safety/brake_backup.h). Needs backup: brake. It is what keeps a
-  /// CAV safe behind leaders that brake harder than it can without preview (SUMO traffic).
-  bool brake_savable = false;
+  /// The safety invariant of the default formulation (lib/safety/README.md "What is
+  /// guaranteed"): every applied input, in every mode, is bounded by u_s ≤ u_sav(k), so that
+  /// after it the CAV braking at u_min (BrakeBackupInput) still keeps the gap above
+  /// collision_gap + brake_savable_margin while the leader brakes at leader_decel_max, with gap
+  /// and leader speed lowered by disturbance_bound (lib/safety/brake_backup.h). It needs no
+  /// prediction. Needs backup: brake; off in the paper's formulation.
+  bool brake_savable = true;
   double brake_savable_margin = 0.5;  ///< m, above collision_gap
+  /// Speed-limit row: the applied input keeps the CAV at or below the speed limit after the
+  /// step, u_s ≤ (v_limit − v_c)/τ (never below the brake input, so braking always remains
+  /// allowed), with v_limit the request's (the road's, e.g. SUMO's lane speed) or else
+  /// speed_limit. Off in the paper's formulation (its cost has no speed term).
+  bool respect_speed_limit = true;
+  /// The speed limit (m/s) where the request gives none; 0: none.
+  double speed_limit = 0.0;
   int threads = 2;              ///< certification worker threads (batch calls)
   IpoptConfig ipopt;
 
@@ -108,6 +115,8 @@ struct MpcConfig {
     c.stop_aware = false;
     c.preview_memory = false;
     c.backup = "linear_feedback";
+    c.brake_savable = false;
+    c.respect_speed_limit = false;
     return c;
   }
 
@@ -139,11 +148,14 @@ struct MpcConfig {
     v.Field("leader_decel_max", leader_decel_max, Positive());
     v.Field("brake_savable", brake_savable);
     v.Field("brake_savable_margin", brake_savable_margin, NonNegative());
+    v.Field("respect_speed_limit", respect_speed_limit);
+    v.Field("speed_limit", speed_limit, NonNegative());
     v.Field("threads", threads, AtLeast(1));
     v.Field("ipopt", ipopt);
     v.Check(x2_min < x2_max, "x2_max", "x2_max > x2_min");
     v.Check(u_min < u_max, "u_max", "u_max > u_min");
-    v.Check(!brake_savable || backup == "brake", "brake_savable", "backup: brake with brake_savable: true");
+    v.Check(!brake_savable || backup == "brake", "brake_savable",
+            "backup: brake with brake_savable: true (the paper's backup: linear_feedback needs brake_savable: false)");
   }
 };
 

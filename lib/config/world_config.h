@@ -51,9 +51,12 @@ struct InitialStateConfig {
 /// Disturbances of SPEC §3.
 struct DisturbanceConfig {
   bool enabled = true;  ///< false: every disturbance is zero (nominal world)
-  /// PV acceleration predictor over the horizon: "noisy_truth" (paper: a_p(k+i) + Δa_p),
-  /// "truth", "constant_speed" (ā_p = 0), "constant_accel" (ā_p = a_p(k)).
-  std::string predictor = "noisy_truth";
+  /// PV acceleration predictor over the horizon: "constant_speed" (ā_p = 0, the default: a
+  /// CAV can run it behind a human-driven leader), "constant_accel" (ā_p = a_p(k)),
+  /// "noisy_truth" (the paper's preview: a_p(k+i) + Δa_p, the recorded leader's own future,
+  /// which no sensor gives; the configs/paper_*.yaml pin it) or "truth". Safety does not rest
+  /// on it (mpc.brake_savable); it is the tube MPC's nominal.
+  std::string predictor = "constant_speed";
   double prediction_sigma = 0.1;   ///< σ of Δa_p, m/s²
   double prediction_bound = 0.2;   ///< truncation n_p of Δa_p, m/s²
   double measurement_bound_s = 0.1;  ///< b_s of Δs ~ U[−b_s, b_s], m

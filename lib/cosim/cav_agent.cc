@@ -12,6 +12,7 @@ namespace ecodrive::cosim {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInterventionTol = 1e-3;  // m/s²: the certifier changed the RL action
+constexpr double kSpeedLimitTol = 1e-6;    // m/s: rounding of the speed SUMO applies
 }  // namespace
 
 CavAgent::CavAgent(std::string id, const CavContext* context, Controller* controller, double depart_s)
@@ -165,12 +166,16 @@ double CavAgent::Step(const CavObservation& now) {
   in.a_p_prediction = in.horizon > 0 ? prediction_.data() : nullptr;
   in.state = {now.odometer + gap, v_p, now.odometer, now.v_c, now.odometer - gap_ch, v_h};
   in.T_hat = estimator_state_.estimate;
+  if (cfg.mpc.respect_speed_limit) in.speed_limit = now.speed_limit;
   ControllerOutput out = controller_->Act(in);
   const double u = EffectiveAcceleration(now.v_c, out.u, tau);  // the stop clamp of the world
 
   // Metrics of the decision at this step.
   ++case_.steps;
   speed_sum_ += now.v_c;
+  case_.max_speed = std::max(case_.max_speed, now.v_c);
+  case_.speed_limit = std::max(case_.speed_limit, now.speed_limit);
+  if (now.v_c > now.speed_limit + kSpeedLimitTol) case_.time_above_speed_limit_s += tau;
   if (real_follower) {
     T_hat_sum_ += estimator_state_.estimate;
     ++T_hat_n_;

@@ -89,6 +89,10 @@ struct CavCase {
   double follower_energy_J = 0.0, follower_distance_m = 0.0, follower_kj_per_km = 0.0;
   double mean_T_hat = 0.0;      ///< over steps with a follower, s (NaN: never followed)
   double max_accel_error = 0.0; ///< max |realised − applied acceleration|, m/s² (ballistic exactness)
+  double max_speed = 0.0;       ///< the CAV's highest speed at a step, m/s
+  double speed_limit = 0.0;     ///< the highest lane speed limit it drove under, m/s
+  /// time at a speed above its lane's limit (by more than kSpeedLimitTol), s
+  double time_above_speed_limit_s = 0.0;
 
   /// Calls f(column, member) for every cases.csv column of the case, in the file's order
   /// (the CSV and the summary's totals both follow it).
@@ -106,6 +110,8 @@ struct CavCase {
     f("cav_kj_per_km", c.cav_kj_per_km), f("follower_energy_J", c.follower_energy_J);
     f("follower_distance_m", c.follower_distance_m), f("follower_kj_per_km", c.follower_kj_per_km);
     f("mean_T_hat_s", c.mean_T_hat), f("max_accel_error_m_s2", c.max_accel_error);
+    f("max_speed_m_s", c.max_speed), f("speed_limit_m_s", c.speed_limit);
+    f("time_above_speed_limit_s", c.time_above_speed_limit_s);
   }
 };
 

@@ -42,6 +42,12 @@ void VisitFields(Row& r, F&& f) {
   f(r.fallbacks_invalid_input);
   f(r.tube_flags);
   f(r.max_w_excess);
+  f(r.violations_certified_in_W);
+  f(r.preview_flags);
+  f(r.prediction_error_flags);
+  f(r.mean_time_gap_s);
+  f(r.max_speed_c);
+  f(r.time_above_speed_limit_s);
   f(r.decision_ms_mean);
   f(r.decision_ms_max);
   f(r.mean_abs_rl_correction);

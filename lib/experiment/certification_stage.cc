@@ -64,6 +64,7 @@ void CertificationStage::Certify(const VecWorld& world, const double* u_rl, cons
     out[e].status = static_cast<int>(res.status);
     out[e].qp = static_cast<int>(res.qp);
     out[e].plan_age = res.plan_age;
+    out[e].preview_beyond_bound = res.preview_beyond_bound;
   }
 }
 

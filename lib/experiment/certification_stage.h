@@ -21,6 +21,7 @@ struct CertifiedAction {
   int status = 0;           ///< CertificationStatus as its enum index (0 = certified)
   int qp = 0;               ///< QpOutcome as its enum index (0 = optimal)
   int plan_age = 0;         ///< fallback on the shifted plan: steps since it was certified
+  bool preview_beyond_bound = false;  ///< CertifyResult::preview_beyond_bound (A3 broken)
 };
 
 /// Certifies batches of RL actions with the tube MPC (SPEC §9), keeping each env's

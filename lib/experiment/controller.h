@@ -27,6 +27,9 @@ struct ControllerInput {
   int horizon = 0;
   PhysicalState state{};            ///< positions/speeds of PV, CAV, HDV
   double T_hat = 0.0;               ///< current estimate of the HDV's time headway, s
+  /// The road's speed limit at the CAV (SUMO's lane speed), m/s; NaN: none given (a certifier
+  /// then uses mpc.speed_limit).
+  double speed_limit = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// What the controller decides at step k and what the runner records.
@@ -40,6 +43,8 @@ struct ControllerOutput {
   /// ā_p(0|k) of the controller's own model (tube MPC: after preview memory and standstill
   /// clipping), NaN if none; the tube monitor measures w against it.
   double a_p0_model = std::numeric_limits<double>::quiet_NaN();
+  /// The certifier's newly previewed stage broke its bound (CertifyResult::preview_beyond_bound).
+  bool preview_beyond_bound = false;
   std::vector<double> extra;       ///< values of Controller::ExtraColumns(), same order
 };
 

@@ -26,6 +26,7 @@ struct EpisodeRecord {
   int constraint_violations = 0;  ///< steps with x(k+1) ∉ X or applied u ∉ U
   int fallbacks = 0;              ///< steps where certification fell back (rmpc_rl)
   int tube_flags = 0;             ///< steps the tube monitor flagged (w outside W etc.)
+  int preview_flags = 0;          ///< steps whose newly previewed stage broke its bound (A3)
   /// |u_s − u_L| over the episode: mean and 95th percentile (m/s²), share of steps above
   /// kInterventionThreshold (intervention_stats.h)
   double mean_abs_rl_correction = 0.0, p95_abs_rl_correction = 0.0, frac_rl_correction_above = 0.0;

@@ -77,6 +77,7 @@ EpisodeTrace RunEpisode(VecWorld& world, int env, Controller& controller, const 
     row.u_cmd = out.u;
     row.u_rl = out.u_rl;
     row.status = std::move(out.status);
+    row.preview_beyond_bound = out.preview_beyond_bound;
     row.x_nom1 = out.x_nominal0(0);
     row.x_nom2 = out.x_nominal0(1);
     row.solve_time_s = out.solve_time_s;

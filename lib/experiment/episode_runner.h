@@ -26,6 +26,7 @@ struct TrajectoryRow {
   double u_cmd = 0;                            ///< the controller's u (before the stop clamp)
   double u_rl = 0;                             ///< ControllerOutput::u_rl
   std::string status;                          ///< ControllerOutput::status
+  bool preview_beyond_bound = false;           ///< ControllerOutput::preview_beyond_bound
   double x_nom1 = 0, x_nom2 = 0;               ///< ControllerOutput::x_nominal0
   double solve_time_s = 0;
   std::vector<double> extra;                   ///< ControllerOutput::extra

@@ -189,7 +189,13 @@ std::vector<std::string> CaseResult::Columns() {
           "mean_abs_T_error_s",
           "final_T_hat_s",
           "recorded_follower_kj_per_km",
-          "recorded_follower_kj_per_km_steady"};
+          "recorded_follower_kj_per_km_steady",
+          "violations_certified_in_W",
+          "preview_flags",
+          "prediction_error_flags",
+          "mean_time_gap_s",
+          "max_speed_c_mps",
+          "time_above_speed_limit_s"};
 }
 
 std::vector<std::string> CaseResult::Values() const {
@@ -230,7 +236,13 @@ std::vector<std::string> CaseResult::Values() const {
           CsvNumber(mean_abs_T_error),
           CsvNumber(final_T_hat),
           CsvNumber(recorded_follower_kj_per_km),
-          CsvNumber(recorded_follower_kj_per_km_steady)};
+          CsvNumber(recorded_follower_kj_per_km_steady),
+          std::to_string(violations_certified_in_W),
+          std::to_string(preview_flags),
+          std::to_string(prediction_error_flags),
+          CsvNumber(mean_time_gap_s),
+          CsvNumber(max_speed_c),
+          CsvNumber(time_above_speed_limit_s)};
 }
 
 CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& x_final,
@@ -295,13 +307,26 @@ CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& 
   r.min_ttc = std::numeric_limits<double>::infinity();
   r.max_w_excess = monitor ? -std::numeric_limits<double>::infinity() : kNaN;
   double t_sum = 0.0, t_max = 0.0;
+  double time_gap_sum = 0.0;
+  int time_gap_steps = 0;
+  const double speed_limit = cfg.mpc.speed_limit;
+  const double prediction_bound = cfg.world.disturbance.prediction_bound;
   std::vector<double> corrections;
   corrections.reserve(rows.size());
   for (int k = 0; k < n; ++k) {
     const TrajectoryRow& row = rows[k];
     const Eigen::Vector2d x_next =
         k + 1 < n ? Eigen::Vector2d(rows[k + 1].x1, rows[k + 1].x2) : x_final;
-    if (!InStateSet(cfg.mpc, x_next)) ++r.state_violations;
+    const bool x_next_in_X = InStateSet(cfg.mpc, x_next);
+    if (!x_next_in_X) ++r.state_violations;
+    const double v_own = no_cav ? row.v_h : row.v_c;
+    r.max_speed_c = std::max(r.max_speed_c, v_own);
+    if (speed_limit > 0.0 && v_own > speed_limit) r.time_above_speed_limit_s += tau;
+    if (v_own >= 1.0) {
+      time_gap_sum += (no_cav ? row.s_p - row.s_h : row.s_p - row.s_c) / v_own;
+      ++time_gap_steps;
+    }
+    if (row.preview_beyond_bound) ++r.preview_flags;
     if (!no_cav && std::isfinite(row.u_c) && !InInputSet(cfg.mpc, row.u_c)) ++r.input_violations;
     const double gap = no_cav ? row.s_p - row.s_h : row.s_p - row.s_c;
     const double closing = (no_cav ? row.v_h : row.v_c) - row.v_p;
@@ -315,9 +340,12 @@ CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& 
       const double ap = k < static_cast<int>(ap0.size()) && std::isfinite(ap0[k]) ? ap0[k] : row.a_p;
       const TubeMonitorStep st = monitor->Record(Eigen::Vector2d(row.x1, row.x2), row.u_c, ap, x_next);
       if (!st.inside) ++r.tube_flags;
+      if (st.inside && !x_next_in_X && row.status == "certified") ++r.violations_certified_in_W;
+      if (std::abs(ap - row.a_p) > prediction_bound) ++r.prediction_error_flags;
       r.max_w_excess = std::max(r.max_w_excess, st.excess);
     }
   }
+  r.mean_time_gap_s = time_gap_steps > 0 ? time_gap_sum / time_gap_steps : kNaN;
   r.decision_ms_mean = n > 0 ? t_sum / n : 0.0;
   r.decision_ms_max = t_max;
   const InterventionStats iv = SummariseInterventions(std::move(corrections));

@@ -64,6 +64,18 @@ struct CaseResult {
       fallbacks_invalid_input = 0;
   int tube_flags = 0;        ///< steps with w(k) ∉ W (B/C; realised u, ā_p(0|k) as predicted)
   double max_w_excess = 0.0; ///< max ‖w‖∞ − c_w, m or m/s (NaN for A)
+  /// certified steps with w(k) ∈ W whose x(k+1) ∉ X: what the tube's guarantee forbids
+  int violations_certified_in_W = 0;
+  /// (A3) steps whose newly previewed stage was below −mpc.terminal_leader_decel
+  int preview_flags = 0;
+  /// (A2) steps whose ā_p(0|k) missed the leader's a_p(k) by more than the stated
+  /// world.disturbance.prediction_bound (the tube's assumption on the prediction)
+  int prediction_error_flags = 0;
+  /// mean of gap_pc(k)/v_c(k) over the steps with v_c ≥ 1 m/s (the reward's time gap), s
+  double mean_time_gap_s = 0.0;
+  double max_speed_c = 0.0;  ///< the CAV's highest speed (A: the HDV's), m/s
+  /// time at a speed above mpc.speed_limit (0 when it is 0: no limit), s
+  double time_above_speed_limit_s = 0.0;
   /// Controller time per step (certification), ms: wall time, in timing.csv, not cases.csv.
   double decision_ms_mean = 0.0, decision_ms_max = 0.0;
   /// |u_s − u_RL| over steps with an RL action (NaN: none): mean, 95th percentile (m/s²) and

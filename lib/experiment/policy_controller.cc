@@ -40,12 +40,14 @@ ControllerOutput PolicyController::Act(const ControllerInput& in) {
   request_.x = in.x;
   request_.u_rl = u_rl;
   request_.v_c = in.state.v_c;
+  request_.v_limit = std::isfinite(in.speed_limit) ? std::optional<double>(in.speed_limit) : std::nullopt;
   request_.predicted_ap.setZero();
   for (int i = 0; i < std::min(mpc_->horizon(), in.horizon); ++i) request_.predicted_ap(i) = in.a_p_prediction[i];
   const CertifyResult r = mpc_->Certify(request_, state_, workspace_);
   out.u = r.u_safe;
   out.status = ToString(r.status);
   out.a_p0_model = r.ap0;
+  out.preview_beyond_bound = r.preview_beyond_bound;
   out.x_nominal0 = r.xbar0;
   out.extra = {r.xbar0(0), r.xbar0(1), r.ubar0, r.fast_path ? 1.0 : 0.0};
   out.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -26,6 +26,7 @@ ControllerOutput RmpcController::Act(const ControllerInput& in) {
   CertifyRequest req;
   req.x = in.x;
   req.v_c = in.state.v_c;
+  if (std::isfinite(in.speed_limit)) req.v_limit = in.speed_limit;
   req.predicted_ap = Eigen::VectorXd::Zero(N);
   for (int i = 0; i < std::min(N, in.horizon); ++i) req.predicted_ap(i) = in.a_p_prediction[i];
   const CertifyResult r = mpc_->Certify(req, state_, workspace_);
@@ -33,6 +34,7 @@ ControllerOutput RmpcController::Act(const ControllerInput& in) {
   out.u = r.u_safe;
   out.status = ToString(r.status);
   out.a_p0_model = r.ap0;
+  out.preview_beyond_bound = r.preview_beyond_bound;
   out.x_nominal0 = r.xbar0;
   out.solve_time_s = r.solve_time_us * 1e-6;
   out.extra = {r.xbar0(0), r.xbar0(1), r.ubar0, r.fast_path ? 1.0 : 0.0, static_cast<double>(r.plan_age), w_ok};

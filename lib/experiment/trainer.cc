@@ -56,7 +56,7 @@ constexpr std::uint64_t kTrainerStream = 1000002;
 /// Per-env sums of the episode in progress.
 struct EnvAccumulator {
   double r_c = 0, r_h = 0, r_t = 0, r_s = 0;
-  int violations = 0, fallbacks = 0, tube_flags = 0, steps = 0;
+  int violations = 0, fallbacks = 0, tube_flags = 0, preview_flags = 0, steps = 0;
   double cert_ms_sum = 0, cert_ms_max = 0;
   // Global loss sums when the episode started (the episode's mean is the difference).
   double critic_sum0 = 0, actor_sum0 = 0, q_sum0 = 0;
@@ -304,6 +304,7 @@ void Trainer::State::FinishEpisode(int env, const EpisodeSummary& s) {
   r.constraint_violations = a.violations;
   r.fallbacks = a.fallbacks;
   r.tube_flags = a.tube_flags;
+  r.preview_flags = a.preview_flags;
   const InterventionStats iv = SummariseInterventions(corrections[e]);
   r.mean_abs_rl_correction = iv.mean;
   r.p95_abs_rl_correction = iv.p95;
@@ -610,6 +611,7 @@ TrainResult Trainer::Run() {
       if (s.certify) {
         const CertifiedAction& c = s.certified[e];
         a.fallbacks += c.fallback ? 1 : 0;
+        a.preview_flags += c.preview_beyond_bound ? 1 : 0;
         a.cert_ms_sum += c.solve_ms;
         a.cert_ms_max = std::max(a.cert_ms_max, c.solve_ms);
         const bool flagged = s.certifier->Monitor(e, info);

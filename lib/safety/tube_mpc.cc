@@ -125,7 +125,7 @@ TubeMpc::TubeMpc(const MpcConfig& mpc, const DynamicsConfig& dynamics)
   // The savable row's guarantee needs every uncertified step to brake (ApplyBackup).
   if (mpc.brake_savable && mpc.backup != "brake")
     throw std::invalid_argument("mpc.brake_savable: true needs mpc.backup: brake, got '" + mpc.backup + "'");
-  const AppliedInputRows rows{mpc.stop_aware, mpc.brake_savable};
+  const AppliedInputRows rows{mpc.stop_aware, HasUpperRow()};
   qp_pure_ = BuildCondensedQp(sets_, mpc.horizon, QpObjective{}, rows);
   qp_rl_ = BuildCondensedQp(sets_, mpc.horizon, RlObjective(mpc), rows);
   xbar_plus_z_ = MinkowskiSum(sets_.Xbar, sets_.Z);
@@ -152,6 +152,9 @@ void TubeMpc::PreviewForQp(const CertifyRequest& request, TubeMpcState* state, E
       for (int i = 0; i + 1 < N; ++i) (*ap)(i) = state->preview_(i + 1);
       (*ap)(N - 1) = newest;
     }
+    // Raw values: the standstill clip below is redone from each step's measured speed. (Keeping
+    // the clipped values instead keeps a stop predicted from an earlier, noisier speed for N
+    // steps: behind the EPA cycles with noisy_truth that broke A2 on 38 steps, against 0.)
     state->preview_ = *ap;
   }
   if (config_.stop_aware && request.v_c) {
@@ -187,6 +190,40 @@ void TubeMpc::ApplyBackup(const CertifyRequest& request, bool never_certified, C
   res->status = (res->qp == QpOutcome::kInfeasible && never_certified) ? CertificationStatus::kInfeasible
                                                                        : CertificationStatus::kFallbackLinearFeedback;
   res->u_safe = ClipU(K() * request.x);
+}
+
+double TubeMpc::AppliedInputUpperBound(const CertifyRequest& request, CertifyResult* res) const {
+  const double v_c = *request.v_c;
+  const double u_b = BrakeBackupInput(v_c, sets_.U(0), dynamics_.tau);
+  double upper = kSavableRowInactiveBound;
+  if (config_.brake_savable) {
+    const WorstCaseLeader w = WorstCaseInW(request.x, v_c);
+    const SavableInputBound b = BrakeSavableInputBound(w.gap, v_c, w.v_p, sets_.U(0), sets_.U(1),
+                                                       config_.leader_decel_max, dynamics_.tau,
+                                                       dynamics_.collision_gap + config_.brake_savable_margin);
+    upper = b.u_bound;
+    res->u_savable = b.u_bound;
+    res->savable = b.savable;
+  }
+  if (config_.respect_speed_limit) {
+    const double limit = request.v_limit && std::isfinite(*request.v_limit) ? *request.v_limit : config_.speed_limit;
+    // At or below the limit after the step, but never a bound below the brake input: braking
+    // stays allowed (u_b ≤ u_sav), so the row can neither break the invariant nor make it empty.
+    if (limit > 0.0) upper = std::min(upper, std::max((limit - v_c) / dynamics_.tau, u_b));
+  }
+  res->u_upper = upper;
+  return upper;
+}
+
+double TubeMpc::InvalidInputAction(const CertifyRequest& request, CertifyResult* res) const {
+  const bool x_ok = request.x.allFinite();
+  if (!config_.brake_savable) return x_ok ? ClipU(K() * request.x) : 0.0;
+  // The invariant: at most the upper bound, never harder than the brake input. Without a
+  // speed the bound cannot be evaluated: brake at the limit (the stop clamp ends it at rest).
+  if (!request.v_c || !std::isfinite(*request.v_c) || *request.v_c < 0.0) return sets_.U(0);
+  const double u_b = BrakeBackupInput(*request.v_c, sets_.U(0), dynamics_.tau);
+  if (!x_ok) return u_b;
+  return std::max(std::min(ClipU(K() * request.x), AppliedInputUpperBound(request, res)), u_b);
 }
 
 double TubeMpc::ClipU(double u) const { return std::clamp(u, sets_.U(0), sets_.U(1)); }
@@ -247,7 +284,7 @@ bool TubeMpc::SolveActiveSet(const CondensedQp& qp, const QpInstance& inst, cons
 }
 
 bool TubeMpc::SolveIpopt(const Eigen::Vector2d& x, const Eigen::VectorXd& ap, double u_pull, bool with_rl,
-                         double v_c_row, double u_savable, const CondensedQp& qp, const QpInstance& inst, const TubeMpcState* state, bool polish,
+                         double v_c_row, double u_upper, const CondensedQp& qp, const QpInstance& inst, const TubeMpcState* state, bool polish,
                          TubeMpcWorkspace& ws, CertifyResult* res, Eigen::VectorXd* z) const {
   const int N = config_.horizon;
   const IpoptConfig& ic = config_.ipopt;
@@ -270,7 +307,7 @@ bool TubeMpc::SolveIpopt(const Eigen::Vector2d& x, const Eigen::VectorXd& ap, do
   }
   ws.g_upper_.segment(sq.tube_offset, sq.tube_A.rows()) -= sq.tube_A * x;
   if (sq.stop_row >= 0) ws.g_upper_(sq.stop_row) = v_c_row / dynamics_.tau + K() * x;
-  if (sq.savable_row >= 0) ws.g_upper_(sq.savable_row) = u_savable - K() * x;
+  if (sq.savable_row >= 0) ws.g_upper_(sq.savable_row) = u_upper - K() * x;
   // Ipopt's point is feasible only to its tolerance (and its dynamics residuals add up over
   // the horizon): the inequalities are backed off so that the re-simulated plan can satisfy
   // the condensed rows exactly.
@@ -357,31 +394,25 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
   // Inputs.
   const bool x_ok = request.x.allFinite();
   const bool v_ok = !request.v_c || (std::isfinite(*request.v_c) && *request.v_c >= 0.0);
-  bool ok = x_ok && v_ok && request.predicted_ap.allFinite() && request.predicted_ap.size() <= N;
+  const bool limit_ok = !request.v_limit || (std::isfinite(*request.v_limit) && *request.v_limit >= 0.0);
+  bool ok = x_ok && v_ok && limit_ok && request.predicted_ap.allFinite() && request.predicted_ap.size() <= N;
   if (!ok) {
     res.status = CertificationStatus::kInvalidInput;
-    res.u_safe = x_ok ? ClipU(K() * request.x) : 0.0;
+    res.u_safe = InvalidInputAction(request, &res);
     res.message = request.predicted_ap.size() > N ? "more predictions than the horizon"
-                                                  : "non-finite state, speed or prediction";
+                                                  : "non-finite state, speed, speed limit or prediction";
     return finish(res);
   }
   Eigen::VectorXd ap;
   PreviewForQp(request, mode == Mode::kConfigured ? state : nullptr, &ap);
   res.ap0 = ap(0);
+  res.preview_beyond_bound = ap(N - 1) < -config_.terminal_leader_decel;
   res.leader_outside_bounds =
       std::min(ap(0), request.predicted_ap.size() > 0 ? request.predicted_ap(0) : 0.0) < -config_.leader_decel_max;
   const double v_c_row = request.v_c.value_or(kStopRowInactiveSpeed);
-  double u_savable = kSavableRowInactiveBound;
-  if (config_.brake_savable && request.v_c) {
-    const WorstCaseLeader w = WorstCaseInW(request.x, *request.v_c);
-    const SavableInputBound b = BrakeSavableInputBound(
-        w.gap, *request.v_c, w.v_p, sets_.U(0), sets_.U(1), config_.leader_decel_max, dynamics_.tau,
-        dynamics_.collision_gap + config_.brake_savable_margin);
-    u_savable = b.u_bound;
-    res.u_savable = b.u_bound;
-    res.savable = b.savable;
-  }
-  MakeQpInstance(qp, request.x, ap, u_pull, v_c_row, u_savable, &ws.inst_);
+  const double u_upper =
+      HasUpperRow() && request.v_c ? AppliedInputUpperBound(request, &res) : kSavableRowInactiveBound;
+  MakeQpInstance(qp, request.x, ap, u_pull, v_c_row, u_upper, &ws.inst_);
   const QpInstance& inst = ws.inst_;
 
   bool solved = false;
@@ -393,6 +424,16 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
     ApplyBackup(request, true, &res);
     return finish(res);
   }
+  if (mode == Mode::kConfigured && config_.backup == "brake" && request.v_c &&
+      u_upper <= BrakeBackupInput(*request.v_c, sets_.U(0), dynamics_.tau)) {
+    // The upper row leaves only the brake input (a state braking no longer saves with more,
+    // or far above the speed limit): the QP's feasible set would be that one point.
+    res.message = config_.brake_savable && !res.savable ? "not brake-savable: braking"
+                                                        : "upper bound at the brake input: braking";
+    if (state) state->has_plan_ = false;
+    ApplyBackup(request, true, &res);
+    return finish(res);
+  }
   if (!InTightenedTubeRegion(request.x)) {
     // x ∉ X̄ ⊕ Z: no x̄₀ ∈ X̄ with x ∈ x̄₀ ⊕ Z, the QP is infeasible (no solver needed).
     res.qp = QpOutcome::kInfeasible;
@@ -400,7 +441,7 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
   } else if (mode == Mode::kConfigured && !ipopt_solver_) {
     solved = SolveActiveSet(qp, inst, ShiftedActiveSet(qp, state), ws, &res, &z);
   } else {
-    solved = SolveIpopt(request.x, ap, u_pull, with_rl, v_c_row, u_savable, qp, inst,
+    solved = SolveIpopt(request.x, ap, u_pull, with_rl, v_c_row, u_upper, qp, inst,
                         mode == Mode::kConfigured ? state : nullptr,
                         /*polish=*/mode == Mode::kConfigured, ws, &res, &z);
   }
@@ -419,8 +460,8 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
     for (int i = 0; i <= N; ++i) res.plan.xbar.row(i) = xs.segment<2>(2 * i).transpose();
     res.xbar0 = z.head<2>();
     res.ubar0 = z(2);
-    // u_s = ū₀ + K (x − x̄₀) ∈ Ū ⊕ K Z ⊆ U, and ≤ u_sav; the clips only remove rounding.
-    res.u_safe = std::min(ClipU(res.ubar0 + K() * (request.x - res.xbar0)), u_savable);
+    // u_s = ū₀ + K (x − x̄₀) ∈ Ū ⊕ K Z ⊆ U, and ≤ u_upper; the clips only remove rounding.
+    res.u_safe = std::min(ClipU(res.ubar0 + K() * (request.x - res.xbar0)), u_upper);
     if (state) {
       state->has_plan_ = true;
       state->plan_age_ = 0;
@@ -431,16 +472,19 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
   }
 
   // Fallbacks: the shifted previous plan (clipped to U) while it is younger than N steps,
-  // does not ask a stopped CAV to reverse and keeps it brake-savable (mpc.brake_savable),
-  // then the backup of mpc.backup.
+  // x is still in its tube (x − x̄_j ∈ Z, the precondition of its guarantee), it does not ask
+  // a stopped CAV to reverse and stays below the upper row's bound, then the backup of
+  // mpc.backup. The paper's formulation (backup: linear_feedback) applies it regardless.
   const bool never_certified = !(state && state->has_plan_);
   if (state && state->has_plan_ && state->plan_age_ + 1 <= N - 1) {
     const int j = state->plan_age_ + 1;
     const Eigen::Vector2d xbar_j = state->plan_.xbar.row(j).transpose();
     const double u = ClipU(state->plan_.ubar(j) + K() * (request.x - xbar_j));
     const bool reverses = config_.stop_aware && request.v_c && u < -*request.v_c / dynamics_.tau;
-    const bool unsavable = u > u_savable;  // only with mpc.brake_savable, which needs backup: brake
-    if ((!reverses && !unsavable) || config_.backup != "brake") {
+    const bool above_upper = u > u_upper;  // with backup: linear_feedback the plan is applied regardless
+    const bool in_tube = sets_.Z.Contains(request.x - xbar_j, 1e-9);
+    if (!in_tube) res.message = "shifted plan: x - xbar_j outside Z";
+    if ((!reverses && !above_upper && in_tube) || config_.backup != "brake") {
       state->plan_age_ = j;
       res.status = CertificationStatus::kFallbackShiftedPlan;
       res.plan_age = j;

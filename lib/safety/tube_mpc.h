@@ -62,6 +62,9 @@ struct CertifyRequest {
   /// brake backup; empty: unknown (stop row inactive, backup guarantee not evaluated). The
   /// measured leader speed is then v_c + x2.
   std::optional<double> v_c;
+  /// The road's speed limit (m/s, ≥ 0) for mpc.respect_speed_limit, e.g. SUMO's lane speed;
+  /// empty: mpc.speed_limit (0: none).
+  std::optional<double> v_limit;
 };
 
 /// The nominal plan x̄(0..N|k), ū(0..N−1|k).
@@ -98,6 +101,14 @@ struct CertifyResult {
   /// brake-savable (BrakeSavableInputBound, worst case inside W); NaN / false otherwise.
   double u_savable = std::numeric_limits<double>::quiet_NaN();
   bool savable = false;
+  /// The bound of the applied-input upper row this step (v_c known, mpc.brake_savable or
+  /// mpc.respect_speed_limit): min(u_sav, max((v_limit − v_c)/τ, u_b)); every mode applies
+  /// at most this or the brake input u_b. NaN when the row does not apply.
+  double u_upper = std::numeric_limits<double>::quiet_NaN();
+  /// (A3 broken) The newly previewed stage ā_p(N−1|k) is below −mpc.terminal_leader_decel:
+  /// the QP's recursive feasibility is not claimed from this step (the savable invariant
+  /// does not depend on it).
+  bool preview_beyond_bound = false;
   KktResiduals kkt;       ///< of the accepted QP solution
   std::string message;    ///< solver detail for non-certified steps
 };
@@ -177,10 +188,11 @@ class TubeMpc {
 
   /// Whether this formulation reads the CAV speed CertifyRequest::v_c: the stop row and the
   /// standstill-aware preview (mpc.stop_aware), the brake backup's input and guarantee
-  /// (mpc.backup = brake) and the savable row (mpc.brake_savable). Without it they are
+  /// (mpc.backup = brake), the savable row (mpc.brake_savable) and the speed-limit row
+  /// (mpc.respect_speed_limit). Without it they are
   /// inactive or unguaranteed, so callers should not leave it out.
   bool NeedsCavSpeed() const {
-    return config_.stop_aware || config_.backup == "brake" || config_.brake_savable;
+    return config_.stop_aware || config_.backup == "brake" || config_.brake_savable || config_.respect_speed_limit;
   }
 
  private:
@@ -194,7 +206,7 @@ class TubeMpc {
   bool SolveActiveSet(const CondensedQp& qp, const QpInstance& inst, const std::vector<int>& guess,
                       TubeMpcWorkspace& ws, CertifyResult* res, Eigen::VectorXd* z) const;
   bool SolveIpopt(const Eigen::Vector2d& x, const Eigen::VectorXd& ap, double u_pull, bool with_rl,
-                  double v_c_row, double u_savable, const CondensedQp& qp, const QpInstance& inst, const TubeMpcState* state, bool polish,
+                  double v_c_row, double u_upper, const CondensedQp& qp, const QpInstance& inst, const TubeMpcState* state, bool polish,
                   TubeMpcWorkspace& ws, CertifyResult* res, Eigen::VectorXd* z) const;
   // The ā_p the QP uses this step: the memory (updated in `state`) or the request's, made
   // standstill-aware from the measured leader speed when v_c is known.
@@ -206,6 +218,14 @@ class TubeMpc {
   WorstCaseLeader WorstCaseInW(const Eigen::Vector2d& x, double v_c) const;
   // The backup of mpc.backup for a step without a certificate.
   void ApplyBackup(const CertifyRequest& request, bool never_certified, CertifyResult* res) const;
+  // Whether the applied-input upper row (brake-savable bound, speed limit) is in the QP.
+  bool HasUpperRow() const { return config_.brake_savable || config_.respect_speed_limit; }
+  // Its bound for a request with finite x and v_c (fills res->u_savable, savable, u_upper).
+  double AppliedInputUpperBound(const CertifyRequest& request, CertifyResult* res) const;
+  // The input of an invalid request: K x clipped to U (0 if x is not finite) in the paper's
+  // formulation; with mpc.brake_savable, at most the upper bound, or the brake input when
+  // the bound cannot be evaluated.
+  double InvalidInputAction(const CertifyRequest& request, CertifyResult* res) const;
 
   MpcConfig config_;
   DynamicsConfig dynamics_;

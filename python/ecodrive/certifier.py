@@ -25,9 +25,10 @@ class Certifier:
       v_c: [B] CAV speeds v_c in m/s (the CLI's optional v_c column; obs[:, 3] of a scenario-C
         VecEnv). Known, they enable the first-step stop row u_s >= -v_c/tau, the
         standstill-aware preview (leader speed v_c + x2), the brake backup's input and
-        guarantee check and the brake-savable row, exactly as in `ecodrive certify`. Required
-        (ValueError without it) when the config's formulation uses it: mpc.stop_aware,
-        mpc.backup = brake or mpc.brake_savable (the default formulation does); None is
+        guarantee check, the brake-savable row and the speed-limit row, exactly as in
+        `ecodrive certify`. Required (ValueError without it) when the config's formulation uses
+        it: mpc.stop_aware, mpc.backup = brake, mpc.brake_savable or mpc.respect_speed_limit
+        (the default formulation does); None is
         accepted only by a formulation that needs no speed (the paper's). A numpy masked
         array marks rows whose speed is unknown (an empty CLI cell): those rows are certified
         without the rows above, explicitly.
@@ -102,10 +103,10 @@ class Certifier:
         has_vc = np.zeros(B, dtype=bool)
         vc = np.zeros(B)
         if v_c is None and self.needs_v_c:
-            mpc = {k: self.config[f"mpc.{k}"] for k in ("stop_aware", "backup", "brake_savable")}
-            raise ValueError(f"v_c: this config's formulation needs the CAV speed of every row (mpc.stop_aware = "
-                             f"{mpc['stop_aware']}, mpc.backup = {mpc['backup']}, mpc.brake_savable = "
-                             f"{mpc['brake_savable']}); pass v_c=[B] speeds in m/s (obs[:, 3] of a scenario-C "
+            keys = ("stop_aware", "backup", "brake_savable", "respect_speed_limit")
+            used = ", ".join(f"mpc.{k} = {self.config[f'mpc.{k}']}" for k in keys)
+            raise ValueError(f"v_c: this config's formulation needs the CAV speed of every row ({used}); "
+                             f"pass v_c=[B] speeds in m/s (obs[:, 3] of a scenario-C "
                              f"VecEnv), or a numpy masked array to mark rows whose speed is unknown")
         if v_c is not None:
             has_vc[:] = True

@@ -139,17 +139,25 @@ def test_rows_are_independent_and_pure_rmpc_spellings_agree():
 
 
 def test_stateful_certifier_keeps_each_rows_plan():
-    certifier = ecodrive.Certifier(QUICK_CONFIG, num_envs=2)
+    # The paper's backup, which applies a shifted plan wherever it is (the default formulation
+    # uses it only inside the plan's tube, and brakes from a state that is not brake-savable).
+    paper_backup = ["mpc.backup=linear_feedback", "mpc.brake_savable=false"]
+    certifier = ecodrive.Certifier(ecodrive.load_config(QUICK_CONFIG, overrides=paper_backup), num_envs=2)
     x = np.array([[1.0, 0.5], [2.0, -0.5]])
     v = np.array([10.0, 10.0])
     certifier.certify(x, np.array([0.5, -0.5]), v_c=v)
     # A state outside the tube region: the QP is infeasible; row 0 falls back on its plan,
-    # row 1 (no plan) on the brake backup of the safe formulation.
+    # row 1 (no plan) on the paper's K x ("infeasible": never certified).
     far = np.array([[-30.0, 0.0], [-30.0, 0.0]])
     certifier.reset(1)
     _, status, info = certifier.certify(far, np.zeros(2), v_c=v)
     assert status[0] == "fallback_shifted_plan" and info["plan_age"][0] == 1
-    assert status[1] == "backup_brake"
+    assert status[1] == "infeasible"
+    # The default formulation: the same far state is not brake-savable, so both rows brake.
+    default = ecodrive.Certifier(QUICK_CONFIG, num_envs=2)
+    default.certify(x, np.array([0.5, -0.5]), v_c=v)
+    _, status, _ = default.certify(far, np.zeros(2), v_c=v)
+    assert list(status) == ["backup_brake", "backup_brake"]
     with pytest.raises(ValueError, match="2 envs"):
         certifier.certify(np.zeros((3, 2)), np.zeros(3), v_c=np.zeros(3))
 
@@ -179,7 +187,8 @@ def test_bad_inputs_raise_clear_errors():
 
 
 PAPER_FORMULATION = ["mpc.x2_max_hard=true", "mpc.terminal_set=nominal", "mpc.stop_aware=false",
-                     "mpc.preview_memory=false", "mpc.backup=linear_feedback"]
+                     "mpc.preview_memory=false", "mpc.backup=linear_feedback", "mpc.brake_savable=false",
+                     "mpc.respect_speed_limit=false"]
 
 
 @pytest.mark.parametrize("overrides,needs", [

@@ -92,9 +92,13 @@ ClosedLoopCounts RunClosedLoop(const ExperimentConfig& cfg, LeaderPoolPtr pool, 
 }
 
 TEST(CertifiedClosedLoop, AdversarialLeadersInsideTheBoundsAreCertifiedAtEveryStep) {
+  // The tube layer's recursive feasibility (lib/safety/README.md part 2): the paper's preview
+  // and no brake-savable row, whose bound the shifted candidate need not meet.
   ExperimentConfig cfg;  // safe formulation, d0 = 3 m, paper disturbances
   cfg.world.episode_steps = 600;
   cfg.mpc.threads = 1;
+  cfg.world.disturbance.predictor = "noisy_truth";
+  cfg.mpc.brake_savable = false;
   // Newly previewed values ≥ −(1.5 − n_p): the true leader brakes at most 1.3 m/s².
   auto pool = std::make_shared<LeaderPool>();
   for (int i = 0; i < 4; ++i) pool->profiles.push_back(AdversarialLeader(i, -1.3, 2.5, 600, 100 + i));
@@ -104,6 +108,15 @@ TEST(CertifiedClosedLoop, AdversarialLeadersInsideTheBoundsAreCertifiedAtEverySt
     EXPECT_EQ(c.not_certified, 0) << "rl=" << rl;
     EXPECT_EQ(c.flags, 0) << "rl=" << rl;
     EXPECT_EQ(c.violations, 0) << "rl=" << rl;
+    EXPECT_EQ(c.collisions, 0) << "rl=" << rl;
+  }
+  // The default (the invariant on, a constant-speed predictor the CAV can run): fallbacks may
+  // happen, collisions may not.
+  ExperimentConfig dflt;
+  dflt.world.episode_steps = 600;
+  dflt.mpc.threads = 1;
+  for (const bool rl : {false, true}) {
+    const ClosedLoopCounts c = RunClosedLoop(dflt, pool, 2, rl);
     EXPECT_EQ(c.collisions, 0) << "rl=" << rl;
   }
 }
@@ -123,6 +136,7 @@ TEST(CertifiedClosedLoop, HighwaySpikeLeaderGetsTheBackupAndNoCollision) {
   cfg.world.episode_steps = static_cast<int>(v.size());
   cfg.world.initial.gap_pc = 15.0;
   cfg.mpc.threads = 1;
+  cfg.world.disturbance.predictor = "noisy_truth";  // the spike is seen in the preview
   for (const bool rl : {false, true}) {
     const ClosedLoopCounts c = RunClosedLoop(cfg, pool, 1, rl, spike);
     EXPECT_EQ(c.collisions, 0) << "rl=" << rl;

@@ -242,6 +242,10 @@ std::vector<double> CsvColumn(const fs::path& file, const std::string& name) {
 
 TEST(TrainingValidation, SteadyStateMetricAndGapBoundChooseTheBest) {
   ExperimentConfig c = SmallConfig("rmpc_rl");  // certified: no collision makes a validation ineligible
+  // The run this test's premise was found on (its best return at a larger gap): the paper's
+  // preview without the brake-savable row; what is tested is the selection, not the certifier.
+  c.world.disturbance.predictor = "noisy_truth";
+  c.mpc.brake_savable = false;
   c.train.validation.metric = "holistic_kj_per_km_steady";
   c.train.validation.transient_s = 2.0;  // k0 = 4 of 20 steps
   const fs::path a = testing_support::ScratchPath("val_steady"), b = testing_support::ScratchPath("val_gap_bound"),

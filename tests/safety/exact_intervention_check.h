@@ -19,12 +19,16 @@
 
 namespace ecodrive::testing_exact {
 
-/// The filter of these checks: minimal intervention in the default formulation (its rows on
-/// ū₀: the stage-0 input bounds, the stage-1 state rows and the stop row).
+/// The filter of these checks: minimal intervention in the default formulation without the
+/// applied-input upper row (its rows on ū₀: the stage-0 input bounds, the stage-1 state rows
+/// and the stop row). With the brake-savable row, states it leaves only the brake input brake
+/// without a QP, which is not what this checks.
 inline MpcConfig FilterConfig(int horizon) {
   MpcConfig c;
   c.objective = "min_intervention";
   c.horizon = horizon;
+  c.brake_savable = false;
+  c.respect_speed_limit = false;
   return c;
 }
 

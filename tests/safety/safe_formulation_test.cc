@@ -46,15 +46,23 @@ TEST_F(SafeFormulationTest, RobustTerminalSetIsVerifiedAndUnboundedTowardsLargeG
 
 TEST_F(SafeFormulationTest, LargeGapsAndEverySpeedDifferenceInXAreCertified) {
   // From x1 = 0 the CAV cannot shed a 4.9 m/s closing speed with Ū inside x1 ≥ −2, so the
-  // closing rows start at 102 m (where the paper's X_f made every state infeasible).
+  // closing rows start at 102 m (where the paper's X_f made every state infeasible). The
+  // terminal set's statement: without the brake-savable row (at 13 m and 20 m/s the state is
+  // not savable, and the invariant brakes instead of solving).
+  MpcConfig tube_only;
+  tube_only.brake_savable = false;
+  const TubeMpc tube(tube_only, DynamicsConfig{});
   for (const double x1 : {0.0, 102.0, 500.0}) {
     for (const double x2 : {-4.9, 0.0, 4.9, 12.0}) {
       if (x1 == 0.0 && x2 < 0.0) continue;
       CertifyRequest r;
       r.x = {x1, x2};
       r.v_c = 20.0;
-      const CertifyResult res = Once(*safe_, r);
+      const CertifyResult res = Once(tube, r);
       EXPECT_EQ(res.status, CertificationStatus::kCertified) << x1 << " " << x2 << " " << res.message;
+      const CertifyResult with_row = Once(*safe_, r);
+      EXPECT_EQ(with_row.status, with_row.savable ? CertificationStatus::kCertified : CertificationStatus::kBackupBrake)
+          << x1 << " " << x2 << " " << with_row.message;
       EXPECT_GE(res.u_safe, -3.0);
       EXPECT_LE(res.u_safe, 3.0);
     }
@@ -136,25 +144,30 @@ TEST_F(SafeFormulationTest, LeaderBeyondTheStatedDecelerationGetsTheBrakeBackup)
   EXPECT_DOUBLE_EQ(Once(*safe_, r).u_safe, -2.0);  // brakes to a stop, never reverses
 }
 
-TEST_F(SafeFormulationTest, ExhaustedPlanEndsInTheBrakeBackupNotLinearFeedback) {
+TEST_F(SafeFormulationTest, StateOutsideThePlansTubeGetsTheBrakeBackupNotTheShiftedPlan) {
   TubeMpcState st;
   TubeMpcWorkspace ws;
   CertifyRequest ok;
-  ok.x = {5.0, 1.0};
-  ok.v_c = 20.0;
+  ok.x = {40.0, 1.0};
+  ok.v_c = 2.0;  // slow, so that the state outside X below is still brake-savable
   ASSERT_EQ(safe_->Certify(ok, st, ws).status, CertificationStatus::kCertified);
   CertifyRequest bad = ok;
-  bad.x = {-2.5, 0.5};  // outside X: infeasible
-  for (int j = 1; j <= safe_->horizon() - 1; ++j) {
-    ASSERT_EQ(safe_->Certify(bad, st, ws).status, CertificationStatus::kFallbackShiftedPlan);
-  }
+  bad.x = {-2.5, 0.5};  // outside X: infeasible, and far outside the last plan's tube x̄_1 ⊕ Z
   const CertifyResult last = safe_->Certify(bad, st, ws);
+  ASSERT_TRUE(last.savable);
   EXPECT_EQ(last.status, CertificationStatus::kBackupBrake);
   EXPECT_DOUBLE_EQ(last.u_safe, -3.0);
-  // gap = −2.5 + 10 + 3 = 10.5 m, leader 0.5 m/s faster.
-  const double gap = -2.5 + 0.5 * 20.0 + 3.0;
-  EXPECT_EQ(last.backup_guaranteed, BrakeBackupMinGap(gap - 0.3, 20.0, 20.5 - 0.3, -3.0,
+  EXPECT_EQ(last.message, "shifted plan: x - xbar_j outside Z");
+  // gap = −2.5 + 0.5·2 + 3 = 1.5 m, leader 0.5 m/s faster.
+  const double gap = -2.5 + 0.5 * 2.0 + 3.0;
+  EXPECT_EQ(last.backup_guaranteed, BrakeBackupMinGap(gap - 0.3, 2.0, 2.5 - 0.3, -3.0,
                                                       safe_->config().leader_decel_max, 0.5) > 0.0);
+  // The paper's formulation still applies the shifted plan there (its fallback has no guarantee).
+  TubeMpcState pst;
+  CertifyRequest near = ok;
+  near.x = {1.0, 0.5};  // inside the paper's bounded terminal set
+  ASSERT_EQ(paper_->Certify(near, pst, ws).status, CertificationStatus::kCertified);
+  EXPECT_EQ(paper_->Certify(bad, pst, ws).status, CertificationStatus::kFallbackShiftedPlan);
 }
 
 }  // namespace

@@ -62,6 +62,7 @@ TEST(Disturbance, WorstCaseVertexEnumerationWithinCw) {
 
 TEST(Disturbance, RealisedWOfTheSimulatorWithinBound) {
   WorldConfig c;
+  c.disturbance.predictor = "noisy_truth";  // the bound is the paper preview's (SPEC §3)
   c.leader.synthetic.stop_probability = 0.0;  // the stop clamp is the documented exception
   c.leader.synthetic.initial_speed = 12.0;
   auto pool = std::make_shared<LeaderPool>(LoadLeaderPool(c.leader, "", c.dynamics.tau, 3));
@@ -103,6 +104,7 @@ TEST(Disturbance, RealisedWOfTheSimulatorWithinBound) {
 TEST(Disturbance, PredictorsAndDeterminism) {
   const LeaderProfile p = LeaderProfile::FromSpeeds(1, "t", 0.5, {10.0, 11.0, 11.5, 11.5});
   DisturbanceConfig d;
+  d.predictor = "noisy_truth";
   double a[6], b[6];
   PredictPvAcceleration(p, 0, 6, d, 42, a);
   PredictPvAcceleration(p, 0, 6, d, 42, b);
