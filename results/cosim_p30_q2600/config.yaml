@@ -18,11 +18,12 @@ world:
     derive_from_leader: true
   disturbance:
     enabled: true
-    predictor: noisy_truth
+    predictor: constant_speed
     prediction_sigma: 0.10000000000000001
     prediction_bound: 0.20000000000000001
     measurement_bound_s: 0.10000000000000001
     measurement_bound_v: 0.20000000000000001
+    pv_noise: transition
     hdv_sigma: 0.10000000000000001
     hdv_bound: 0.050000000000000003
     beyond_mpc_bound: false
@@ -62,6 +63,7 @@ world:
     alpha_c: 3.3333333333333335e-05
     alpha_h: 3.3333333333333335e-05
     alpha_t: 0.040000000000000001
+    energy_clip: 1
     time_gap_threshold: 2.5
     ttc_threshold: 4
     ttc_floor: 0.01
@@ -120,6 +122,8 @@ mpc:
   leader_decel_max: 4.5
   brake_savable: true
   brake_savable_margin: 0.5
+  respect_speed_limit: true
+  speed_limit: 0
   threads: 1
   ipopt:
     tol: 1e-08
@@ -170,6 +174,8 @@ train:
     every_episodes: 0
     cases: 0
     metric: return
+    transient_s: 10
+    max_mean_gap_pc: 0
     start_episode: 0
     seed: 424242
     keep_policies: false
@@ -309,3 +315,33 @@ cosim:
     speed: 20
     leader_gap_m: 40
     follower_gap_m: 25
+falsify:
+  controllers:
+    - rmpc
+    - adversarial_max
+    - adversarial_random
+  predictors:
+    - constant_speed
+    - constant_accel
+    - noisy_truth
+  standstill_distances:
+    - 0
+    - 3
+  noise:
+    - measurement_optimistic
+    - measurement_vertices
+  families:
+    - stop_and_go
+    - oscillation
+    - hard_stop
+    - random_piecewise
+  leader_accel_max: 2.5
+  leader_decel_extra: 0
+  speed_max: 35
+  hard_stop_speed_min: 20
+  duration: 60
+  start_gap_range: 40
+  random_candidates: 600
+  improvement_steps: 200
+  improvement_sigma: 0.14999999999999999
+  seed: 1

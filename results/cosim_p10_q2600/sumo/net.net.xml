@@ -1,16 +1,16 @@
 <?xml version="1.0" encoding="UTF-8"?>
 
-<!-- generated on 2026-12-16 14:18:14 by Eclipse SUMO netconvert Version 1.15.0
+<!-- generated on 2026-12-22 05:42:35 by Eclipse SUMO netconvert Version 1.15.0
 <configuration xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/netconvertConfiguration.xsd">
 
     <input>
-        <node-files value="/tmp/cosim_r/cosim_p10_q2600/sumo/net.nod.xml"/>
-        <edge-files value="/tmp/cosim_r/cosim_p10_q2600/sumo/net.edg.xml"/>
-        <connection-files value="/tmp/cosim_r/cosim_p10_q2600/sumo/net.con.xml"/>
+        <node-files value="/tmp/exp/cosim/cosim_p10_q2600/sumo/net.nod.xml"/>
+        <edge-files value="/tmp/exp/cosim/cosim_p10_q2600/sumo/net.edg.xml"/>
+        <connection-files value="/tmp/exp/cosim/cosim_p10_q2600/sumo/net.con.xml"/>
     </input>
 
     <output>
-        <output-file value="/tmp/cosim_r/cosim_p10_q2600/sumo/net.net.xml"/>
+        <output-file value="/tmp/exp/cosim/cosim_p10_q2600/sumo/net.net.xml"/>
     </output>
 
     <junctions>
