@@ -29,6 +29,7 @@ void RunCosim(const CosimOptions& o) {
   const ExperimentConfig config = o.config.Load();
   // Bad controllers or policies fail before anything is written.
   const auto specs = cosim::ParseCosimControllers(config, o.policies);
+  CheckPolicyFiles(specs);
   LimitMathThreads(1);
   const std::string sumo_dir = o.out + "/sumo";
   std::filesystem::create_directories(sumo_dir);

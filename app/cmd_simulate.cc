@@ -7,7 +7,8 @@
 
 #include "app/commands.h"
 #include "app/config_options.h"
-#include "lib/experiment/controller_factory.h"
+#include "lib/config/controller_names.h"
+#include "lib/control/controller_registry.h"
 #include "lib/experiment/episode_runner.h"
 #include "lib/world/leader_loaders.h"
 #include "lib/world/vec_world.h"
@@ -17,7 +18,7 @@ namespace {
 
 struct SimulateOptions {
   ConfigOptions config;
-  std::string controller = "idm";
+  std::string controller = controller_names::kIdm;
   std::string out;
   std::optional<int> case_id;
   std::optional<double> hdv_T;

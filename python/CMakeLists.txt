@@ -14,7 +14,7 @@ if(NOT pybind11_FOUND)
 endif()
 
 # A shared module links the static libraries below: they must be position-independent.
-set_target_properties(ecodrive_config ecodrive_world ecodrive_geometry ecodrive_safety ecodrive_env
+set_target_properties(ecodrive_config ecodrive_world ecodrive_geometry ecodrive_safety ecodrive_model_assumptions ecodrive_env
   PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(ECODRIVE_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "lib/config/bounds.h"
+#include "lib/config/controller_names.h"
 
 namespace ecodrive {
 
@@ -89,7 +90,7 @@ struct CosimConfig {
   /// `traffic`: flows on the generated highway; `scripted_cut_in`: CosimScriptedCutInConfig.
   std::string scenario = "traffic";
   /// Controllers of the CAVs, one SUMO run each, "LABEL" or "LABEL:FACTORY" (as eval.controllers).
-  std::vector<std::string> controllers = {"idm", "rmpc"};
+  std::vector<std::string> controllers = {controller_names::kIdm, controller_names::kRmpc};
   std::vector<std::string> policies;  ///< "LABEL=path/policy.pt" (`--policy` adds to these)
   double duration_s = 600.0;          ///< simulated time, s
   std::int64_t seed = 1;              ///< SUMO's --seed (flows, departures, dawdling)

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "lib/config/bounds.h"
+#include "lib/config/controller_names.h"
 #include "lib/config/world_config.h"
 
 namespace ecodrive {
@@ -37,7 +38,7 @@ struct EvalConfig {
   /// Controllers to run, each "LABEL" or "LABEL:FACTORY" or "LABEL:FACTORY:SCENARIO".
   /// The factory name defaults to the label; the scenario defaults to "A" for `idm`
   /// (no CAV, the HDV follows the PV) and to world.scenario otherwise. Labels are unique.
-  std::vector<std::string> controllers = {"idm", "rmpc"};
+  std::vector<std::string> controllers = {controller_names::kIdm, controller_names::kRmpc};
   /// Policies of learning controllers, "LABEL=path/policy.pt" (`--policy` adds to these).
   std::vector<std::string> policies;
 

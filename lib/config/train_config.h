@@ -5,6 +5,7 @@
 #include <string>
 
 #include "lib/config/bounds.h"
+#include "lib/config/controller_names.h"
 #include "lib/config/world_config.h"
 
 namespace ecodrive {
@@ -74,9 +75,9 @@ struct ValidationConfig {
 };
 
 struct TrainConfig {
-  /// "rmpc_rl": every action certified by the tube MPC; "rl": unfiltered baseline
+  /// rmpc_rl: every action certified by the tube MPC; rl: the unfiltered baseline
   /// (collision: reward_collision and episode end).
-  std::string algorithm = "rmpc_rl";
+  std::string algorithm = controller_names::kRmpcRl;
   int episodes = 5000;
   int num_envs = 8;          ///< E episodes stepped together
   /// Which action the replay buffer stores: "u_L" (agent's action, the certifier is
@@ -87,7 +88,7 @@ struct TrainConfig {
 
   template <class V>
   void Visit(V& v) {
-    v.Choice("algorithm", algorithm, {"rmpc_rl", "rl"});
+    v.Choice("algorithm", algorithm, {controller_names::kRmpcRl, controller_names::kRl});
     v.Field("episodes", episodes, AtLeast(1));
     v.Field("num_envs", num_envs, Between(1, 4096));  // each env holds a world and a certifier
     v.Choice("stored_action", stored_action, {"u_L", "u_s"});

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "lib/experiment/constraint_check.h"
+#include "lib/control/constraint_check.h"
 #include "lib/safety/brake_backup.h"
 #include "lib/world/vehicle.h"
 
@@ -64,7 +64,7 @@ void CavAgent::AccountTransition(const CavObservation& now, const Eigen::Vector2
     if (!w_in_W) ++case_.tube_flags;
     if (InStateSet(mpc, prev_.x) && !InStateSet(mpc, x_now)) {
       ++case_.violations;
-      if (monitor_ && w_in_W && prev_.status == "certified") ++case_.violations_certified_in_W;
+      if (monitor_ && w_in_W && prev_.status == CertificationStatus::kCertified) ++case_.violations_certified_in_W;
     }
   }
 }
@@ -180,9 +180,10 @@ double CavAgent::Step(const CavObservation& now) {
     T_hat_sum_ += estimator_state_.estimate;
     ++T_hat_n_;
   }
-  const bool certifying = out.status != "ok";
-  if (out.status != "certified" && certifying) ++case_.fallbacks;
-  if (out.status == "backup_brake") ++case_.backup_brakes;
+  const bool certifying = out.status.has_value();
+  const bool backup_brake = out.status == CertificationStatus::kBackupBrake;
+  if (IsFallback(out.status)) ++case_.fallbacks;
+  if (backup_brake) ++case_.backup_brakes;
   if (certifying && std::isfinite(out.u_rl) && std::abs(out.u - out.u_rl) > kInterventionTol) ++case_.interventions;
   if (!InInputSet(cfg.mpc, u)) ++case_.input_violations;
   if (real_leader) {
@@ -192,9 +193,9 @@ double CavAgent::Step(const CavObservation& now) {
     if (!InStateSet(cfg.mpc, x)) ++case_.steps_outside_X;
   }
   for (std::size_t i : pending_event_steps_) {
-    events_[i].status = out.status;
+    events_[i].status = StatusText(out.status);
     events_[i].u = u;
-    if (events_[i].kind == "cut_in" && out.status == "backup_brake") ++case_.cut_ins_backup;
+    if (events_[i].kind == "cut_in" && backup_brake) ++case_.cut_ins_backup;
   }
   pending_event_steps_.clear();
   CavTraceRow row;
@@ -207,7 +208,7 @@ double CavAgent::Step(const CavObservation& now) {
   row.x1 = x(0);
   row.x2 = x(1);
   row.leader = now.leader.id;
-  row.status = out.status;
+  row.status = StatusText(out.status);
   row.collision = collision_now_;
   collision_now_ = false;
   trace_.push_back(std::move(row));

@@ -4,13 +4,14 @@
 /// invalidate, and accounts its metrics (issue 12).
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "lib/config/experiment_config.h"
 #include "lib/cosim/neighbour_change.h"
 #include "lib/cosim/sumo_simulation.h"
-#include "lib/experiment/controller.h"
+#include "lib/control/controller.h"
 #include "lib/safety/tube_monitor.h"
 #include "lib/world/car_following.h"
 #include "lib/world/energy.h"
@@ -152,7 +153,7 @@ class CavAgent {
     Eigen::Vector2d x{0.0, 0.0};
     double u = 0.0, ap0 = 0.0;
     bool real_leader = false;
-    std::string status;
+    std::optional<CertificationStatus> status;
   };
   void AccountTransition(const CavObservation& now, const Eigen::Vector2d& x_now);
   void DetectChanges(const CavObservation& now, const Eigen::Vector2d& x_now, double gap_now);

@@ -12,7 +12,7 @@
 #include "lib/config/config_error.h"
 #include "lib/cosim/scenario_files.h"
 #include "lib/cosim/sumo_simulation.h"
-#include "lib/experiment/controller_factory.h"
+#include "lib/control/controller_registry.h"
 #include "lib/safety/tube_mpc.h"
 
 namespace ecodrive::cosim {
@@ -24,8 +24,7 @@ double CpuSeconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-bool IsLearning(const std::string& factory) { return factory == "rl" || factory == "rmpc_rl"; }
-bool IsCertified(const std::string& factory) { return factory == "rmpc" || factory == "rmpc_rl"; }
+bool IsCertified(const std::string& factory) { return FindController(factory).certified; }
 
 // Controllers of departed CAVs are reused after their CAV arrived (ResetMemory): building a
 // tube MPC or loading a policy per CAV would dominate a long run.
@@ -56,39 +55,10 @@ class ControllerPool {
 
 std::vector<CosimControllerSpec> ParseCosimControllers(const ExperimentConfig& config,
                                                        const std::vector<std::string>& policies) {
-  std::vector<CosimControllerSpec> specs;
-  const auto known = ControllerNames();
-  for (const auto& entry : config.cosim.controllers) {
-    const auto colon = entry.find(':');
-    CosimControllerSpec s;
-    s.label = entry.substr(0, colon);
-    s.factory = colon == std::string::npos ? s.label : entry.substr(colon + 1);
-    if (s.label.empty() || s.factory.empty() || s.factory.find(':') != std::string::npos)
-      throw ConfigError("cosim.controllers: '" + entry + "' is not LABEL[:FACTORY]");
-    if (std::find(known.begin(), known.end(), s.factory) == known.end())
-      throw ConfigError("cosim.controllers: '" + entry + "': unknown controller '" + s.factory +
-                        "' (known: idm, rmpc, rmpc_rl, rl)");
-    for (const auto& o : specs)
-      if (o.label == s.label) throw ConfigError("cosim.controllers: duplicate label '" + s.label + "'");
-    specs.push_back(s);
-  }
   std::vector<std::string> all = config.cosim.policies;
   all.insert(all.end(), policies.begin(), policies.end());
-  for (const auto& p : all) {
-    const auto eq = p.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == p.size())
-      throw ConfigError("cosim.policies / --policy: '" + p + "' is not LABEL=path");
-    auto it = std::find_if(specs.begin(), specs.end(),
-                           [&](const CosimControllerSpec& s) { return s.label == p.substr(0, eq); });
-    if (it == specs.end())
-      throw ConfigError("cosim.policies / --policy: '" + p + "': no controller labelled '" + p.substr(0, eq) +
-                        "' in cosim.controllers");
-    it->policy = p.substr(eq + 1);
-  }
-  for (const auto& s : specs)
-    if (IsLearning(s.factory) && s.policy.empty())
-      throw ConfigError("cosim.controllers: '" + s.label + "' (" + s.factory +
-                        ") needs a policy: --policy " + s.label + "=path/policy.pt");
+  const auto specs =
+      ParseControllerSpecs(config.cosim.controllers, all, {"cosim.controllers", "cosim.policies / --policy", false}, config);
   if (config.cosim.scenario == "scripted_cut_in" && config.cosim.network.main_lanes < 2)
     throw ConfigError("cosim.network.main_lanes: the scripted cut-in needs at least 2 lanes");
   for (const auto& s : specs)

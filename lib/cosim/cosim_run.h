@@ -7,18 +7,19 @@
 #include <vector>
 
 #include "lib/config/experiment_config.h"
+#include "lib/control/controller_spec.h"
 #include "lib/cosim/cav_agent.h"
 
 namespace ecodrive::cosim {
 
-/// One controller of a co-simulation, parsed from "LABEL[:FACTORY]".
-struct CosimControllerSpec {
-  std::string label, factory, policy;
-};
+/// One controller of a co-simulation, parsed from "LABEL[:FACTORY]" (no scenario).
+using CosimControllerSpec = ControllerSpec;
 
-/// Parses cosim.controllers and attaches cosim.policies then `policies` ("LABEL=path").
-/// Throws ConfigError naming the key for malformed or duplicate entries, unknown factories,
-/// a policy for an unknown label or a learning controller without one.
+/// Parses cosim.controllers and attaches cosim.policies then `policies` ("LABEL=path") by the
+/// one controller-spec parser, then checks what SUMO adds: ConfigError naming the key for
+/// malformed or duplicate entries, unknown controllers, a policy for an unknown label, a
+/// controller that needs a policy without one, and SUMO's drivers braking beyond what the
+/// certificate assumes (certified controllers).
 std::vector<CosimControllerSpec> ParseCosimControllers(const ExperimentConfig& config,
                                                        const std::vector<std::string>& policies);
 

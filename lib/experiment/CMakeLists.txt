@@ -2,11 +2,10 @@
 # environment. No LibTorch, position-independent: the Python extension links it too.
 add_library(ecodrive_env
   certification_stage.cc
-  model_assumptions.cc
   vec_env.cc
 )
 target_include_directories(ecodrive_env PUBLIC ${ECODRIVE_ROOT})
-target_link_libraries(ecodrive_env PUBLIC ecodrive_config ecodrive_world ecodrive_safety
+target_link_libraries(ecodrive_env PUBLIC ecodrive_model_assumptions ecodrive_config ecodrive_world ecodrive_safety
   PRIVATE ecodrive_core ecodrive_warnings)
 set_target_properties(ecodrive_env PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -29,16 +28,12 @@ add_library(ecodrive_experiment
   steady_state_energy.cc
   validation_tracker.cc
   trainer.cc
-  policy_controller.cc
-  # controllers, episode runner, trajectories (world engineer)
-  controller_factory.cc
-  idm_controller.cc
-  rmpc_controller.cc
+  # episode runner, trajectories (world engineer)
   episode_runner.cc
 )
 target_include_directories(ecodrive_experiment PUBLIC ${ECODRIVE_ROOT})
 target_link_libraries(ecodrive_experiment
-  PUBLIC ecodrive_env ecodrive_config ecodrive_distributed ecodrive_world ecodrive_safety ecodrive_rl ecodrive_torch ${CMAKE_DL_LIBS}
+  PUBLIC ecodrive_control ecodrive_env ecodrive_config ecodrive_distributed ecodrive_world ecodrive_safety ecodrive_rl ecodrive_torch ${CMAKE_DL_LIBS}
   PRIVATE ecodrive_core ecodrive_warnings)
 # evaluation: cases, runner, Table IV summary (evaluation engineer)
 target_sources(ecodrive_experiment PRIVATE evaluation_cases.cc evaluation.cc evaluation_summary.cc case_result_bytes.cc

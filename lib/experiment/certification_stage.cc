@@ -6,7 +6,7 @@
 
 #include "lib/core/binary_io.h"
 #include "lib/config/config_checker.h"
-#include "lib/experiment/model_assumptions.h"
+#include "lib/control/model_assumptions.h"
 #include "lib/safety/certifier.h"
 #include "lib/safety/tube_monitor.h"
 

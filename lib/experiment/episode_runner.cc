@@ -76,7 +76,7 @@ EpisodeTrace RunEpisode(VecWorld& world, int env, Controller& controller, const 
     row.collision = info.collision;
     row.u_cmd = out.u;
     row.u_rl = out.u_rl;
-    row.status = std::move(out.status);
+    row.status = out.status;
     row.preview_beyond_bound = out.preview_beyond_bound;
     row.x_nom1 = out.x_nominal0(0);
     row.x_nom2 = out.x_nominal0(1);
@@ -109,7 +109,7 @@ void WriteTrajectoryCsv(const EpisodeTrace& trace, std::ostream& out) {
         << "," << r.u_c << "," << r.s_h << "," << r.v_h << "," << r.a_h << "," << r.x1 << "," << r.x2 << ","
         << r.T_hat << "," << r.P_c_W << "," << r.P_h_W << "," << r.T_true << "," << r.reward << "," << r.r_c
         << "," << r.r_h << "," << r.r_t << "," << r.r_s << "," << r.gap_pc << "," << r.gap_ch << ","
-        << (r.collision ? 1 : 0) << "," << r.u_cmd << "," << r.u_rl << "," << r.status << "," << r.x_nom1
+        << (r.collision ? 1 : 0) << "," << r.u_cmd << "," << r.u_rl << "," << StatusText(r.status) << "," << r.x_nom1
         << "," << r.x_nom2 << "," << 1e3 * r.solve_time_s;
     for (double v : r.extra) out << "," << v;
     out << "\n";

@@ -1,10 +1,11 @@
 #pragma once
 /// @file Drives one env of a VecWorld through one episode with a Controller, one row per step.
 
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "lib/experiment/controller.h"
+#include "lib/control/controller.h"
 #include "lib/world/vec_world.h"
 
 namespace ecodrive {
@@ -25,7 +26,7 @@ struct TrajectoryRow {
   bool collision = false;                      ///< PV–CAV gap ≤ collision_gap after the step
   double u_cmd = 0;                            ///< the controller's u (before the stop clamp)
   double u_rl = 0;                             ///< ControllerOutput::u_rl
-  std::string status;                          ///< ControllerOutput::status
+  std::optional<CertificationStatus> status;   ///< ControllerOutput::status
   bool preview_beyond_bound = false;           ///< ControllerOutput::preview_beyond_bound
   double x_nom1 = 0, x_nom2 = 0;               ///< ControllerOutput::x_nominal0
   double solve_time_s = 0;

@@ -19,13 +19,11 @@
 #include "lib/distributed/work_on_demand.h"
 #include "lib/experiment/atomic_file.h"
 #include "lib/experiment/case_result_bytes.h"
-#include "lib/experiment/constraint_check.h"
-#include "lib/experiment/controller_factory.h"
+#include "lib/control/constraint_check.h"
+#include "lib/control/controller_registry.h"
 #include "lib/experiment/intervention_stats.h"
-#include "lib/experiment/model_assumptions.h"
 #include "lib/experiment/progress_reporter.h"
 #include "lib/experiment/steady_state_energy.h"
-#include "lib/rl/torchscript_policy.h"
 #include "lib/safety/tube_monitor.h"
 #include "lib/safety/tube_mpc.h"
 #include "lib/safety/tube_sets_json.h"
@@ -36,31 +34,14 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::vector<std::string> Split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : s) {
-    if (c == sep) {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
-
-// Every certification status but an optimal solve ("certified") is a fallback; controllers
-// without certification report "ok".
-bool IsFallbackStatus(const std::string& s) { return s != "certified" && s != "ok"; }
-
-void CountFallback(const std::string& s, CaseResult* r) {
+void CountFallback(CertificationStatus s, CaseResult* r) {
   ++r->fallbacks;
-  if (s == "fallback_shifted_plan") ++r->fallbacks_shifted_plan;
-  else if (s == "backup_brake") ++r->fallbacks_backup_brake;
-  else if (s == "invalid_input") ++r->fallbacks_invalid_input;
-  else ++r->fallbacks_linear_feedback;  // fallback_linear_feedback, infeasible
+  switch (s) {
+    case CertificationStatus::kFallbackShiftedPlan: ++r->fallbacks_shifted_plan; break;
+    case CertificationStatus::kBackupBrake: ++r->fallbacks_backup_brake; break;
+    case CertificationStatus::kInvalidInput: ++r->fallbacks_invalid_input; break;
+    default: ++r->fallbacks_linear_feedback;  // fallback_linear_feedback, infeasible
+  }
 }
 
 /// Passes everything to the wrapped controller and records ā_p(0|k) of every step (asking
@@ -121,34 +102,9 @@ std::string CsvNumber(double v) {
 
 std::vector<ControllerSpec> ParseControllerSpecs(const ExperimentConfig& config,
                                                  const std::vector<std::string>& policies) {
-  std::vector<ControllerSpec> specs;
-  for (const auto& entry : config.eval.controllers) {
-    const auto parts = Split(entry, ':');
-    if (parts.size() > 3 || parts[0].empty())
-      throw std::invalid_argument("eval.controllers: '" + entry + "' is not LABEL[:FACTORY[:SCENARIO]]");
-    ControllerSpec s;
-    s.label = parts[0];
-    s.factory = parts.size() > 1 && !parts[1].empty() ? parts[1] : parts[0];
-    s.scenario = parts.size() > 2 ? parts[2] : (s.factory == "idm" ? "A" : config.world.scenario);
-    if (s.scenario != "A" && s.scenario != "B" && s.scenario != "C")
-      throw std::invalid_argument("eval.controllers: '" + entry + "': scenario must be A, B or C");
-    for (const auto& o : specs)
-      if (o.label == s.label) throw std::invalid_argument("eval.controllers: duplicate label '" + s.label + "'");
-    specs.push_back(s);
-  }
   std::vector<std::string> all = config.eval.policies;
   all.insert(all.end(), policies.begin(), policies.end());
-  for (const auto& p : all) {
-    const auto eq = p.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == p.size())
-      throw std::invalid_argument("policy '" + p + "' is not LABEL=path");
-    const std::string label = p.substr(0, eq);
-    auto it = std::find_if(specs.begin(), specs.end(), [&](const ControllerSpec& s) { return s.label == label; });
-    if (it == specs.end())
-      throw std::invalid_argument("policy '" + p + "': no controller labelled '" + label + "' in eval.controllers");
-    it->policy = p.substr(eq + 1);
-  }
-  return specs;
+  return ParseControllerSpecs(config.eval.controllers, all, {"eval.controllers", "eval.policies / --policy", true}, config);
 }
 
 std::vector<std::string> CaseResult::Columns() {
@@ -332,7 +288,7 @@ CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& 
     const double closing = (no_cav ? row.v_h : row.v_c) - row.v_p;
     if (gap <= 0.0) r.min_ttc = 0.0;
     else if (closing > 1e-9) r.min_ttc = std::min(r.min_ttc, gap / closing);
-    if (IsFallbackStatus(row.status)) CountFallback(row.status, &r);
+    if (IsFallback(row.status)) CountFallback(*row.status, &r);
     t_sum += 1e3 * row.solve_time_s;
     t_max = std::max(t_max, 1e3 * row.solve_time_s);
     if (std::isfinite(row.u_rl)) corrections.push_back(std::abs(row.u_cmd - row.u_rl));
@@ -400,10 +356,7 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
   // Bad controllers, policies (missing, non-finite) or noise beyond W fail before anything
   // is written; bad data below remove the output directory again if this call created it.
   result.controllers = ParseControllerSpecs(config, options.policies);
-  for (const ControllerSpec& spec : result.controllers) {
-    if (spec.factory == "rmpc" || spec.factory == "rmpc_rl") RequireDisturbanceWithinMpcBound(config);
-    if (!spec.policy.empty()) TorchScriptPolicy{spec.policy};
-  }
+  CheckPolicyFiles(result.controllers);
   const bool created_out_dir = !fs::exists(options.out_dir);
   fs::create_directories(options.out_dir);
   if (root) WriteFileAtomically(fs::path(options.out_dir) / "config.yaml", ToYaml(config));
@@ -525,7 +478,7 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
     if (!ctrl) {
       ControllerOptions co;
       co.policy_path = spec.policy;
-      if (spec.factory == "rmpc" || spec.factory == "rmpc_rl") co.tube_mpc = shared_tube_mpc(job.d0, cfg);
+      if (FindController(spec.factory).certified) co.tube_mpc = shared_tube_mpc(job.d0, cfg);
       ctrl = MakeController(spec.factory, cfg, co);
     }
     WorldOptions wo;

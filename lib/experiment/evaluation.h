@@ -11,6 +11,7 @@
 #include <Eigen/Dense>
 
 #include "lib/config/experiment_config.h"
+#include "lib/control/controller_spec.h"
 #include "lib/experiment/episode_runner.h"
 #include "lib/experiment/evaluation_cases.h"
 
@@ -21,17 +22,8 @@ namespace distributed {
 class Communicator;
 }
 
-/// One controller of an evaluation, parsed from "LABEL[:FACTORY[:SCENARIO]]".
-struct ControllerSpec {
-  std::string label;     ///< column value in cases.csv (unique)
-  std::string factory;   ///< MakeController name
-  std::string scenario;  ///< world scenario: "A" (no CAV), "B" or "C"
-  std::string policy;    ///< policy file (may be empty)
-};
-
-/// Parses eval.controllers; `policies` ("LABEL=path", config first, then the command line,
-/// later ones win) are attached by label. Throws std::invalid_argument on bad entries,
-/// duplicate labels or a policy for an unknown label.
+/// Parses eval.controllers with `policies` (config eval.policies first, then these; later ones
+/// win) by the one controller-spec parser (ConfigError for any bad spec).
 std::vector<ControllerSpec> ParseControllerSpecs(const ExperimentConfig& config,
                                                  const std::vector<std::string>& policies = {});
 

@@ -1,3 +1,4 @@
+#include "lib/config/controller_names.h"
 #include "lib/experiment/evaluation_summary.h"
 
 #include <algorithm>
@@ -32,9 +33,9 @@ const ControllerSummary* Find(const std::vector<ControllerSummary>& rows, const 
 
 const std::vector<PaperReference>& PaperTableIv() {
   static const std::vector<PaperReference> t = {
-      {"rmpc", 1118.82, 1229.08, 1157.14},
-      {"rmpc_rl", 1013.85, 1070.69, 1031.30},
-      {"rl", 1023.68, 1062.39, 1040.04},
+      {controller_names::kRmpc, 1118.82, 1229.08, 1157.14},
+      {controller_names::kRmpcRl, 1013.85, 1070.69, 1031.30},
+      {controller_names::kRl, 1023.68, 1062.39, 1040.04},
   };
   return t;
 }
@@ -188,7 +189,7 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
   // CAV slot (idm_c), whole episode and steady state side by side.
   bool header = false;
   for (double d0 : result.standstill_distances) {
-    const ControllerSummary* base = Find(rows, "rmpc", d0);
+    const ControllerSummary* base = Find(rows, controller_names::kRmpc, d0);
     const ControllerSummary* human = Find(rows, "idm_c", d0);
     if (!base && !human) continue;
     for (const auto& r : rows) {
@@ -204,7 +205,7 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
         return Fixed(steady ? ImprovementPercent(b->mean_steady, r.mean_steady) : ImprovementPercent(b->mean, r.mean));
       };
       o << "| " << r.controller << " | " << Fixed(d0, 1) << " | " << below(base, false)
-        << (r.controller == "rmpc_rl" && base ? " (paper: 10.88)" : "") << " | " << below(base, true) << " | "
+        << (r.controller == controller_names::kRmpcRl && base ? " (paper: 10.88)" : "") << " | " << below(base, true) << " | "
         << below(human, false) << " | " << below(human, true) << " |\n";
     }
   }
@@ -246,8 +247,8 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
     o << "\n";
   }
   for (double d0 : result.standstill_distances) {
-    const ControllerSummary* a = Find(rows, "rmpc_rl", d0);
-    const ControllerSummary* b = Find(rows, "rl", d0);
+    const ControllerSummary* a = Find(rows, controller_names::kRmpcRl, d0);
+    const ControllerSummary* b = Find(rows, controller_names::kRl, d0);
     if (a && b)
       o << "`rmpc_rl` vs `rl` (d0 = " << Fixed(d0, 1) << " m): mean holistic differs by "
         << Fixed(100.0 * (a->mean - b->mean) / b->mean) << " % (after " << e.transient_s << " s: "

@@ -1,9 +1,10 @@
+#include "lib/control/controller_registry.h"
 #include "lib/experiment/policy_validation.h"
 
 #include <stdexcept>
 
 #include "lib/experiment/certification_stage.h"
-#include "lib/experiment/constraint_check.h"
+#include "lib/control/constraint_check.h"
 #include "lib/experiment/steady_state_energy.h"
 #include "lib/world/vec_world.h"
 
@@ -34,7 +35,7 @@ PolicyValidator::PolicyValidator(const ExperimentConfig& config, LeaderPoolPtr p
                            : d.time_headway_min + (d.time_headway_max - d.time_headway_min) * i / (n - 1));
     }
   }
-  m.certify = config.train.algorithm == "rmpc_rl";
+  m.certify = FindController(config.train.algorithm).certified;
   if (m.certify) m.certifier = std::make_unique<CertificationStage>(config, n);
 }
 

@@ -1,3 +1,4 @@
+#include "lib/config/controller_names.h"
 #include "lib/experiment/sweep_aggregate.h"
 
 #include <algorithm>
@@ -140,7 +141,7 @@ void WriteSweepAggregate(const SweepSpec& spec, const fs::path& out_dir) {
         for (std::size_t q = 0; q < t.rows.size(); ++q) {
           if (t.rows[q][t.Column("d0_m")] != d0) continue;
           const std::string c = t.rows[q][t.Column("controller")];
-          if (c == "rmpc") rmpc = t.Number(q, "mean_kj_per_km");
+          if (c == controller_names::kRmpc) rmpc = t.Number(q, "mean_kj_per_km");
           if (c != controller) continue;
           mine = t.Number(q, "mean_kj_per_km");
           collisions += t.Number(q, "collision_steps");
@@ -148,7 +149,7 @@ void WriteSweepAggregate(const SweepSpec& spec, const fs::path& out_dir) {
           fallbacks += t.Number(q, "fallbacks");
         }
         means.push_back(mine);
-        if (controller != "rmpc" && scenario != "A" && std::isfinite(rmpc)) below.push_back(ImprovementPercent(rmpc, mine));
+        if (controller != controller_names::kRmpc && scenario != "A" && std::isfinite(rmpc)) below.push_back(ImprovementPercent(rmpc, mine));
       }
       const Stats m = Summarise(means), b = Summarise(below);
       csv_e << entry << "," << controller << "," << scenario << "," << d0 << "," << tables.size() << ","

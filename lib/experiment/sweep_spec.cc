@@ -8,9 +8,10 @@
 
 #include "lib/config/config_error.h"
 #include "lib/config/config_loader.h"
+#include "lib/control/controller_registry.h"
+#include "lib/control/model_assumptions.h"
 #include "lib/core/number_text.h"
 #include "lib/experiment/evaluation.h"
-#include "lib/experiment/model_assumptions.h"
 
 namespace ecodrive {
 namespace {
@@ -199,7 +200,7 @@ SweepSpec LoadSweepSpec(const std::string& path) {
         try {
           // As `ecodrive train` will check it: noise beyond W fails here, not hours later.
           const ExperimentConfig loaded = LoadExperimentConfig(job.config, job.overrides);
-          if (loaded.train.algorithm == "rmpc_rl") RequireDisturbanceWithinMpcBound(loaded);
+          if (FindController(loaded.train.algorithm).certified) RequireDisturbanceWithinMpcBound(loaded);
         } catch (const ConfigError& err) {
           throw ConfigError(path + ": " + key + " (" + job.id + "): " + err.what());
         }
@@ -255,9 +256,7 @@ SweepSpec LoadSweepSpec(const std::string& path) {
       }
       try {
         const ExperimentConfig loaded = LoadExperimentConfig(job.config, job.overrides);
-        for (const ControllerSpec& c : ParseControllerSpecs(loaded, job.policies)) {
-          if (c.factory == "rmpc" || c.factory == "rmpc_rl") RequireDisturbanceWithinMpcBound(loaded);
-        }
+        ParseControllerSpecs(loaded, job.policies);  // every spec, its policy and model assumptions
       } catch (const std::exception& err) {
         throw ConfigError(path + ": " + key + " (" + job.id + "): " + err.what());
       }

@@ -1,3 +1,4 @@
+#include "lib/control/controller_registry.h"
 #include "lib/experiment/trainer.h"
 
 #include <algorithm>
@@ -18,7 +19,7 @@
 #include "lib/experiment/checkpoint_store.h"
 #include "lib/core/checksum.h"
 #include "lib/experiment/out_of_memory.h"
-#include "lib/experiment/constraint_check.h"
+#include "lib/control/constraint_check.h"
 #include "lib/experiment/episode_record.h"
 #include "lib/experiment/intervention_stats.h"
 #include "lib/experiment/metrics_log.h"
@@ -217,7 +218,7 @@ void Trainer::State::Build() {
     throw ConfigError("world.scenario: training needs a CAV; expected B or C, got A");
   }
   E = tc.num_envs;
-  certify = tc.algorithm == "rmpc_rl";
+  certify = FindController(tc.algorithm).certified;
   store_safe_action = tc.stored_action == "u_s";
   action_max = config.td3.action_max;
   pool = std::make_shared<const LeaderPool>(LoadLeaderPool(config.world.leader, ResolveDataDir(config),

@@ -8,7 +8,7 @@
 #include "lib/config/config_error.h"
 #include "lib/config/config_checker.h"
 #include "lib/config/config_loader.h"
-#include "lib/experiment/constraint_check.h"
+#include "lib/control/constraint_check.h"
 #include "lib/safety/tube_mpc.h"
 #include "lib/world/leader_loaders.h"
 

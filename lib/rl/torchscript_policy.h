@@ -19,7 +19,7 @@ class Td3Agent;
 struct PolicyMetadata {
   std::vector<std::string> state_names;  ///< SPEC §7 order
   std::vector<std::string> state_units;
-  std::string algorithm;                 ///< e.g. "rmpc_rl" or "rl"
+  std::string algorithm;                 ///< train.algorithm of the run, e.g. rmpc_rl or rl
   std::string config_hash;               ///< hash of the resolved training config
 };
 

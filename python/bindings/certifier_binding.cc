@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "lib/config/config_checker.h"
-#include "lib/experiment/model_assumptions.h"
+#include "lib/control/model_assumptions.h"
 #include "lib/safety/certifier.h"
 #include "lib/safety/tube_mpc.h"
 #include "python/bindings/bindings.h"

@@ -4,9 +4,9 @@
 
 #include "lib/config/config_error.h"
 #include "lib/experiment/certification_stage.h"
-#include "lib/experiment/controller_factory.h"
+#include "lib/control/controller_registry.h"
 #include "lib/experiment/episode_runner.h"
-#include "lib/experiment/model_assumptions.h"
+#include "lib/control/model_assumptions.h"
 #include "lib/safety/tube_mpc.h"
 #include "lib/world/leader_loaders.h"
 
@@ -21,7 +21,7 @@ TEST(ControllerFactory, BuildsIdmAndRejectsUnknownNames) {
   try {
     MakeController("no_such_controller", config);
     ADD_FAILURE() << "no exception";
-  } catch (const std::invalid_argument& e) {
+  } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("idm"), std::string::npos) << e.what();
   }
 }

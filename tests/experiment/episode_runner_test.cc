@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "lib/experiment/episode_runner.h"
-#include "lib/experiment/idm_controller.h"
+#include "lib/control/idm_controller.h"
 #include "lib/world/leader_loaders.h"
 
 namespace ecodrive {
@@ -38,7 +38,7 @@ class ProbeController : public Controller {
     ControllerOutput out;
     out.u = u_;
     out.u_rl = 2.0 * u_;
-    out.status = "probe";
+    out.status = CertificationStatus::kFallbackShiftedPlan;
     out.extra = {static_cast<double>(in.k)};
     return out;
   }
@@ -61,7 +61,7 @@ TEST(EpisodeRunner, ConstantAccelerationRowsAndSummary) {
     EXPECT_EQ(r.k, static_cast<int>(k));
     EXPECT_DOUBLE_EQ(r.u_c, 0.2);
     EXPECT_DOUBLE_EQ(r.u_rl, 0.4);
-    EXPECT_EQ(r.status, "probe");
+    EXPECT_EQ(r.status, CertificationStatus::kFallbackShiftedPlan);
     EXPECT_DOUBLE_EQ(r.extra.at(0), static_cast<double>(k));
     if (k > 0) {
       EXPECT_NEAR(r.v_c - trace.rows[k - 1].v_c, 0.1, 1e-12);  // u τ

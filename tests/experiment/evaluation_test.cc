@@ -17,7 +17,7 @@
 #include "lib/config/config_error.h"
 #include "lib/config/config_loader.h"
 #include "lib/experiment/atomic_file.h"
-#include "lib/experiment/controller_factory.h"
+#include "lib/control/controller_registry.h"
 #include "lib/experiment/evaluation.h"
 #include "lib/experiment/evaluation_cases.h"
 #include "lib/experiment/evaluation_summary.h"
@@ -301,11 +301,14 @@ TEST(EvaluationSpecs, ParsesLabelsFactoriesScenariosAndPolicies) {
   EXPECT_EQ(s[2].factory, "rmpc_rl");
   EXPECT_EQ(s[2].scenario, "B");
   EXPECT_EQ(s[2].policy, "/tmp/p.pt");
-  EXPECT_THROW(ParseControllerSpecs(c, {"nobody=/tmp/p.pt"}), std::invalid_argument);
+  EXPECT_THROW(ParseControllerSpecs(c, {"nobody=/tmp/p.pt"}), ConfigError);
+  EXPECT_THROW(ParseControllerSpecs(c), ConfigError);  // b (rmpc_rl) has no policy
   c.eval.controllers = {"rmpc", "rmpc"};
-  EXPECT_THROW(ParseControllerSpecs(c), std::invalid_argument);
+  EXPECT_THROW(ParseControllerSpecs(c), ConfigError);
   c.eval.controllers = {"x:rmpc:D"};
-  EXPECT_THROW(ParseControllerSpecs(c), std::invalid_argument);
+  EXPECT_THROW(ParseControllerSpecs(c), ConfigError);
+  c.eval.controllers = {"x:no_such_controller"};
+  EXPECT_THROW(ParseControllerSpecs(c), ConfigError);
 }
 
 TEST(EvaluationMetrics, HandMadeTrace) {
@@ -313,7 +316,7 @@ TEST(EvaluationMetrics, HandMadeTrace) {
   c.world.scenario = "C";
   c.world.dynamics.tau = 0.5;
   EpisodeTrace tr;
-  auto row = [](double x1, double x2, double s_p, double v_p, double s_c, double v_c, double u, std::string st) {
+  auto row = [](double x1, double x2, double s_p, double v_p, double s_c, double v_c, double u, std::optional<CertificationStatus> st) {
     TrajectoryRow r;
     r.x1 = x1;
     r.x2 = x2;
@@ -329,9 +332,9 @@ TEST(EvaluationMetrics, HandMadeTrace) {
     r.P_h_W = 500.0;
     return r;
   };
-  tr.rows.push_back(row(0.0, 0.0, 20, 10, 0, 12, 0.0, "certified"));            // closing 2 m/s at 20 m: TTC 10 s
-  tr.rows.push_back(row(-2.5, 0.0, 25, 10, 6, 14, 3.5, "fallback_shifted_plan"));  // x ∉ X, u ∉ U; TTC 19/4
-  tr.rows.push_back(row(1.0, 6.0, 30, 10, 13, 8, -1.0, "certified"));           // x2 > 5; opening
+  tr.rows.push_back(row(0.0, 0.0, 20, 10, 0, 12, 0.0, CertificationStatus::kCertified));  // closing 2 m/s at 20 m: TTC 10 s
+  tr.rows.push_back(row(-2.5, 0.0, 25, 10, 6, 14, 3.5, CertificationStatus::kFallbackShiftedPlan));  // x ∉ X, u ∉ U; TTC 19/4
+  tr.rows.push_back(row(1.0, 6.0, 30, 10, 13, 8, -1.0, CertificationStatus::kCertified));  // x2 > 5; opening
   tr.rows[2].u_rl = 0.0;
   tr.rows[2].u_cmd = -1.0;  // |u − u_RL| = 1 on the one step with an RL action
   tr.summary.kj_per_km_c = 1.0;

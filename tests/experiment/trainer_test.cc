@@ -13,7 +13,8 @@
 #include "lib/experiment/atomic_file.h"
 #include "lib/experiment/checkpoint_store.h"
 #include "lib/experiment/episode_record.h"
-#include "lib/experiment/policy_controller.h"
+#include "lib/control/certified_controller.h"
+#include "lib/control/policy_controller.h"
 #include "lib/experiment/policy_export.h"
 #include "lib/rl/td3_agent.h"
 #include "lib/rl/torchscript_policy.h"
@@ -435,16 +436,17 @@ TEST(Trainer, ExportedPolicyActsLikeTheCheckpointedActor) {
   input.x = world.CarFollowingState(0);
   input.a_p_prediction = ap.data();
   input.horizon = c.mpc.horizon;
-  PolicyController rl(from_run.string(), 5, nullptr);
+  PolicyController rl(from_run.string(), 5);
   const ControllerOutput a = rl.Act(input);
   EXPECT_EQ(a.u, a.u_rl);
-  PolicyController certified(from_run.string(), 5, std::make_shared<const TubeMpc>(c.mpc, c.world.dynamics));
+  CertifiedController certified("certified_policy", std::make_unique<PolicyController>(from_run.string(), 5),
+                                std::make_shared<const TubeMpc>(c.mpc, c.world.dynamics));
   const ControllerOutput b = certified.Act(input);
   EXPECT_EQ(b.u_rl, a.u_rl);
   EXPECT_GE(b.u, c.mpc.u_min);
   EXPECT_LE(b.u, c.mpc.u_max);
-  EXPECT_EQ(b.status, "certified");
-  EXPECT_THROW(PolicyController(from_run.string(), 3, nullptr), std::runtime_error);
+  EXPECT_EQ(b.status, CertificationStatus::kCertified);
+  EXPECT_THROW(PolicyController(from_run.string(), 3), std::runtime_error);
 
   // A damaged checkpoint is refused with its status.
   std::string bytes = ReadFileBytes(ckpt);

@@ -13,7 +13,7 @@
 
 #include "lib/config/config_loader.h"
 #include "lib/experiment/atomic_file.h"
-#include "lib/experiment/constraint_check.h"
+#include "lib/control/constraint_check.h"
 #include "lib/experiment/policy_export.h"
 #include "lib/experiment/policy_validation.h"
 #include "lib/experiment/trainer.h"

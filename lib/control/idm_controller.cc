@@ -1,4 +1,4 @@
-#include "lib/experiment/idm_controller.h"
+#include "lib/control/idm_controller.h"
 
 namespace ecodrive {
 

@@ -1,4 +1,4 @@
-#include "lib/experiment/model_assumptions.h"
+#include "lib/control/model_assumptions.h"
 
 #include <sstream>
 

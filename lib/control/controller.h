@@ -1,14 +1,16 @@
 #pragma once
-/// @file The interface every CAV controller implements for simulation and evaluation
-/// (`idm`, `rmpc`, `rmpc_rl`, `rl`). A new controller is a class deriving from
-/// Controller plus one entry in controller_factory.cc; the episode runner never changes.
+/// @file The interface every CAV controller implements for simulation, evaluation and the
+/// SUMO co-simulation. A new controller is a class deriving from Controller plus one entry in
+/// the registry (controller_registry.cc); no consumer changes.
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Dense>
 
+#include "lib/safety/tube_mpc.h"
 #include "lib/world/vec_world.h"
 
 namespace ecodrive {
@@ -36,7 +38,8 @@ struct ControllerInput {
 struct ControllerOutput {
   double u = 0.0;  ///< CAV acceleration to apply, m/s² (the world only adds the stop clamp)
   double u_rl = std::numeric_limits<double>::quiet_NaN();  ///< RL action before certification
-  std::string status = "ok";       ///< e.g. a certification status (ToString of its enum)
+  /// The certifier's status of this step; none for a controller that does not certify.
+  std::optional<CertificationStatus> status;
   Eigen::Vector2d x_nominal0{std::numeric_limits<double>::quiet_NaN(),
                              std::numeric_limits<double>::quiet_NaN()};  ///< x̄*(0|k) (tube MPC)
   double solve_time_s = 0.0;       ///< wall time of the decision, s
@@ -48,12 +51,23 @@ struct ControllerOutput {
   std::vector<double> extra;       ///< values of Controller::ExtraColumns(), same order
 };
 
+/// The status as the trajectory and event files write it: the CertificationStatus name, or
+/// "ok" for an uncertified step.
+inline std::string StatusText(const std::optional<CertificationStatus>& status) {
+  return status ? ToString(*status) : "ok";
+}
+
+/// Whether a step fell back from an optimal certified solve (an uncertified step never does).
+inline bool IsFallback(const std::optional<CertificationStatus>& status) {
+  return status && *status != CertificationStatus::kCertified;
+}
+
 /// One controller of the CAV. Controllers may keep state across steps (warm starts, the
 /// last certified plan); Reset is called at the start of every episode.
 class Controller {
  public:
   virtual ~Controller() = default;
-  /// Factory name ("idm", "rmpc", …).
+  /// Its name in the controller registry.
   virtual std::string Name() const = 0;
   /// N of the PV acceleration prediction ā_p(·|k) the controller needs (0: none).
   virtual int PredictionHorizon() const { return 0; }

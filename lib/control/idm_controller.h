@@ -1,8 +1,9 @@
 #pragma once
 /// @file `idm`: a human driver (IDM) in the CAV slot — the scenario-A style baseline.
 
+#include "lib/config/controller_names.h"
 #include "lib/config/world_config.h"
-#include "lib/experiment/controller.h"
+#include "lib/control/controller.h"
 #include "lib/world/idm.h"
 
 namespace ecodrive {
@@ -13,7 +14,7 @@ namespace ecodrive {
 class IdmController : public Controller {
  public:
   IdmController(const IdmConfig& idm, double time_headway);
-  std::string Name() const override { return "idm"; }
+  std::string Name() const override { return controller_names::kIdm; }
   ControllerOutput Act(const ControllerInput& input) override;
 
  private:
