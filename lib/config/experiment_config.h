@@ -5,6 +5,7 @@
 #include <string>
 
 #include "lib/config/bounds.h"
+#include "lib/config/controllers_config.h"
 #include "lib/config/cosim_config.h"
 #include "lib/config/eval_config.h"
 #include "lib/config/falsify_config.h"
@@ -28,6 +29,7 @@ struct ExperimentConfig {
   EvalConfig eval;  ///< `ecodrive evaluate`
   CosimConfig cosim;  ///< `ecodrive cosim` (SUMO co-simulation)
   FalsifyConfig falsify;  ///< `ecodrive falsify`
+  ControllersConfig controllers;  ///< parameters of the controllers that have some
 
   template <class V>
   void Visit(V& v) {
@@ -41,6 +43,7 @@ struct ExperimentConfig {
     v.Field("eval", eval);
     v.Field("cosim", cosim);
     v.Field("falsify", falsify);
+    v.Field("controllers", controllers);
   }
 };
 

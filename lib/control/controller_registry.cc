@@ -3,6 +3,7 @@
 #include "lib/config/config_error.h"
 #include "lib/config/controller_names.h"
 #include "lib/control/certified_controller.h"
+#include "lib/control/follower_stopper.h"
 #include "lib/control/idm_controller.h"
 #include "lib/control/model_assumptions.h"
 #include "lib/control/policy_controller.h"
@@ -19,11 +20,17 @@ std::unique_ptr<Controller> Policy(const ExperimentConfig& config, const Control
   return std::make_unique<PolicyController>(options.policy_path, config.world.scenario == "C" ? 5 : 3);
 }
 
+std::unique_ptr<Controller> Stopper(const ExperimentConfig& config, const ControllerOptions&) {
+  return std::make_unique<FollowerStopper>(config);
+}
+
 /// The controller of `Make`, certified by the tube MPC under the registry name `Name`.
 template <const char* Name, std::unique_ptr<Controller> (*Make)(const ExperimentConfig&, const ControllerOptions&)>
 std::unique_ptr<Controller> Certified(const ExperimentConfig& config, const ControllerOptions& options) {
   return std::make_unique<CertifiedController>(Name, Make(config, options), TubeMpcOf(config, options));
 }
+
+constexpr char kRmpcFollowerStopper[] = "rmpc_follower_stopper";
 
 }  // namespace
 
@@ -41,6 +48,8 @@ const std::vector<ControllerDescriptor>& ControllerRegistry() {
        }},
       {kRmpcRl, true, true, "", Certified<kRmpcRl, Policy>},
       {kRl, false, true, "", Policy},
+      {"follower_stopper", false, false, "", Stopper},
+      {kRmpcFollowerStopper, true, false, "", Certified<kRmpcFollowerStopper, Stopper>},
   };
   return registry;
 }
