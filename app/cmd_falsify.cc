@@ -12,6 +12,7 @@
 
 #include "app/commands.h"
 #include "app/config_options.h"
+#include "lib/config/controller_names.h"
 #include "lib/experiment/atomic_file.h"
 #include "lib/experiment/progress_reporter.h"
 #include "lib/falsify/falsifier.h"
@@ -90,7 +91,7 @@ void RunFalsify(const FalsifyOptions& o) {
               o.config.path + " --data-dir " + o.out + " --out EVAL_DIR" + run_overrides + " " +
               ReplayOverrides(falsifier, c, file) +
               " --set 'eval.controllers=[" +
-              (controller.rfind("adversarial", 0) == 0 ? std::string("rmpc") : controller) + "]'`" +
+              (controller.rfind("adversarial", 0) == 0 ? std::string(controller_names::kRmpc) : controller) + "]'`" +
               (controller.rfind("adversarial", 0) == 0
                    ? " (evaluate has no adversarial controller: this replays the leader behind rmpc)"
                    : "") +

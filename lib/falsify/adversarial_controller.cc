@@ -29,7 +29,7 @@ ControllerOutput AdversarialController::Act(const ControllerInput& in) {
   ControllerOutput out;
   out.u = r.u_safe;
   out.u_rl = u_rl;
-  out.status = ToString(r.status);
+  out.status = r.status;
   out.a_p0_model = r.ap0;
   out.x_nominal0 = r.xbar0;
   out.solve_time_s = r.solve_time_us * 1e-6;

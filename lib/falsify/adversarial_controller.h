@@ -9,7 +9,7 @@
 #include <random>
 #include <string>
 
-#include "lib/experiment/controller.h"
+#include "lib/control/controller.h"
 #include "lib/safety/tube_mpc.h"
 
 namespace ecodrive {

@@ -72,7 +72,7 @@ CaseRobustness RunFalsificationCase(const ExperimentConfig& config, const Leader
     // As the certification stage monitors it: the certified input, the ā_p(0|k) the QP used.
     const bool w_in_W = monitor.Record(info.x_before, out.u, out.a_p0_model, info.x_after).inside;
     r.w_outside_W += w_in_W ? 0 : 1;
-    if (out.status == ToString(CertificationStatus::kCertified)) {
+    if (out.status == CertificationStatus::kCertified) {
       ++r.certified_steps;
       if (w_in_W) {
         ++r.certified_in_W;

@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "lib/config/experiment_config.h"
-#include "lib/experiment/controller.h"
+#include "lib/control/controller.h"
 #include "lib/falsify/start_state.h"
 #include "lib/safety/tube_mpc.h"
 #include "lib/world/leader_profile.h"

@@ -7,8 +7,8 @@
 #include <random>
 #include <sstream>
 
-#include "lib/experiment/controller_factory.h"
-#include "lib/experiment/model_assumptions.h"
+#include "lib/control/controller_registry.h"
+#include "lib/control/model_assumptions.h"
 #include "lib/falsify/adversarial_controller.h"
 #include "lib/world/random.h"
 

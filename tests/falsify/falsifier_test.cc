@@ -4,6 +4,7 @@
 // 0.3 m of collision_gap + margin: the search got close).
 #include <gtest/gtest.h>
 
+#include "lib/config/config_error.h"
 #include "lib/config/config_loader.h"
 #include <algorithm>
 #include <cstdio>
@@ -89,7 +90,7 @@ TEST(Falsifier, InvariantOnWithinTheBoundNoCollisionAndItGotClose) {
 }
 
 TEST(Falsifier, RmpcRlWithoutAPolicyIsRefusedBeforeAnyCase) {
-  EXPECT_THROW(Falsifier(SmallSearch(true, {"rmpc_rl"})), std::invalid_argument);
+  EXPECT_THROW(Falsifier(SmallSearch(true, {"rmpc_rl"})), ConfigError);
 }
 
 }  // namespace
