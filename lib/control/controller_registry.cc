@@ -8,6 +8,7 @@
 #include "lib/control/model_assumptions.h"
 #include "lib/control/policy_controller.h"
 #include "lib/control/rmpc_controller.h"
+#include "lib/world/observation.h"
 
 namespace ecodrive {
 namespace {
@@ -17,7 +18,7 @@ std::shared_ptr<const TubeMpc> TubeMpcOf(const ExperimentConfig& config, const C
 }
 
 std::unique_ptr<Controller> Policy(const ExperimentConfig& config, const ControllerOptions& options) {
-  return std::make_unique<PolicyController>(options.policy_path, config.world.scenario == "C" ? 5 : 3);
+  return std::make_unique<PolicyController>(options.policy_path, ObservationDim(config.world.scenario));
 }
 
 std::unique_ptr<Controller> Stopper(const ExperimentConfig& config, const ControllerOptions&) {

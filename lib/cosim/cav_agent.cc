@@ -6,6 +6,7 @@
 
 #include "lib/control/constraint_check.h"
 #include "lib/safety/brake_backup.h"
+#include "lib/world/observation.h"
 #include "lib/world/vehicle.h"
 
 namespace ecodrive::cosim {
@@ -149,11 +150,7 @@ double CavAgent::Step(const CavObservation& now) {
     DetectChanges(now, x, gap);
   }
 
-  if (ctx_->observation_dim == 5) {
-    observation_ = {gap, gap_ch, v_p - now.v_c, now.v_c, v_h};
-  } else {
-    observation_ = {gap, v_p - now.v_c, now.v_c};
-  }
+  WriteFollowingObservation(ctx_->observation_dim, gap, gap_ch, v_p, now.v_c, v_h, observation_.data());
   // No preview in SUMO: ā_p(i|k) = 0 (constant speed) or the last realised a_p (held).
   std::fill(prediction_.begin(), prediction_.end(), cfg.cosim.predictor == "constant_accel" ? a_p : 0.0);
   ControllerInput in;

@@ -14,6 +14,7 @@
 #include "lib/cosim/sumo_simulation.h"
 #include "lib/control/controller_registry.h"
 #include "lib/safety/tube_mpc.h"
+#include "lib/world/observation.h"
 
 namespace ecodrive::cosim {
 namespace {
@@ -96,7 +97,7 @@ CosimRunResult RunCosimulation(const ExperimentConfig& config, const CosimContro
   ctx.estimator = std::make_shared<const TimeHeadwayEstimator>(config.world.estimator, config.world.idm, tau);
   if (IsCertified(spec.factory))
     ctx.sets = std::make_shared<const TubeSets>(TubeMpc(config.mpc, config.world.dynamics).sets());
-  ctx.observation_dim = config.world.scenario == "C" ? 5 : 3;
+  ctx.observation_dim = ObservationDim(config.world.scenario);
   ControllerPool pool(config, spec);
 
   CosimRunResult result;

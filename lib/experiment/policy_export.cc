@@ -13,6 +13,7 @@
 #include "lib/experiment/validation_tracker.h"
 #include "lib/rl/td3_agent.h"
 #include "lib/rl/torchscript_policy.h"
+#include "lib/world/observation.h"
 
 namespace ecodrive {
 
@@ -101,7 +102,7 @@ std::filesystem::path ExportPolicyFromRun(const std::filesystem::path& source, c
   if (checkpoint.config_hash != run.ConfigFileHash()) {
     throw std::runtime_error("checkpoint " + used.string() + " does not belong to " + run.config_path().string());
   }
-  const int obs_dim = config.world.scenario == "C" ? 5 : 3;
+  const int obs_dim = ObservationDim(config.world.scenario);
   Td3Agent agent(config.td3, obs_dim, 0);
   std::istringstream in(checkpoint.Get("agent"));
   agent.Load(in);

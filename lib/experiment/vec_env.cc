@@ -11,6 +11,7 @@
 #include "lib/control/constraint_check.h"
 #include "lib/safety/tube_mpc.h"
 #include "lib/world/leader_loaders.h"
+#include "lib/world/observation.h"
 
 namespace ecodrive {
 namespace {
@@ -43,7 +44,7 @@ VecEnv::VecEnv(const ExperimentConfig& config, const VecEnvOptions& options) : c
   if (options_.num_envs < 1) {
     throw std::invalid_argument("num_envs: expected at least 1, got " + std::to_string(options_.num_envs));
   }
-  obs_dim_ = config_.world.scenario == "C" ? 5 : 3;
+  obs_dim_ = ObservationDim(config_.world.scenario);
   const auto E = static_cast<std::size_t>(options_.num_envs);
   if (options_.certified) certification_ = std::make_unique<CertificationStage>(config_, options_.num_envs);
   certified_.resize(E);

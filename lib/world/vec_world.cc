@@ -8,6 +8,7 @@
 
 #include "lib/core/binary_io.h"
 #include "lib/world/disturbance.h"
+#include "lib/world/observation.h"
 #include "lib/world/random.h"
 #include "lib/world/vehicle.h"
 
@@ -30,7 +31,7 @@ VecWorld::VecWorld(const WorldConfig& config, LeaderPoolPtr pool, const WorldOpt
       idm_(config.idm),
       estimator_(config.estimator, config.idm, config.dynamics.tau),
       num_envs_(options.num_envs),
-      obs_dim_(config.scenario == "C" ? 5 : 3),
+      obs_dim_(ObservationDim(config.scenario)),
       scenario_(config.scenario.empty() ? 'C' : config.scenario[0]) {
   if (num_envs_ < 1) throw std::invalid_argument("VecWorld: num_envs must be >= 1");
   if (!pool_ || pool_->size() == 0) throw std::invalid_argument("VecWorld: empty leader pool");
@@ -147,20 +148,10 @@ VehicleState VecWorld::MeasuredPv(std::size_t e) const {
 
 void VecWorld::WriteObservation(std::size_t e, double* out) const {
   const VehicleState p = MeasuredPv(e);
-  if (scenario_ == 'A') {
-    out[0] = p.s - s_h_[e];
-    out[1] = p.v - v_h_[e];
-    out[2] = v_h_[e];
-  } else if (scenario_ == 'B') {
-    out[0] = p.s - s_c_[e];
-    out[1] = p.v - v_c_[e];
-    out[2] = v_c_[e];
+  if (scenario_ == 'A') {  // no CAV: the HDV follows the PV
+    WriteFollowingObservation(3, p.s - s_h_[e], 0.0, p.v, v_h_[e], 0.0, out);
   } else {
-    out[0] = p.s - s_c_[e];
-    out[1] = s_c_[e] - s_h_[e];
-    out[2] = p.v - v_c_[e];
-    out[3] = v_c_[e];
-    out[4] = v_h_[e];
+    WriteFollowingObservation(obs_dim_, p.s - s_c_[e], s_c_[e] - s_h_[e], p.v, v_c_[e], v_h_[e], out);
   }
 }
 
