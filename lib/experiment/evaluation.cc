@@ -296,7 +296,7 @@ CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& 
       const double ap = k < static_cast<int>(ap0.size()) && std::isfinite(ap0[k]) ? ap0[k] : row.a_p;
       const TubeMonitorStep st = monitor->Record(Eigen::Vector2d(row.x1, row.x2), row.u_c, ap, x_next);
       if (!st.inside) ++r.tube_flags;
-      if (st.inside && !x_next_in_X && row.status == "certified") ++r.violations_certified_in_W;
+      if (st.inside && !x_next_in_X && row.status == CertificationStatus::kCertified) ++r.violations_certified_in_W;
       if (std::abs(ap - row.a_p) > prediction_bound) ++r.prediction_error_flags;
       r.max_w_excess = std::max(r.max_w_excess, st.excess);
     }
