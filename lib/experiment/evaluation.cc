@@ -275,17 +275,18 @@ CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& 
         k + 1 < n ? Eigen::Vector2d(rows[k + 1].x1, rows[k + 1].x2) : x_final;
     const bool x_next_in_X = InStateSet(cfg.mpc, x_next);
     if (!x_next_in_X) ++r.state_violations;
+    if (!no_cav && std::isfinite(row.u_c) && !InInputSet(cfg.mpc, row.u_c)) ++r.input_violations;
+    // The vehicle behind the PV (A: the HDV): its gap, speed and closing speed.
+    const double gap = no_cav ? row.s_p - row.s_h : row.s_p - row.s_c;
     const double v_own = no_cav ? row.v_h : row.v_c;
+    const double closing = v_own - row.v_p;
     r.max_speed_c = std::max(r.max_speed_c, v_own);
     if (speed_limit > 0.0 && v_own > speed_limit) r.time_above_speed_limit_s += tau;
     if (v_own >= 1.0) {
-      time_gap_sum += (no_cav ? row.s_p - row.s_h : row.s_p - row.s_c) / v_own;
+      time_gap_sum += gap / v_own;
       ++time_gap_steps;
     }
     if (row.preview_beyond_bound) ++r.preview_flags;
-    if (!no_cav && std::isfinite(row.u_c) && !InInputSet(cfg.mpc, row.u_c)) ++r.input_violations;
-    const double gap = no_cav ? row.s_p - row.s_h : row.s_p - row.s_c;
-    const double closing = (no_cav ? row.v_h : row.v_c) - row.v_p;
     if (gap <= 0.0) r.min_ttc = 0.0;
     else if (closing > 1e-9) r.min_ttc = std::min(r.min_ttc, gap / closing);
     if (IsFallback(row.status)) CountFallback(*row.status, &r);
