@@ -12,3 +12,6 @@ ecodrive_add_benchmark(train_pipeline_benchmark SOURCES train_pipeline_benchmark
 ecodrive_add_benchmark(evaluation_benchmark SOURCES evaluation_benchmark.cc LIBS ecodrive_experiment)
 target_compile_definitions(evaluation_benchmark PRIVATE ECODRIVE_SOURCE_DIR="${ECODRIVE_ROOT}")
 ecodrive_add_benchmark(vec_env_benchmark SOURCES vec_env_benchmark.cc LIBS ecodrive_env)
+# The exact-intervention experiment (a program, not a Google Benchmark; issue 21).
+add_executable(exact_intervention_experiment exact_intervention_experiment.cc)
+target_link_libraries(exact_intervention_experiment PRIVATE ecodrive_safety ecodrive_warnings)

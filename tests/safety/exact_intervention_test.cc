@@ -1,27 +1,45 @@
 // The exact minimal intervention (lib/safety/exact_intervention.h) against an independent
-// LP of the achievable applied inputs (exact_intervention_check.h): u_s = u_L where a
+// LP of the achievable applied inputs (exact_intervention_reference.h): u_s = u_L where a
 // feasible plan applies u_L, else the closest achievable input. The 1000-state version at
-// N = 50 is exact_intervention_slow_test.cc.
+// N = 50 is exact_intervention_slow_test.cc and benchmarks/exact_intervention_experiment.cc.
 #include <gtest/gtest.h>
 
 #include "lib/safety/exact_intervention.h"
-#include "tests/safety/exact_intervention_check.h"
+#include "tests/safety/exact_intervention_expect.h"
 
 namespace ecodrive {
 namespace {
 
-using testing_exact::FilterConfig;
-using testing_exact::RunExactCheck;
+using exact_reference::ExpectExact;
+using exact_reference::MinInterventionConfig;
+using exact_reference::RunExactCheck;
+
+/// The formulation without the applied-input upper row (savable and speed-limit rows off).
+MpcConfig WithoutUpperRow(int horizon) {
+  MpcConfig c = MinInterventionConfig(horizon);
+  c.brake_savable = false;
+  c.respect_speed_limit = false;
+  return c;
+}
 
 TEST(ExactIntervention, AppliesTheRlActionWhereverTheLpSaysItIsAchievable) {
-  const TubeMpc mpc(FilterConfig(/*horizon=*/10), DynamicsConfig{});
-  testing_exact::ExpectExact(RunExactCheck(mpc, /*certifiable=*/20, /*outside=*/6, /*seed=*/11), 20, 6, 10);
+  // The default formulation: the savable row and (30 % of the states) a binding speed limit.
+  const TubeMpc mpc(MinInterventionConfig(/*horizon=*/10), DynamicsConfig{});
+  const exact_reference::ExactCheckCounts c = RunExactCheck(mpc, /*certifiable=*/16, /*outside=*/4, /*seed=*/12);
+  ExpectExact(c, 16, 4, 10);
+  EXPECT_GT(c.speed_limited, 0);  // the speed limit's bound was the upper row's on some states
+  EXPECT_GT(c.skipped_braking, 0);  // and unsavable draws were met (braking, no QP)
+}
+
+TEST(ExactIntervention, AppliesTheRlActionWithoutTheUpperRow) {
+  const TubeMpc mpc(WithoutUpperRow(/*horizon=*/10), DynamicsConfig{});
+  ExpectExact(RunExactCheck(mpc, /*certifiable=*/12, /*outside=*/4, /*seed=*/11), 12, 4, 10);
 }
 
 TEST(ExactIntervention, PaperObjectiveAndPureRmpcTakeNoSecondSolve) {
   // Nothing changes without min_intervention: the paper objective's u_s is its QP's optimum
   // (bitwise what the first solve gives), and MakeInterventionExact leaves z alone.
-  MpcConfig paper = FilterConfig(10);
+  MpcConfig paper = WithoutUpperRow(10);
   paper.objective = "paper";
   const TubeMpc mpc(paper, DynamicsConfig{});
   const CondensedQp& qp = mpc.qp(true);
