@@ -12,7 +12,7 @@
 
 #include "app/commands.h"
 #include "app/config_options.h"
-#include "lib/config/controller_names.h"
+#include "lib/control/adversarial_proposal.h"
 #include "lib/experiment/atomic_file.h"
 #include "lib/experiment/progress_reporter.h"
 #include "lib/falsify/falsifier.h"
@@ -89,11 +89,10 @@ void RunFalsify(const FalsifyOptions& o) {
       if (set.rfind("falsify.", 0) != 0) run_overrides += " --set '" + set + "'";
     replay += "- `" + file + "` (candidate " + std::to_string(c.index) + ", " + controller + "): `ecodrive evaluate " +
               o.config.path + " --data-dir " + o.out + " --out EVAL_DIR" + run_overrides + " " +
-              ReplayOverrides(falsifier, c, file) +
-              " --set 'eval.controllers=[" +
-              (controller.rfind("adversarial", 0) == 0 ? std::string(controller_names::kRmpc) : controller) + "]'`" +
-              (controller.rfind("adversarial", 0) == 0
-                   ? " (evaluate has no adversarial controller: this replays the leader behind rmpc)"
+              ReplayOverrides(falsifier, c, file) + " --set 'eval.controllers=[" + controller + "]'" +
+              "`" +
+              (controller == kAdversarialRandom
+                   ? " (evaluate draws adversarial_random's u_L from the config's seed, not this candidate's stream)"
                    : "") +
               "\n";
   }

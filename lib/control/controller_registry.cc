@@ -2,6 +2,7 @@
 
 #include "lib/config/config_error.h"
 #include "lib/config/controller_names.h"
+#include "lib/control/adversarial_proposal.h"
 #include "lib/control/certified_controller.h"
 #include "lib/control/follower_stopper.h"
 #include "lib/control/idm_controller.h"
@@ -19,6 +20,13 @@ std::shared_ptr<const TubeMpc> TubeMpcOf(const ExperimentConfig& config, const C
 
 std::unique_ptr<Controller> Policy(const ExperimentConfig& config, const ControllerOptions& options) {
   return std::make_unique<PolicyController>(options.policy_path, ObservationDim(config.world.scenario));
+}
+
+/// The worst RL agent's proposal (adversarial_proposal.h), its random stream seeded by `seed`.
+template <AdversarialProposal::Kind Kind>
+std::unique_ptr<Controller> Adversarial(const ExperimentConfig& config, const ControllerOptions&) {
+  return std::make_unique<AdversarialProposal>(Kind, config.mpc.u_min, config.mpc.u_max,
+                                               static_cast<std::uint64_t>(config.seed));
 }
 
 std::unique_ptr<Controller> Stopper(const ExperimentConfig& config, const ControllerOptions&) {
@@ -51,6 +59,8 @@ const std::vector<ControllerDescriptor>& ControllerRegistry() {
       {kRl, false, true, "", Policy},
       {"follower_stopper", false, false, "", Stopper},
       {kRmpcFollowerStopper, true, false, "", Certified<kRmpcFollowerStopper, Stopper>},
+      {kAdversarialMax, true, false, "", Certified<kAdversarialMax, Adversarial<AdversarialProposal::Kind::kMax>>},
+      {kAdversarialRandom, true, false, "", Certified<kAdversarialRandom, Adversarial<AdversarialProposal::Kind::kRandom>>},
   };
   return registry;
 }

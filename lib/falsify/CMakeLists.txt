@@ -1,7 +1,6 @@
 # ecodrive_falsify: the falsifier (lib/falsify/README.md). Runs the real closed loop, so it
 # links the world, the certifier and the controllers (rmpc_rl: LibTorch, via experiment).
 add_library(ecodrive_falsify
-  adversarial_controller.cc
   falsification_case.cc
   falsifier.cc
   falsify_report.cc

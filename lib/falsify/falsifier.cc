@@ -7,9 +7,10 @@
 #include <random>
 #include <sstream>
 
+#include "lib/control/adversarial_proposal.h"
+#include "lib/control/certified_controller.h"
 #include "lib/control/controller_registry.h"
 #include "lib/control/model_assumptions.h"
-#include "lib/falsify/adversarial_controller.h"
 #include "lib/world/random.h"
 
 namespace ecodrive {
@@ -45,7 +46,7 @@ struct Falsifier::Arm {
   ExperimentConfig config;
   std::shared_ptr<const TubeMpc> mpc;
   std::unique_ptr<Controller> controller;
-  AdversarialController* adversarial = nullptr;  // owned by `controller`
+  AdversarialProposal* adversarial = nullptr;  // inside `controller`, reseeded per candidate
 };
 
 Falsifier::Falsifier(const ExperimentConfig& config, const std::string& policy_path) : config_(config) {
@@ -74,13 +75,12 @@ Falsifier::Falsifier(const ExperimentConfig& config, const std::string& policy_p
           auto& mpc = mpc_of_d0[d0];
           if (!mpc) mpc = std::make_shared<const TubeMpc>(impl->config.mpc, w.dynamics);
           impl->mpc = mpc;
-          if (controller == "adversarial_max" || controller == "adversarial_random") {
-            auto adv = std::make_unique<AdversarialController>(
-                mpc, controller == "adversarial_max" ? AdversarialController::Proposal::kMax
-                                                     : AdversarialController::Proposal::kRandom,
-                static_cast<std::uint64_t>(f.seed));
-            impl->adversarial = adv.get();
-            impl->controller = std::move(adv);
+          if (const auto kind = AdversarialProposal::KindOf(controller)) {
+            // The registry's certified adversarial controller, built here to keep its proposal.
+            auto proposal = std::make_unique<AdversarialProposal>(*kind, mpc->sets().U(0), mpc->sets().U(1),
+                                                                  static_cast<std::uint64_t>(f.seed));
+            impl->adversarial = proposal.get();
+            impl->controller = std::make_unique<CertifiedController>(controller, std::move(proposal), mpc);
           } else {
             ControllerOptions options;
             options.policy_path = policy_path;
