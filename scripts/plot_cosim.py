@@ -11,7 +11,6 @@ backup marked. Needs matplotlib only (the system python, /usr/bin/python3).
 """
 
 import argparse
-import csv
 import os
 import sys
 
@@ -20,10 +19,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-
-def read_csv(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from figure_files import read_csv, save_figure  # noqa: E402
 
 
 def main():
@@ -74,11 +71,7 @@ def main():
         ax_gap.legend(fontsize=6, loc="upper right")
     fig.suptitle("Cut-ins in SUMO traffic (x: brake backup, o: collision)")
     fig.tight_layout()
-    os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
-    tmp = args.out + ".tmp.png"
-    fig.savefig(tmp, dpi=110)
-    os.replace(tmp, args.out)
-    print(f"plot_cosim: {args.out}")
+    save_figure(fig, args.out, "plot_cosim")
 
 
 if __name__ == "__main__":

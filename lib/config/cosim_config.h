@@ -86,8 +86,44 @@ struct CosimScriptedCutInConfig {
   }
 };
 
+/// The ring road (scenario `ring`, Sugiyama et al. 2008; Stern et al. 2018): one lane closed
+/// on itself, `vehicles` vehicles evenly spaced at rest, `cavs` of them CAVs (spread evenly).
+/// Every vehicle drives as a SUMO human (cosim.human, e.g. IDM) with Gaussian acceleration
+/// noise until `warmup_s`, when the waves have formed; then the CAVs switch to the
+/// controller. The wave measures use the steps from warmup_s + measure_after_s to the end.
+struct CosimRingConfig {
+  double length_m = 230.0;       ///< L, m (the ring's circumference)
+  int vehicles = 22;             ///< N, CAVs included
+  int cavs = 1;
+  double speed_limit = 30.0;     ///< of the lane (the humans' desired speed), m/s
+  /// σ of the humans' acceleration noise, m/s²: after each SUMO step a human's acceleration
+  /// becomes a_SUMO + σ ξ, ξ ~ N(0, 1), clipped to [−decel, accel] of cosim.human.
+  double accel_noise = 0.3;
+  double warmup_s = 300.0;       ///< the CAVs drive as humans until then, s
+  double measure_after_s = 60.0; ///< the measures start this long after the switch-on, s
+  /// A braking event: a vehicle's deceleration goes beyond this, m/s² (counted at onset).
+  double braking_decel = 1.0;
+  /// Period of the rows of ring_trajectories.csv (the time-space diagram), s.
+  double trajectory_period_s = 1.0;
+
+  template <class V>
+  void Visit(V& v) {
+    v.Field("length_m", length_m, Between(20.0, 100000.0));
+    v.Field("vehicles", vehicles, Between(2, 10000));
+    v.Field("cavs", cavs, Between(0, 10000));
+    v.Check(cavs <= vehicles, "cavs", "at most `vehicles` CAVs");
+    v.Field("speed_limit", speed_limit, Between(1.0, 60.0));
+    v.Field("accel_noise", accel_noise, NonNegative());
+    v.Field("warmup_s", warmup_s, NonNegative());
+    v.Field("measure_after_s", measure_after_s, NonNegative());
+    v.Field("braking_decel", braking_decel, Positive());
+    v.Field("trajectory_period_s", trajectory_period_s, Positive());
+  }
+};
+
 struct CosimConfig {
-  /// `traffic`: flows on the generated highway; `scripted_cut_in`: CosimScriptedCutInConfig.
+  /// `traffic`: flows on the generated highway; `scripted_cut_in`: CosimScriptedCutInConfig;
+  /// `ring`: CosimRingConfig.
   std::string scenario = "traffic";
   /// Controllers of the CAVs, one SUMO run each, "LABEL" or "LABEL:FACTORY" (as eval.controllers).
   std::vector<std::string> controllers = {controller_names::kIdm, controller_names::kRmpc};
@@ -115,10 +151,11 @@ struct CosimConfig {
   /// Also trace the windows around cut-outs and follower changes (cut_in_traces.csv).
   bool trace_all_events = false;
   CosimScriptedCutInConfig scripted_cut_in;
+  CosimRingConfig ring;
 
   template <class V>
   void Visit(V& v) {
-    v.Choice("scenario", scenario, {"traffic", "scripted_cut_in"});
+    v.Choice("scenario", scenario, {"traffic", "scripted_cut_in", "ring"});
     v.Field("controllers", controllers);
     v.Field("policies", policies);
     v.Field("duration_s", duration_s, Positive());
@@ -136,6 +173,7 @@ struct CosimConfig {
     v.Field("trace_after_s", trace_after_s, NonNegative());
     v.Field("trace_all_events", trace_all_events);
     v.Field("scripted_cut_in", scripted_cut_in);
+    v.Field("ring", ring);
     v.Check(!controllers.empty(), "controllers", "at least one controller");
   }
 };

@@ -7,6 +7,7 @@
 #include "lib/control/follower_stopper.h"
 #include "lib/control/idm_controller.h"
 #include "lib/control/model_assumptions.h"
+#include "lib/control/pi_saturation.h"
 #include "lib/control/policy_controller.h"
 #include "lib/control/rmpc_controller.h"
 #include "lib/world/observation.h"
@@ -33,6 +34,10 @@ std::unique_ptr<Controller> Stopper(const ExperimentConfig& config, const Contro
   return std::make_unique<FollowerStopper>(config);
 }
 
+std::unique_ptr<Controller> PiSat(const ExperimentConfig& config, const ControllerOptions&) {
+  return std::make_unique<PiSaturation>(config);
+}
+
 /// The controller of `Make`, certified by the tube MPC under the registry name `Name`.
 template <const char* Name, std::unique_ptr<Controller> (*Make)(const ExperimentConfig&, const ControllerOptions&)>
 std::unique_ptr<Controller> Certified(const ExperimentConfig& config, const ControllerOptions& options) {
@@ -40,6 +45,7 @@ std::unique_ptr<Controller> Certified(const ExperimentConfig& config, const Cont
 }
 
 constexpr char kRmpcFollowerStopper[] = "rmpc_follower_stopper";
+constexpr char kRmpcPiSaturation[] = "rmpc_pi_saturation";
 
 }  // namespace
 
@@ -61,6 +67,8 @@ const std::vector<ControllerDescriptor>& ControllerRegistry() {
       {kRmpcFollowerStopper, true, false, "", Certified<kRmpcFollowerStopper, Stopper>},
       {kAdversarialMax, true, false, "", Certified<kAdversarialMax, Adversarial<AdversarialProposal::Kind::kMax>>},
       {kAdversarialRandom, true, false, "", Certified<kAdversarialRandom, Adversarial<AdversarialProposal::Kind::kRandom>>},
+      {"pi_saturation", false, false, "", PiSat},
+      {kRmpcPiSaturation, true, false, "", Certified<kRmpcPiSaturation, PiSat>},
   };
   return registry;
 }

@@ -8,6 +8,10 @@ add_library(ecodrive_cosim
   cav_agent.cc
   cosim_run.cc
   cosim_outputs.cc
+  fleet_energy.cc
+  ring_measures.cc
+  ring_traffic.cc
+  ring_outputs.cc
 )
 target_include_directories(ecodrive_cosim PUBLIC ${ECODRIVE_ROOT})
 target_include_directories(ecodrive_cosim SYSTEM PRIVATE ${SUMO_INCLUDE_DIR})

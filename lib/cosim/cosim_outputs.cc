@@ -10,17 +10,11 @@
 #include <sstream>
 #include <type_traits>
 
+#include "lib/cosim/ring_outputs.h"
 #include "lib/experiment/atomic_file.h"
 
 namespace ecodrive::cosim {
 namespace {
-
-std::string Fixed(double v, int digits) {
-  if (!std::isfinite(v)) return Num(v);
-  std::ostringstream o;
-  o << std::fixed << std::setprecision(digits) << v;
-  return o.str();
-}
 
 template <class T>
 std::string Row(std::initializer_list<T> values) {
@@ -185,6 +179,7 @@ std::string SummaryMarkdown(const std::vector<CosimRunResult>& runs, const Exper
             : "mpc.brake_savable is off: nothing keeps the state brake-savable. ")
     << "None of this covers a vehicle that cuts in closer than braking can save (`unsavable`). RL actions are "
        "never applied uncertified in rmpc_rl.\n";
+  if (c.scenario == "ring") o << "\n" << RingSummaryMarkdown(runs, config);
   return o.str();
 }
 
@@ -195,6 +190,10 @@ void WriteCosimOutputs(const std::vector<CosimRunResult>& runs, const Experiment
   WriteCutInTracesCsv(runs, dir + "/cut_in_traces.csv");
   WriteTrafficCsv(runs, dir + "/traffic.csv");
   WriteTimingCsv(runs, dir + "/timing.csv");
+  if (config.cosim.scenario == "ring") {
+    WriteRingCsv(runs, config, dir + "/ring.csv");
+    WriteRingTrajectoriesCsv(runs, dir + "/ring_trajectories.csv");
+  }
   WriteFileAtomically(dir + "/summary.md", SummaryMarkdown(runs, config));
 }
 

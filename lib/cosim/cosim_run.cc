@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "lib/config/config_error.h"
+#include "lib/cosim/ring_traffic.h"
 #include "lib/cosim/scenario_files.h"
 #include "lib/cosim/sumo_simulation.h"
 #include "lib/control/controller_registry.h"
@@ -62,6 +63,7 @@ std::vector<CosimControllerSpec> ParseCosimControllers(const ExperimentConfig& c
       ParseControllerSpecs(config.cosim.controllers, all, {"cosim.controllers", "cosim.policies / --policy", false}, config);
   if (config.cosim.scenario == "scripted_cut_in" && config.cosim.network.main_lanes < 2)
     throw ConfigError("cosim.network.main_lanes: the scripted cut-in needs at least 2 lanes");
+  if (config.cosim.scenario == "ring") CheckRingConfig(config.cosim);
   for (const auto& s : specs)
     if (IsCertified(s.factory) && config.cosim.human.decel > config.mpc.leader_decel_max)
       throw ConfigError("cosim.human.decel: " + std::to_string(config.cosim.human.decel) +
@@ -75,7 +77,8 @@ CosimInputs PrepareCosimInputs(const ExperimentConfig& config, const std::string
   cav.accel = config.mpc.u_max;
   cav.decel = -config.mpc.u_min;
   CosimInputs in;
-  in.network = WriteHighwayNetwork(config.cosim.network, dir);
+  in.network = config.cosim.scenario == "ring" ? WriteRingNetwork(config.cosim.ring, dir)
+                                               : WriteHighwayNetwork(config.cosim.network, dir);
   in.routes = WriteDemand(config.cosim, cav, dir);
   in.log_dir = dir;
   return in;
@@ -109,6 +112,9 @@ CosimRunResult RunCosimulation(const ExperimentConfig& config, const CosimContro
   so.seed = c.seed;
   so.log_file = inputs.log_dir + "/sumo_" + spec.label + ".log";
   SumoSimulation sim(so);
+  // Scenario ring: the humans' noise, the CAVs' switch-on after the warm-up, the wave measures.
+  std::unique_ptr<RingTraffic> ring;
+  if (c.scenario == "ring") ring = std::make_unique<RingTraffic>(config, &sim);
 
   std::map<std::string, std::unique_ptr<CavAgent>> agents;  // ordered: deterministic iteration
   std::vector<std::string> departure_order;
@@ -142,7 +148,7 @@ CosimRunResult RunCosimulation(const ExperimentConfig& config, const CosimContro
     const double t = sim.Time();
     for (const auto& id : sim.Departed()) {
       ++tr.inserted;
-      if (sim.Type(id) == kCavType) {
+      if (sim.Type(id) == kCavType && !ring) {
         sim.TakeControl(id);
         agents[id] = std::make_unique<CavAgent>(id, &ctx, pool.Acquire(), t);
         departure_order.push_back(id);
@@ -161,6 +167,15 @@ CosimRunResult RunCosimulation(const ExperimentConfig& config, const CosimContro
       finish(id, true);
     }
     tr.teleports += sim.Teleports();
+    if (ring) {
+      ring->PerturbHumans();
+      for (const auto& id : ring->SwitchOn(t)) {
+        sim.TakeControl(id);
+        agents[id] = std::make_unique<CavAgent>(id, &ctx, pool.Acquire(), t);
+        departure_order.push_back(id);
+        ++tr.cavs;
+      }
+    }
 
     if (scripted) {
       if (cut_in_done && !cutter_released) {
@@ -205,6 +220,11 @@ CosimRunResult RunCosimulation(const ExperimentConfig& config, const CosimContro
     tr.max_cavs = std::max(tr.max_cavs, static_cast<int>(agents.size()));
     for (const auto& id : vehicles) speed_sum += sim.Speed(id);
     vehicle_steps += static_cast<long>(vehicles.size());
+    if (ring) ring->Record(t);
+  }
+  if (ring) {
+    result.ring = ring->Measures();
+    result.ring_trajectory = ring->trajectory();
   }
   std::vector<std::string> still;
   for (const auto& [id, a] : agents) still.push_back(id);

@@ -9,6 +9,7 @@
 #include "lib/config/experiment_config.h"
 #include "lib/control/controller_spec.h"
 #include "lib/cosim/cav_agent.h"
+#include "lib/cosim/ring_traffic.h"
 
 namespace ecodrive::cosim {
 
@@ -52,6 +53,8 @@ struct CosimRunResult {
   double wall_s = 0.0, cpu_s = 0.0;  ///< of the whole run
   double sumo_s = 0.0;               ///< wall time inside SUMO's steps
   long decisions = 0;                ///< controller decisions (CAV-steps)
+  RingMeasures ring;                 ///< scenario ring only
+  std::vector<RingTrajectoryRow> ring_trajectory;  ///< scenario ring only
 };
 
 /// Where the SUMO inputs are (written once, shared by the runs).

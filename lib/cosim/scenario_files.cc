@@ -45,7 +45,86 @@ void RunTool(const std::vector<std::string>& args, const std::string& log) {
   }
 }
 
+// The humans' vType; decel = emergencyDecel: a human never brakes harder than `decel` (the
+// backup's bound). `extra`: further attributes (with a leading space).
+std::string HumanVType(const CosimHumanConfig& h, const char* id, double length, const std::string& extra) {
+  std::ostringstream o;
+  o << "  <vType id=\"" << id << "\" carFollowModel=\"" << h.car_follow_model << "\" accel=\"" << Num(h.accel)
+    << "\" decel=\"" << Num(h.decel) << "\" emergencyDecel=\"" << Num(h.decel) << "\" sigma=\"" << Num(h.sigma)
+    << "\" tau=\"" << Num(h.tau) << "\" minGap=\"" << Num(h.min_gap) << "\" length=\"" << Num(length)
+    << "\" speedFactor=\"" << Num(h.speed_factor) << "\" speedDev=\"" << Num(h.speed_dev) << "\" lcAssertive=\""
+    << Num(h.lc_assertive) << "\"" << extra << "/>\n";
+  return o.str();
+}
+
+// The ring's routes file (RingVehicleId, WriteDemand).
+std::string RingDemand(const CosimConfig& c) {
+  const CosimRingConfig& r = c.ring;
+  std::ostringstream o;
+  o << "<routes>\n";
+  o << HumanVType(c.human, kHumanType, c.human.length, "");
+  o << HumanVType(c.human, kCavType, c.cav_length, " color=\"1,0,0\"");
+  // Enough laps for the whole run even at the speed limit (and a margin for speeding).
+  const long laps = static_cast<long>(std::ceil(1.5 * c.duration_s * r.speed_limit / r.length_m)) + 2;
+  o << "  <route id=\"from_a\" edges=\"" << kEdgeRingA << " " << kEdgeRingB << "\" repeat=\"" << laps << "\"/>\n";
+  o << "  <route id=\"from_b\" edges=\"" << kEdgeRingB << " " << kEdgeRingA << "\" repeat=\"" << laps << "\"/>\n";
+  const double half = 0.5 * r.length_m;
+  for (int i = 0; i < r.vehicles; ++i) {
+    const double s = RingDepartPosition(c, i);
+    const bool on_a = s < half;
+    const std::string id = RingVehicleId(r, i);
+    o << "  <vehicle id=\"" << id << "\" type=\"" << (id.rfind("cav.", 0) == 0 ? kCavType : kHumanType)
+      << "\" route=\"" << (on_a ? "from_a" : "from_b") << "\" depart=\"0\" departLane=\"0\" departPos=\""
+      << Num(on_a ? s : s - half) << "\" departSpeed=\"0\"/>\n";
+  }
+  o << "</routes>\n";
+  return o.str();
+}
+
 }  // namespace
+
+double RingDepartPosition(const CosimConfig& c, int i) {
+  const double first = std::max(c.human.length, c.cav_length);
+  return std::fmod(first + i * c.ring.length_m / c.ring.vehicles, c.ring.length_m);
+}
+
+std::string RingVehicleId(const CosimRingConfig& r, int i) {
+  for (int j = 0; j < r.cavs; ++j)
+    if (static_cast<long>(j) * r.vehicles / r.cavs == i) return "cav." + std::to_string(j);
+  return "h." + std::to_string(i);
+}
+
+std::string WriteRingNetwork(const CosimRingConfig& r, const std::string& dir) {
+  const double radius = r.length_m / (2.0 * M_PI);
+  constexpr int kPointsPerHalf = 24;
+  // The half circle from angle a0 to a0 + π (counter-clockwise), end nodes included.
+  auto arc = [&](double a0) {
+    std::string shape;
+    for (int i = 0; i <= kPointsPerHalf; ++i) {
+      const double a = a0 + M_PI * i / kPointsPerHalf;
+      shape += (i ? " " : "") + Num(radius * std::cos(a)) + "," + Num(radius * std::sin(a));
+    }
+    return shape;
+  };
+  std::ostringstream nodes;
+  nodes << "<nodes>\n"
+        << "  <node id=\"n0\" x=\"" << Num(radius) << "\" y=\"0\"/>\n"
+        << "  <node id=\"n1\" x=\"" << Num(-radius) << "\" y=\"0\"/>\n"
+        << "</nodes>\n";
+  std::ostringstream edges;
+  const std::string common = "numLanes=\"1\" speed=\"" + Num(r.speed_limit) + "\" length=\"" + Num(0.5 * r.length_m) + "\"";
+  edges << "<edges>\n"
+        << "  <edge id=\"" << kEdgeRingA << "\" from=\"n0\" to=\"n1\" " << common << " shape=\"" << arc(0.0) << "\"/>\n"
+        << "  <edge id=\"" << kEdgeRingB << "\" from=\"n1\" to=\"n0\" " << common << " shape=\"" << arc(M_PI) << "\"/>\n"
+        << "</edges>\n";
+  WriteFileAtomically(dir + "/net.nod.xml", nodes.str());
+  WriteFileAtomically(dir + "/net.edg.xml", edges.str());
+  const std::string net = dir + "/net.net.xml";
+  RunTool({"netconvert", "--node-files", dir + "/net.nod.xml", "--edge-files", dir + "/net.edg.xml",
+           "--no-internal-links", "true", "--no-turnarounds", "true", "--output-file", net},
+          dir + "/netconvert.log");
+  return net;
+}
 
 std::string WriteHighwayNetwork(const CosimNetworkConfig& n, const std::string& dir) {
   const double x_b = n.main_length, x_c = x_b + n.merge_length, x_d = x_c + n.out_length;
@@ -92,15 +171,15 @@ std::string WriteHighwayNetwork(const CosimNetworkConfig& n, const std::string& 
 }
 
 std::string WriteDemand(const CosimConfig& c, const CavLimits& cav, const std::string& dir) {
+  if (c.scenario == "ring") {
+    const std::string path = dir + "/routes.rou.xml";
+    WriteFileAtomically(path, RingDemand(c));
+    return path;
+  }
   const CosimHumanConfig& h = c.human;
   std::ostringstream o;
   o << "<routes>\n";
-  // decel = emergencyDecel: a human never brakes harder than `decel` (the backup's bound).
-  o << "  <vType id=\"" << kHumanType << "\" carFollowModel=\"" << h.car_follow_model << "\" accel=\"" << Num(h.accel)
-    << "\" decel=\"" << Num(h.decel) << "\" emergencyDecel=\"" << Num(h.decel) << "\" sigma=\"" << Num(h.sigma)
-    << "\" tau=\"" << Num(h.tau) << "\" minGap=\"" << Num(h.min_gap) << "\" length=\"" << Num(h.length)
-    << "\" speedFactor=\"" << Num(h.speed_factor) << "\" speedDev=\"" << Num(h.speed_dev) << "\" lcAssertive=\""
-    << Num(h.lc_assertive) << "\"/>\n";
+  o << HumanVType(h, kHumanType, h.length, "");
   // The CAV's SUMO model only inserts it (speed mode 0 afterwards); its decel/accel are U.
   o << "  <vType id=\"" << kCavType << "\" accel=\"" << Num(cav.accel) << "\" decel=\"" << Num(cav.decel)
     << "\" emergencyDecel=\"" << Num(cav.decel) << "\" sigma=\"0\" tau=\"1\" minGap=\"2.5\" length=\""

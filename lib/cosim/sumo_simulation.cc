@@ -95,6 +95,9 @@ void SumoSimulation::TakeControl(const std::string& id) {
 }
 void SumoSimulation::DisableLaneChanges(const std::string& id) { libsumo::Vehicle::setLaneChangeMode(id, 0); }
 void SumoSimulation::CommandSpeed(const std::string& id, double speed) { libsumo::Vehicle::setSpeed(id, speed); }
+void SumoSimulation::OverwriteSpeed(const std::string& id, double speed, double acceleration) {
+  libsumo::Vehicle::setPreviousSpeed(id, speed, acceleration);
+}
 void SumoSimulation::MoveTo(const std::string& id, const std::string& lane, double position) {
   libsumo::Vehicle::moveTo(id, lane, position);
 }

@@ -79,6 +79,9 @@ class SumoSimulation {
   void DisableLaneChanges(const std::string& id);
   /// The vehicle's speed at the end of the next step (exact with speed mode 0); < 0: SUMO's own.
   void CommandSpeed(const std::string& id, double speed);
+  /// Overwrites the speed the last step ended with (and the acceleration reported for it);
+  /// SUMO's next step starts from it (its position is not changed).
+  void OverwriteSpeed(const std::string& id, double speed, double acceleration);
   /// Moves the vehicle to `lane` with its front at `position` (a lane change within one step).
   void MoveTo(const std::string& id, const std::string& lane, double position);
   double LaneLength(const std::string& lane) const;
