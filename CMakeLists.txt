@@ -31,6 +31,7 @@ add_subdirectory(lib/geometry)
 add_subdirectory(lib/safety)
 add_subdirectory(lib/rl)
 add_subdirectory(lib/control)
+add_subdirectory(lib/loop)
 add_subdirectory(lib/experiment)
 add_subdirectory(lib/falsify)
 # SUMO co-simulation (ecodrive cosim): only when libsumo is installed (Debian: sumo, scripts/setup.sh).

@@ -12,8 +12,11 @@
 namespace ecodrive::cosim {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInterventionTol = 1e-3;  // m/s²: the certifier changed the RL action
 constexpr double kSpeedLimitTol = 1e-6;    // m/s: rounding of the speed SUMO applies
+// m/s²: the certifier changed the RL action at all. Only the committed `interventions` column
+// of cases.csv counts by it (its values are fixed by issue 22's bitwise references); the
+// intervention of every output, kInterventionThreshold, is `interventions_above_0.1`.
+constexpr double kActionChangedTol = 1e-3;
 }  // namespace
 
 CavAgent::CavAgent(std::string id, const CavContext* context, Controller* controller, double depart_s)
@@ -59,15 +62,17 @@ void CavAgent::AccountTransition(const CavObservation& now, const Eigen::Vector2
   const bool same_real_leader = prev_.real_leader && p.leader.id == now.leader.id;
   if (same_real_leader && BrakeSaves(p.leader.gap, p.v_c, p.v_p) && !BrakeSaves(now.leader.gap, now.v_c, now.v_p))
     ++case_.savable_lost;
+  // The step of the last decision ends here: a transition of the car-following pair only if
+  // the leader stayed the same real vehicle (a cut-in or cut-out starts another pair).
+  StepRecord& step = prev_.step;
+  step.judged = same_real_leader;
   if (same_real_leader) {
     const MpcConfig& mpc = ctx_->config->mpc;
-    const bool w_in_W = !monitor_ || monitor_->Record(prev_.x, prev_.u, prev_.ap0, x_now).inside;
-    if (!w_in_W) ++case_.tube_flags;
-    if (InStateSet(mpc, prev_.x) && !InStateSet(mpc, x_now)) {
-      ++case_.violations;
-      if (monitor_ && w_in_W && prev_.status == CertificationStatus::kCertified) ++case_.violations_certified_in_W;
-    }
+    step.x_in_X = InStateSet(mpc, prev_.x);
+    step.x_next_in_X = InStateSet(mpc, x_now);
+    if (monitor_) step.w_in_W = monitor_->Record(prev_.x, prev_.u, prev_.ap0, x_now).inside;
   }
+  case_.tally.Add(step);
 }
 
 CavEvent CavAgent::NewEvent(const CavObservation& now, const Eigen::Vector2d& x_now, std::string kind,
@@ -177,12 +182,8 @@ double CavAgent::Step(const CavObservation& now) {
     T_hat_sum_ += estimator_state_.estimate;
     ++T_hat_n_;
   }
-  const bool certifying = out.status.has_value();
   const bool backup_brake = out.status == CertificationStatus::kBackupBrake;
-  if (IsFallback(out.status)) ++case_.fallbacks;
-  if (backup_brake) ++case_.backup_brakes;
-  if (certifying && std::isfinite(out.u_rl) && std::abs(out.u - out.u_rl) > kInterventionTol) ++case_.interventions;
-  if (!InInputSet(cfg.mpc, u)) ++case_.input_violations;
+  if (out.status && std::isfinite(out.u_rl) && std::abs(out.u - out.u_rl) > kActionChangedTol) ++case_.actions_changed;
   if (real_leader) {
     case_.min_gap = std::isnan(case_.min_gap) ? gap : std::min(case_.min_gap, gap);
     if (gap <= 0.0) case_.min_ttc = 0.0;
@@ -216,7 +217,13 @@ double CavAgent::Step(const CavObservation& now) {
   prev_.u = u;
   prev_.ap0 = std::isfinite(out.a_p0_model) ? out.a_p0_model : prediction_[0];
   prev_.real_leader = real_leader;
-  prev_.status = out.status;
+  prev_.step = StepRecord{};
+  prev_.step.u_L = out.u_rl;
+  prev_.step.u_s = out.u;
+  prev_.step.status = out.status;
+  prev_.step.preview_beyond_bound = out.preview_beyond_bound;
+  prev_.step.u_applied_in_U = InInputSet(cfg.mpc, u);
+  prev_.step.judged = false;  // until the next step shows the transition
   return std::max(0.0, now.v_c + u * tau);
 }
 
@@ -234,6 +241,8 @@ void CavAgent::FillEventOutcomes() {
 
 CavCase CavAgent::Finish(double end_s, bool completed) {
   FillEventOutcomes();
+  if (prev_.valid) case_.tally.Add(prev_.step);  // the last decision: its transition is not seen
+  prev_.valid = false;
   case_.end_s = end_s;
   case_.completed = completed;
   case_.distance_m = cav_account_.distance_m;

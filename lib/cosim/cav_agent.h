@@ -12,6 +12,7 @@
 #include "lib/cosim/neighbour_change.h"
 #include "lib/cosim/sumo_simulation.h"
 #include "lib/control/controller.h"
+#include "lib/loop/step_tally.h"
 #include "lib/safety/tube_monitor.h"
 #include "lib/world/car_following.h"
 #include "lib/world/energy.h"
@@ -76,16 +77,15 @@ struct CavCase {
   int savable_lost = 0;
   double min_gap = 0.0;         ///< to a real leader, m (NaN: none met)
   double min_ttc = 0.0;         ///< s (inf: never closing)
-  int violations = 0;           ///< transitions x(k) ∈ X → x(k+1) ∉ X with the same leader
-  /// … of those, the ones from a certified step whose realised w was in W: the tube
-  /// guarantee says none (certified controllers)
-  int violations_certified_in_W = 0;
+  /// The CAV's steps (lib/loop/step_tally.h); a transition is judged only with the same real
+  /// leader (a cut-in or cut-out starts another car-following pair). Its columns: violations
+  /// (exits from X), violations_certified_in_W (the tube guarantee says none), input_violations,
+  /// fallbacks, backup_brakes, tube_flags, interventions_above_0.1.
+  StepTally tally;
   int steps_outside_X = 0;      ///< steps with x ∉ X (includes states left by cut-ins)
-  int input_violations = 0;     ///< applied u ∉ U
-  int fallbacks = 0;            ///< status neither certified nor ok
-  int backup_brakes = 0;        ///< status backup_brake
-  int interventions = 0;        ///< |u − u_rl| > 1e-3 m/s² (certified learning controllers)
-  int tube_flags = 0;           ///< same-leader transitions with realised w ∉ W (certified controllers)
+  /// certified steps with |u − u_rl| > 1e-3 m/s²: the certifier changed the RL action at all
+  /// (the committed `interventions` column)
+  int actions_changed = 0;
   double cav_energy_J = 0.0, cav_kj_per_km = 0.0;
   double follower_energy_J = 0.0, follower_distance_m = 0.0, follower_kj_per_km = 0.0;
   double mean_T_hat = 0.0;      ///< over steps with a follower, s (NaN: never followed)
@@ -104,15 +104,17 @@ struct CavCase {
     f("mean_speed_m_s", c.mean_speed), f("collisions", c.collisions), f("collisions_hit_from_behind", c.collisions_hit);
     f("cut_ins", c.cut_ins), f("cut_ins_backup", c.cut_ins_backup), f("cut_ins_unsavable", c.cut_ins_unsavable);
     f("savable_lost", c.savable_lost), f("cut_outs", c.cut_outs), f("follower_changes", c.follower_changes);
-    f("min_gap_m", c.min_gap), f("min_ttc_s", c.min_ttc), f("violations", c.violations);
-    f("violations_certified_in_W", c.violations_certified_in_W), f("steps_outside_X", c.steps_outside_X);
-    f("input_violations", c.input_violations), f("fallbacks", c.fallbacks), f("backup_brakes", c.backup_brakes);
-    f("interventions", c.interventions), f("tube_flags", c.tube_flags), f("cav_energy_J", c.cav_energy_J);
+    f("min_gap_m", c.min_gap), f("min_ttc_s", c.min_ttc), f("violations", c.tally.exits_from_X);
+    f("violations_certified_in_W", c.tally.violations_certified_in_W), f("steps_outside_X", c.steps_outside_X);
+    f("input_violations", c.tally.input_violations), f("fallbacks", c.tally.fallbacks);
+    f("backup_brakes", c.tally.fallbacks_backup_brake), f("interventions", c.actions_changed);
+    f("tube_flags", c.tally.tube_flags), f("cav_energy_J", c.cav_energy_J);
     f("cav_kj_per_km", c.cav_kj_per_km), f("follower_energy_J", c.follower_energy_J);
     f("follower_distance_m", c.follower_distance_m), f("follower_kj_per_km", c.follower_kj_per_km);
     f("mean_T_hat_s", c.mean_T_hat), f("max_accel_error_m_s2", c.max_accel_error);
     f("max_speed_m_s", c.max_speed), f("speed_limit_m_s", c.speed_limit);
     f("time_above_speed_limit_s", c.time_above_speed_limit_s);
+    f("interventions_above_0.1", c.tally.interventions);
   }
 };
 
@@ -153,7 +155,7 @@ class CavAgent {
     Eigen::Vector2d x{0.0, 0.0};
     double u = 0.0, ap0 = 0.0;
     bool real_leader = false;
-    std::optional<CertificationStatus> status;
+    StepRecord step;  ///< the decision; its transition is judged at the next step
   };
   void AccountTransition(const CavObservation& now, const Eigen::Vector2d& x_now);
   void DetectChanges(const CavObservation& now, const Eigen::Vector2d& x_now, double gap_now);

@@ -1,11 +1,10 @@
-# ecodrive_env: the world with the trainer's certification stage as one vectorised
+# ecodrive_env: the world stepped by the one closed-loop step (lib/loop) as one vectorised
 # environment. No LibTorch, position-independent: the Python extension links it too.
 add_library(ecodrive_env
-  certification_stage.cc
   vec_env.cc
 )
 target_include_directories(ecodrive_env PUBLIC ${ECODRIVE_ROOT})
-target_link_libraries(ecodrive_env PUBLIC ecodrive_model_assumptions ecodrive_config ecodrive_world ecodrive_safety
+target_link_libraries(ecodrive_env PUBLIC ecodrive_loop ecodrive_config ecodrive_world ecodrive_safety
   PRIVATE ecodrive_core ecodrive_warnings)
 set_target_properties(ecodrive_env PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -22,7 +21,6 @@ add_library(ecodrive_experiment
   progress_reporter.cc
   stop_signal.cc
   episode_record.cc
-  intervention_stats.cc
   policy_export.cc
   policy_validation.cc
   steady_state_energy.cc

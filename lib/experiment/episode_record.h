@@ -28,7 +28,7 @@ struct EpisodeRecord {
   int tube_flags = 0;             ///< steps the tube monitor flagged (w outside W etc.)
   int preview_flags = 0;          ///< steps whose newly previewed stage broke its bound (A3)
   /// |u_s − u_L| over the episode: mean and 95th percentile (m/s²), share of steps above
-  /// kInterventionThreshold (intervention_stats.h)
+  /// kInterventionThreshold (lib/loop/step_tally.h)
   double mean_abs_rl_correction = 0.0, p95_abs_rl_correction = 0.0, frac_rl_correction_above = 0.0;
   double critic_loss = 0.0;       ///< mean over updates during the episode (NaN: none)
   double actor_loss = 0.0;        ///< mean over policy updates during the episode (NaN: none)

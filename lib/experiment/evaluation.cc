@@ -21,9 +21,9 @@
 #include "lib/experiment/case_result_bytes.h"
 #include "lib/control/constraint_check.h"
 #include "lib/control/controller_registry.h"
-#include "lib/experiment/intervention_stats.h"
 #include "lib/experiment/progress_reporter.h"
 #include "lib/experiment/steady_state_energy.h"
+#include "lib/loop/step_tally.h"
 #include "lib/safety/tube_monitor.h"
 #include "lib/safety/tube_mpc.h"
 #include "lib/safety/tube_sets_json.h"
@@ -33,16 +33,6 @@ namespace ecodrive {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-void CountFallback(CertificationStatus s, CaseResult* r) {
-  ++r->fallbacks;
-  switch (s) {
-    case CertificationStatus::kFallbackShiftedPlan: ++r->fallbacks_shifted_plan; break;
-    case CertificationStatus::kBackupBrake: ++r->fallbacks_backup_brake; break;
-    case CertificationStatus::kInvalidInput: ++r->fallbacks_invalid_input; break;
-    default: ++r->fallbacks_linear_feedback;  // fallback_linear_feedback, infeasible
-  }
-}
 
 /// Passes everything to the wrapped controller and records ā_p(0|k) of every step (asking
 /// for a one-step prediction if the controller needs none, for the tube monitor).
@@ -267,15 +257,20 @@ CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& 
   int time_gap_steps = 0;
   const double speed_limit = cfg.mpc.speed_limit;
   const double prediction_bound = cfg.world.disturbance.prediction_bound;
-  std::vector<double> corrections;
-  corrections.reserve(rows.size());
+  StepTally tally;
+  tally.corrections.reserve(rows.size());
   for (int k = 0; k < n; ++k) {
     const TrajectoryRow& row = rows[k];
     const Eigen::Vector2d x_next =
         k + 1 < n ? Eigen::Vector2d(rows[k + 1].x1, rows[k + 1].x2) : x_final;
-    const bool x_next_in_X = InStateSet(cfg.mpc, x_next);
-    if (!x_next_in_X) ++r.state_violations;
-    if (!no_cav && std::isfinite(row.u_c) && !InInputSet(cfg.mpc, row.u_c)) ++r.input_violations;
+    StepRecord step;
+    step.u_L = row.u_rl;
+    step.u_s = row.u_cmd;
+    step.status = row.status;
+    step.preview_beyond_bound = row.preview_beyond_bound;
+    step.x_in_X = InStateSet(cfg.mpc, Eigen::Vector2d(row.x1, row.x2));
+    step.x_next_in_X = InStateSet(cfg.mpc, x_next);
+    step.u_applied_in_U = no_cav || !std::isfinite(row.u_c) || InInputSet(cfg.mpc, row.u_c);
     // The vehicle behind the PV (A: the HDV): its gap, speed and closing speed.
     const double gap = no_cav ? row.s_p - row.s_h : row.s_p - row.s_c;
     const double v_own = no_cav ? row.v_h : row.v_c;
@@ -286,26 +281,34 @@ CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& 
       time_gap_sum += gap / v_own;
       ++time_gap_steps;
     }
-    if (row.preview_beyond_bound) ++r.preview_flags;
     if (gap <= 0.0) r.min_ttc = 0.0;
     else if (closing > 1e-9) r.min_ttc = std::min(r.min_ttc, gap / closing);
-    if (IsFallback(row.status)) CountFallback(*row.status, &r);
     t_sum += 1e3 * row.solve_time_s;
     t_max = std::max(t_max, 1e3 * row.solve_time_s);
-    if (std::isfinite(row.u_rl)) corrections.push_back(std::abs(row.u_cmd - row.u_rl));
     if (monitor) {
       const double ap = k < static_cast<int>(ap0.size()) && std::isfinite(ap0[k]) ? ap0[k] : row.a_p;
       const TubeMonitorStep st = monitor->Record(Eigen::Vector2d(row.x1, row.x2), row.u_c, ap, x_next);
-      if (!st.inside) ++r.tube_flags;
-      if (st.inside && !x_next_in_X && row.status == CertificationStatus::kCertified) ++r.violations_certified_in_W;
-      if (std::abs(ap - row.a_p) > prediction_bound) ++r.prediction_error_flags;
+      step.w_in_W = st.inside;
+      step.prediction_error = std::abs(ap - row.a_p) > prediction_bound;
       r.max_w_excess = std::max(r.max_w_excess, st.excess);
     }
+    tally.Add(step);
   }
+  r.state_violations = tally.state_violations;
+  r.input_violations = tally.input_violations;
+  r.fallbacks = tally.fallbacks;
+  r.fallbacks_shifted_plan = tally.fallbacks_shifted_plan;
+  r.fallbacks_backup_brake = tally.fallbacks_backup_brake;
+  r.fallbacks_linear_feedback = tally.fallbacks_linear_feedback;
+  r.fallbacks_invalid_input = tally.fallbacks_invalid_input;
+  r.tube_flags = tally.tube_flags;
+  r.violations_certified_in_W = tally.violations_certified_in_W;
+  r.preview_flags = tally.preview_flags;
+  r.prediction_error_flags = tally.prediction_error_flags;
   r.mean_time_gap_s = time_gap_steps > 0 ? time_gap_sum / time_gap_steps : kNaN;
   r.decision_ms_mean = n > 0 ? t_sum / n : 0.0;
   r.decision_ms_max = t_max;
-  const InterventionStats iv = SummariseInterventions(std::move(corrections));
+  const InterventionStats iv = tally.Interventions();
   r.mean_abs_rl_correction = iv.mean;
   r.p95_abs_rl_correction = iv.p95;
   r.frac_rl_correction_above = iv.frac_above;

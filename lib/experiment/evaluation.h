@@ -71,7 +71,7 @@ struct CaseResult {
   /// Controller time per step (certification), ms: wall time, in timing.csv, not cases.csv.
   double decision_ms_mean = 0.0, decision_ms_max = 0.0;
   /// |u_s − u_RL| over steps with an RL action (NaN: none): mean, 95th percentile (m/s²) and
-  /// share of steps above kInterventionThreshold (intervention_stats.h)
+  /// share of steps above kInterventionThreshold (lib/loop/step_tally.h)
   double mean_abs_rl_correction = 0.0, p95_abs_rl_correction = 0.0, frac_rl_correction_above = 0.0;
   double mean_abs_T_error = 0.0;        ///< mean |T̂ − T|, s
   double final_T_hat = 0.0;             ///< s

@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "lib/experiment/atomic_file.h"
-#include "lib/experiment/intervention_stats.h"
+#include "lib/loop/step_tally.h"
 
 namespace ecodrive {
 namespace {

@@ -3,9 +3,8 @@
 
 #include <stdexcept>
 
-#include "lib/experiment/certification_stage.h"
-#include "lib/control/constraint_check.h"
 #include "lib/experiment/steady_state_energy.h"
+#include "lib/loop/closed_loop_step.h"
 #include "lib/world/vec_world.h"
 
 namespace ecodrive {
@@ -14,8 +13,7 @@ struct PolicyValidator::Impl {
   ExperimentConfig config;
   LeaderPoolPtr pool;
   std::vector<double> T;
-  bool certify = true;
-  std::unique_ptr<CertificationStage> certifier;  // built once: the tube sets are offline data
+  std::unique_ptr<ClosedLoopStep> loop;  // built once: the tube sets are offline data
 };
 
 PolicyValidator::PolicyValidator(const ExperimentConfig& config, LeaderPoolPtr pool) : impl_(std::make_unique<Impl>()) {
@@ -35,8 +33,7 @@ PolicyValidator::PolicyValidator(const ExperimentConfig& config, LeaderPoolPtr p
                            : d.time_headway_min + (d.time_headway_max - d.time_headway_min) * i / (n - 1));
     }
   }
-  m.certify = FindController(config.train.algorithm).certified;
-  if (m.certify) m.certifier = std::make_unique<CertificationStage>(config, n);
+  m.loop = std::make_unique<ClosedLoopStep>(config, n, FindController(config.train.algorithm).certified);
 }
 
 PolicyValidator::~PolicyValidator() = default;
@@ -50,7 +47,7 @@ ValidationResult PolicyValidator::Run(const PolicyFunction& policy) {
   WorldOptions wo;
   wo.num_envs = n;
   wo.seed = static_cast<std::uint64_t>(m.config.train.validation.seed);
-  wo.terminate_on_collision = !m.certify;
+  wo.terminate_on_collision = !m.loop->certifies();
   wo.auto_reset = false;
   VecWorld world(m.config.world, m.pool, wo);
   for (int e = 0; e < n; ++e) {
@@ -58,18 +55,18 @@ ValidationResult PolicyValidator::Run(const PolicyFunction& policy) {
     r.profile_index = e % m.pool->size();
     r.time_headway = m.T[static_cast<std::size_t>(e)];
     world.ResetEnv(e, r);
-    if (m.certifier) m.certifier->ResetEnv(e);
+    m.loop->ResetLane(e);
   }
   const int dim = world.observation_dim();
   std::vector<float> obs(static_cast<std::size_t>(n) * dim);
   std::vector<float> actions(n);
-  std::vector<double> u_rl(n), u(n);
+  std::vector<double> u_rl(n);
   std::vector<std::uint8_t> running(n, 1);
-  std::vector<CertifiedAction> certified(n);
+  std::vector<StepTally> tallies(static_cast<std::size_t>(n));
   const int k0 = FirstSteadyStep(m.config.train.validation.transient_s, m.config.world.dynamics.tau);
   std::vector<SteadyStateTally> steady(static_cast<std::size_t>(n), SteadyStateTally(k0, m.config.world.dynamics.tau));
   std::vector<PhysicalState> before(static_cast<std::size_t>(n));
-  StepBatch batch;
+  const StepBatch& batch = m.loop->batch();
   ValidationResult result;
   result.episodes = n;
   int remaining = n;
@@ -77,22 +74,12 @@ ValidationResult PolicyValidator::Run(const PolicyFunction& policy) {
     world.Observations(obs.data());
     policy(obs.data(), n, actions.data());
     for (int e = 0; e < n; ++e) u_rl[e] = running[e] ? static_cast<double>(actions[e]) : 0.0;
-    if (m.certifier) {
-      m.certifier->Certify(world, u_rl.data(), running.data(), certified.data());
-      for (int e = 0; e < n; ++e) u[e] = running[e] ? certified[e].u_safe : 0.0;
-    } else {
-      u = u_rl;
-    }
     for (int e = 0; e < n; ++e) before[e] = world.State(e);
-    world.Step(u.data(), &batch);
+    m.loop->Step(world, u_rl.data(), running.data(), InactiveLanes::kStepWithZero, tallies.data());
     for (int e = 0; e < n; ++e) {
       if (!running[e]) continue;
       const StepInfo& info = batch.info[e];
       steady[e].Add(info.k, before[e].s_c, before[e].s_h, info.power_c_W, info.power_h_W, info.gap_pc);
-      if (!InStateSet(m.config.mpc, info.x_after) || !InInputSet(m.config.mpc, info.u_applied)) {
-        ++result.constraint_violations;
-      }
-      if (m.certifier && certified[e].fallback) ++result.fallbacks;
     }
     for (const EpisodeSummary& s : batch.finished) {
       if (!running[s.env]) continue;  // an env past its end (no auto reset) reports again
@@ -110,6 +97,8 @@ ValidationResult PolicyValidator::Run(const PolicyFunction& policy) {
       result.mean_cav_kj_per_km += s.kj_per_km_c / n;
       result.mean_hdv_kj_per_km += s.kj_per_km_h / n;
       result.collisions += s.collisions;
+      result.constraint_violations += tallies[static_cast<std::size_t>(s.env)].violation_steps;
+      result.fallbacks += tallies[static_cast<std::size_t>(s.env)].fallbacks;
     }
   }
   const std::string& metric = m.config.train.validation.metric;

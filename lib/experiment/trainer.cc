@@ -15,19 +15,17 @@
 #include "lib/config/config_error.h"
 #include "lib/config/config_loader.h"
 #include "lib/core/binary_io.h"
-#include "lib/experiment/certification_stage.h"
 #include "lib/experiment/checkpoint_store.h"
 #include "lib/core/checksum.h"
 #include "lib/experiment/out_of_memory.h"
-#include "lib/control/constraint_check.h"
 #include "lib/experiment/episode_record.h"
-#include "lib/experiment/intervention_stats.h"
 #include "lib/experiment/metrics_log.h"
 #include "lib/experiment/policy_export.h"
 #include "lib/experiment/progress_reporter.h"
 #include "lib/experiment/run_directory.h"
 #include "lib/experiment/stop_signal.h"
 #include "lib/experiment/validation_tracker.h"
+#include "lib/loop/closed_loop_step.h"
 #include "lib/rl/math_threads.h"
 #include "lib/rl/side_thread.h"
 #include "lib/rl/td3_agent.h"
@@ -54,11 +52,9 @@ int LastActive(const std::vector<std::uint8_t>& active) {
 constexpr std::uint64_t kAgentStream = 1000001;
 constexpr std::uint64_t kTrainerStream = 1000002;
 
-/// Per-env sums of the episode in progress.
+/// Per-env sums of the episode in progress (its step counters are the env's StepTally).
 struct EnvAccumulator {
   double r_c = 0, r_h = 0, r_t = 0, r_s = 0;
-  int violations = 0, fallbacks = 0, tube_flags = 0, preview_flags = 0, steps = 0;
-  double cert_ms_sum = 0, cert_ms_max = 0;
   // Global loss sums when the episode started (the episode's mean is the difference).
   double critic_sum0 = 0, actor_sum0 = 0, q_sum0 = 0;
   std::int64_t critic_n0 = 0, actor_n0 = 0;
@@ -103,7 +99,7 @@ struct Trainer::State {
   LeaderPoolPtr pool;
   std::unique_ptr<VecWorld> world;
   std::unique_ptr<Td3Agent> agent;
-  std::unique_ptr<CertificationStage> certifier;
+  std::unique_ptr<ClosedLoopStep> loop;  // certify (rmpc_rl) → step → tally
   std::unique_ptr<ValidationTracker> validation;  // train.validation (nullptr: off)
   std::mt19937_64 rng;  // exploration noise
 
@@ -120,13 +116,11 @@ struct Trainer::State {
   std::vector<std::uint8_t> active;
   std::vector<std::int64_t> exploration_index;
   std::vector<EnvAccumulator> acc;
-  std::vector<std::vector<double>> corrections;  // per env: |u_s − u_L| of each step so far
+  std::vector<StepTally> tallies;  // per env: the steps of its episode so far
 
   // Buffers reused by every step (no allocation in the loop).
   std::vector<float> obs, actions_f, next_obs_f;
-  std::vector<double> u_rl, u_safe;
-  std::vector<CertifiedAction> certified;
-  StepBatch batch;
+  std::vector<double> u_rl;
   Clock::time_point session_start;
   /// Set when a loss, a parameter or an action became non-finite (what and where): the run
   /// stops and never writes that state.
@@ -235,24 +229,19 @@ void Trainer::State::Build() {
   agent = AllocatingFor("the TD3 agent", AgentSizes(config.td3, obs_dim), [&] {
     return std::make_unique<Td3Agent>(config.td3, obs_dim, StreamSeed(static_cast<std::uint64_t>(config.seed), kAgentStream));
   });
-  if (certify) {
-    certifier = AllocatingFor("the certifiers", envs + ", mpc.horizon = " + std::to_string(config.mpc.horizon),
-                              [&] { return std::make_unique<CertificationStage>(config, E); });
-  }
+  loop = AllocatingFor(certify ? "the certifiers" : "the closed loop",
+                       envs + ", mpc.horizon = " + std::to_string(config.mpc.horizon),
+                       [&] { return std::make_unique<ClosedLoopStep>(config, E, certify); });
   rng.seed(StreamSeed(static_cast<std::uint64_t>(config.seed), kTrainerStream));
 
   obs.assign(static_cast<std::size_t>(E) * obs_dim, 0.0f);
   next_obs_f.assign(static_cast<std::size_t>(E) * obs_dim, 0.0f);
   actions_f.assign(E, 0.0f);
   u_rl.assign(E, 0.0);
-  u_safe.assign(E, 0.0);
-  certified.assign(E, CertifiedAction{});
-  batch.info.reserve(E);
-  batch.finished.reserve(E);
   active.assign(E, 0);
   exploration_index.assign(E, 0);
   acc.assign(E, EnvAccumulator{});
-  corrections.assign(E, {});
+  tallies.assign(E, StepTally{});
 }
 
 void Trainer::State::StartEpisode(int env) {
@@ -264,7 +253,7 @@ void Trainer::State::StartEpisode(int env) {
   active[e] = 1;
   exploration_index[e] = episodes_started++;
   acc[e] = EnvAccumulator{};
-  corrections[e].clear();
+  tallies[e] = StepTally{};
   acc[e].critic_sum0 = critic_sum;
   acc[e].critic_n0 = critic_n;
   acc[e].actor_sum0 = actor_sum;
@@ -282,6 +271,7 @@ void Trainer::State::StartFresh() {
 void Trainer::State::FinishEpisode(int env, const EpisodeSummary& s) {
   const auto e = static_cast<std::size_t>(env);
   const EnvAccumulator& a = acc[e];
+  const StepTally& t = tallies[e];
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EpisodeRecord r;
   r.episode = episodes_done;
@@ -302,16 +292,16 @@ void Trainer::State::FinishEpisode(int env, const EpisodeSummary& s) {
   r.min_gap_pc = s.min_gap_pc;
   r.collisions = s.collisions;
   r.collisions_ch = s.collisions_ch;
-  r.constraint_violations = a.violations;
-  r.fallbacks = a.fallbacks;
-  r.tube_flags = a.tube_flags;
-  r.preview_flags = a.preview_flags;
-  const InterventionStats iv = SummariseInterventions(corrections[e]);
+  r.constraint_violations = t.violation_steps;
+  r.fallbacks = t.fallbacks;
+  r.tube_flags = t.tube_flags;
+  r.preview_flags = t.preview_flags;
+  const InterventionStats iv = t.Interventions();
   r.mean_abs_rl_correction = iv.mean;
   r.p95_abs_rl_correction = iv.p95;
   r.frac_rl_correction_above = iv.frac_above;
-  r.cert_ms_mean = a.steps > 0 ? a.cert_ms_sum / a.steps : 0.0;
-  r.cert_ms_max = a.cert_ms_max;
+  r.cert_ms_mean = t.certify_ms_mean();
+  r.cert_ms_max = t.certify_ms_max;
   const std::int64_t cn = critic_n - a.critic_n0, an = actor_n - a.actor_n0;
   r.critic_loss = cn > 0 ? (critic_sum - a.critic_sum0) / static_cast<double>(cn) : nan;
   r.q_mean = cn > 0 ? (q_sum - a.q_sum0) / static_cast<double>(cn) : nan;
@@ -338,7 +328,7 @@ std::string Trainer::State::TrainerBytes() const {
   io::WriteVector(w, active);
   io::WriteVector(w, exploration_index);
   io::WriteVector(w, acc);
-  for (const auto& c : corrections) io::WriteVector(w, c);
+  for (const StepTally& t : tallies) t.Save(w);
   return w.str();
 }
 
@@ -359,8 +349,8 @@ void Trainer::State::LoadTrainerBytes(const std::string& bytes) {
   io::ReadVector(r, &active, kSection);
   io::ReadVector(r, &exploration_index, kSection);
   io::ReadVector(r, &acc, kSection);
-  corrections.assign(E, {});
-  for (auto& c : corrections) io::ReadVector(r, &c, kSection);
+  tallies.assign(E, StepTally{});
+  for (StepTally& t : tallies) t.Load(r, kSection);
   if (active.size() != static_cast<std::size_t>(E) || exploration_index.size() != active.size() ||
       acc.size() != active.size() || !io::AtEnd(r)) {
     throw std::runtime_error("checkpoint section 'trainer' is inconsistent");
@@ -376,9 +366,9 @@ Checkpoint Trainer::State::Snapshot() const {
   world->Save(world_bytes);
   c.Put("agent", agent_bytes.str());
   c.Put("world", world_bytes.str());
-  if (certifier) {
+  if (loop->certifies()) {
     std::ostringstream cert_bytes;
-    certifier->Save(cert_bytes);
+    loop->Save(cert_bytes);
     c.Put("certifier", cert_bytes.str());
   }
   c.Put("trainer", TrainerBytes());
@@ -405,9 +395,9 @@ void Trainer::State::Restore(const Checkpoint& c) {
     std::istringstream in(c.Get("world"));
     world->Load(in);
   }
-  if (certifier) {
+  if (loop->certifies()) {
     std::istringstream in(c.Get("certifier"));
-    certifier->Load(in);
+    loop->Load(in);
   }
   LoadTrainerBytes(c.Get("trainer"));
   if (validation) validation->LoadBytes(c.Get("validation"), *agent);
@@ -582,59 +572,37 @@ TrainResult Trainer::Run() {
     auto t1 = Clock::now();
     result.time.act += Seconds(t0, t1);
 
-    // 2. Certify.
-    if (s.certify) {
-      s.certifier->Certify(*s.world, s.u_rl.data(), s.active.data(), s.certified.data());
-      for (int e = 0; e < s.E; ++e) s.u_safe[e] = s.active[e] ? s.certified[e].u_safe : 0.0;
-    } else {
-      for (int e = 0; e < s.E; ++e) s.u_safe[e] = s.u_rl[e];
-    }
-    auto t2 = Clock::now();
-    result.time.certify += Seconds(t1, t2);
-
-    // 3. Step the world.
-    s.world->Step(s.u_safe.data(), &s.batch);
+    // 2.-3. Certify, step the world, tally each active env's step.
+    s.loop->Step(*s.world, s.u_rl.data(), s.active.data(), InactiveLanes::kStepWithZero, s.tallies.data());
     ++s.vec_steps;
     ++result.session_steps;
+    const StepBatch& batch = s.loop->batch();
     for (int e = 0; e < s.E; ++e) {
       if (!s.active[e]) continue;
-      const StepInfo& info = s.batch.info[e];
+      const StepInfo& info = batch.info[e];
       EnvAccumulator& a = s.acc[e];
       a.r_c += info.terms.r_c;
       a.r_h += info.terms.r_h;
       a.r_t += info.terms.r_t;
       a.r_s += info.terms.r_s;
-      a.steps += 1;
-      const bool violation =
-          !InStateSet(s.config.mpc, info.x_after) || !InInputSet(s.config.mpc, info.u_applied);
-      if (violation) ++a.violations;
-      s.corrections[e].push_back(std::abs(s.u_safe[e] - s.u_rl[e]));
-      if (s.certify) {
-        const CertifiedAction& c = s.certified[e];
-        a.fallbacks += c.fallback ? 1 : 0;
-        a.preview_flags += c.preview_beyond_bound ? 1 : 0;
-        a.cert_ms_sum += c.solve_ms;
-        a.cert_ms_max = std::max(a.cert_ms_max, c.solve_ms);
-        const bool flagged = s.certifier->Monitor(e, info);
-        if (flagged) ++a.tube_flags;
-        if (c.fallback || violation) {
-          s.events->Append({static_cast<double>(s.exploration_index[e]), static_cast<double>(e),
-                            static_cast<double>(info.k), static_cast<double>(c.status), static_cast<double>(c.qp),
-                            static_cast<double>(c.plan_age), info.x_before(0), info.x_before(1), s.u_rl[e],
-                            s.u_safe[e], info.x_after(0), info.x_after(1), violation ? 1.0 : 0.0,
-                            flagged ? 1.0 : 0.0});
-        }
-      } else if (violation) {
-        s.events->Append({static_cast<double>(s.exploration_index[e]), static_cast<double>(e),
-                          static_cast<double>(info.k), -1.0, -1.0, 0.0, info.x_before(0), info.x_before(1),
-                          s.u_rl[e], s.u_safe[e], info.x_after(0), info.x_after(1), 1.0, 0.0});
-      }
+      const StepRecord& step = s.loop->record(e);
+      const bool violation = step.Violation();
+      if (!IsFallback(step.status) && !violation) continue;
+      // fallbacks.csv: every fallback or violating step (status, qp −1: not certified).
+      const CertifiedAction& c = s.loop->certified(e);
+      const bool certified = s.loop->certifies();
+      s.events->Append({static_cast<double>(s.exploration_index[e]), static_cast<double>(e),
+                        static_cast<double>(info.k), certified ? static_cast<double>(c.status) : -1.0,
+                        certified ? static_cast<double>(c.qp) : -1.0, certified ? static_cast<double>(c.plan_age) : 0.0,
+                        info.x_before(0), info.x_before(1), step.u_L, step.u_s, info.x_after(0), info.x_after(1),
+                        violation ? 1.0 : 0.0, step.TubeFlag() ? 1.0 : 0.0});
     }
-    for (std::size_t i = 0; i < s.batch.next_observation.size(); ++i) {
-      s.next_obs_f[i] = static_cast<float>(s.batch.next_observation[i]);
+    for (std::size_t i = 0; i < batch.next_observation.size(); ++i) {
+      s.next_obs_f[i] = static_cast<float>(batch.next_observation[i]);
     }
     auto t3 = Clock::now();
-    result.time.world += Seconds(t2, t3);
+    result.time.certify += s.loop->certify_seconds();
+    result.time.world += Seconds(t1, t3) - s.loop->certify_seconds();
 
     // 4. Store and learn: one update per stored transition (after warmup).
     s.JoinUpdate();
@@ -642,8 +610,8 @@ TrainResult Trainer::Run() {
     const int last_active = LastActive(s.active);
     for (int e = 0; e < s.E; ++e) {
       if (!s.active[e]) continue;
-      const StepInfo& info = s.batch.info[e];
-      const float stored = s.store_safe_action ? static_cast<float>(s.u_safe[e]) : s.actions_f[e];
+      const StepInfo& info = batch.info[e];
+      const float stored = s.store_safe_action ? static_cast<float>(s.loop->u_s()[e]) : s.actions_f[e];
       s.agent->Observe(&s.obs[static_cast<std::size_t>(e) * s.obs_dim], stored, static_cast<float>(info.reward),
                        &s.next_obs_f[static_cast<std::size_t>(e) * s.obs_dim], info.terminal);
       ++s.transitions;
@@ -652,7 +620,7 @@ TrainResult Trainer::Run() {
       for (int u = 0; u < td3.updates_per_transition; ++u) {
         // The step's last update may overlap the next step when the actor stays as it is and
         // no episode ends (whose metrics row, validation or checkpoint would read the update).
-        if (s.learner && e == last_active && u + 1 == td3.updates_per_transition && s.batch.finished.empty() &&
+        if (s.learner && e == last_active && u + 1 == td3.updates_per_transition && batch.finished.empty() &&
             !s.agent->NextUpdateIsPolicyUpdate() && s.divergence.empty()) {
           s.learner->Start(s.pending);
           s.update_pending = true;
@@ -667,7 +635,7 @@ TrainResult Trainer::Run() {
     if (!s.divergence.empty()) return diverged();
 
     // 5. Finished episodes (world summaries come in env order).
-    for (const EpisodeSummary& summary_e : s.batch.finished) {
+    for (const EpisodeSummary& summary_e : batch.finished) {
       const int e = summary_e.env;
       if (s.active[e]) {
         s.FinishEpisode(e, summary_e);
@@ -676,7 +644,7 @@ TrainResult Trainer::Run() {
                       summary_e.holistic_kj_per_km, summary_e.collisions);
         summary = buf;
       }
-      if (s.certifier) s.certifier->ResetEnv(e);
+      s.loop->ResetLane(e);
       s.StartEpisode(e);
     }
     // 6. Validation of the deterministic policy (its own world and certifier: the training

@@ -8,7 +8,6 @@
 #include "lib/config/config_error.h"
 #include "lib/config/config_checker.h"
 #include "lib/config/config_loader.h"
-#include "lib/control/constraint_check.h"
 #include "lib/safety/tube_mpc.h"
 #include "lib/world/leader_loaders.h"
 #include "lib/world/observation.h"
@@ -46,11 +45,9 @@ VecEnv::VecEnv(const ExperimentConfig& config, const VecEnvOptions& options) : c
   }
   obs_dim_ = ObservationDim(config_.world.scenario);
   const auto E = static_cast<std::size_t>(options_.num_envs);
-  if (options_.certified) certification_ = std::make_unique<CertificationStage>(config_, options_.num_envs);
-  certified_.resize(E);
+  loop_ = std::make_unique<ClosedLoopStep>(config_, options_.num_envs, options_.certified);
   stepping_.assign(E, 1);
   needs_reset_.assign(E, 0);
-  all_active_.assign(E, 1);
   const auto D = E * static_cast<std::size_t>(obs_dim_);
   obs_.assign(D, 0.0);
   final_obs_.assign(D, kNaN);
@@ -63,7 +60,7 @@ VecEnv::VecEnv(const ExperimentConfig& config, const VecEnvOptions& options) : c
   x_before_.assign(2 * E, kNaN);
   x_after_.assign(2 * E, kNaN);
   for (auto* v : {&terminated_, &truncated_, &reset_, &collision_, &collision_ch_, &violation_, &tube_flag_,
-                  &fallback_, &episode_done_}) {
+                  &fallback_, &intervention_, &episode_done_}) {
     v->assign(E, 0);
   }
   for (auto* v : {&k_, &status_, &qp_, &plan_age_, &ep_steps_, &ep_collisions_, &ep_profile_id_}) v->assign(E, 0);
@@ -113,6 +110,8 @@ void VecEnv::DefineFields() {
   add("violation", "x(k+1) outside X or u_applied outside U (the trainer's violation count)", T::kBool,
       violation_.data());
   add("tube_flag", "certified: the tube monitor saw a disturbance outside W", T::kBool, tube_flag_.data());
+  add("intervention", "|u_safe - u_rl| > 0.1 m/s^2 (kInterventionThreshold: every output's intervention)", T::kBool,
+      intervention_.data());
   add("episode_done", "an episode ended on this call (the episode_* fields are valid)", T::kBool,
       episode_done_.data());
   add("episode_return", "sum of rewards of the ended episode", T::kFloat64, ep_return_.data());
@@ -158,7 +157,7 @@ void VecEnv::ClearStepFields() {
   }
   std::fill(reward_.begin(), reward_.end(), 0.0);
   for (auto* v : {&terminated_, &truncated_, &reset_, &collision_, &collision_ch_, &violation_, &tube_flag_,
-                  &fallback_, &episode_done_}) {
+                  &fallback_, &intervention_, &episode_done_}) {
     std::fill(v->begin(), v->end(), 0);
   }
   for (auto* v : {&status_, &qp_}) std::fill(v->begin(), v->end(), -1);
@@ -179,7 +178,7 @@ void VecEnv::Reset(std::optional<std::uint64_t> seed, const std::vector<EnvReset
     } else if (!fresh) {
       world_->ResetEnv(e);
     }
-    if (certification_) certification_->ResetEnv(e);
+    loop_->ResetLane(e);
   }
   std::fill(needs_reset_.begin(), needs_reset_.end(), 0);
   ClearStepFields();
@@ -215,30 +214,23 @@ void VecEnv::Step(const double* u_rl) {
       needs_reset_[i] = 0;
     }
   }
-  if (certification_) {
-    certification_->Certify(*world_, u_rl, stepping_.data(), certified_.data());
-  }
+  // A held env is certified too (the batch takes every env) and its certification forgotten below.
+  loop_->Step(*world_, u_rl, stepping_.data(), next_step ? InactiveLanes::kHold : InactiveLanes::kStepWithZero,
+              nullptr);
+  const StepBatch& batch = loop_->batch();
   for (int e = 0; e < E; ++e) {
     const auto i = static_cast<std::size_t>(e);
-    if (!stepping_[i]) {
-      u_safe_[i] = 0.0;  // ignored by the world
-      continue;
-    }
-    u_rl_[i] = u_rl[e];
-    u_safe_[i] = certification_ ? certified_[i].u_safe : u_rl[e];
-  }
-  world_->Step(u_safe_.data(), &batch_, next_step ? stepping_.data() : all_active_.data());
-  for (int e = 0; e < E; ++e) {
-    const auto i = static_cast<std::size_t>(e);
-    const StepInfo& info = batch_.info[i];
+    const StepInfo& info = batch.info[i];
     k_[i] = info.k;
     T_true_[i] = world_->TrueTimeHeadway(e);
     if (!stepping_[i]) {
-      u_safe_[i] = kNaN;
       T_hat_[i] = world_->EstimatedTimeHeadway(e);
-      if (certification_) certification_->ResetEnv(e);  // forget this call's certification of the held env
+      loop_->ResetLane(e);  // forget this call's certification of the held env
       continue;
     }
+    const StepRecord& step = loop_->record(e);
+    u_rl_[i] = step.u_L;
+    u_safe_[i] = step.u_s;
     reward_[i] = info.reward;
     terminated_[i] = info.terminal;
     truncated_[i] = info.truncated;
@@ -260,19 +252,20 @@ void VecEnv::Step(const double* u_rl) {
     x_after_[2 * i + 1] = info.x_after(1);
     collision_[i] = info.collision;
     collision_ch_[i] = info.collision_ch;
-    violation_[i] = !InStateSet(config_.mpc, info.x_after) || !InInputSet(config_.mpc, info.u_applied);
-    if (certification_) {
-      const CertifiedAction& c = certified_[i];
+    violation_[i] = step.Violation();
+    intervention_[i] = step.Intervened();
+    if (loop_->certifies()) {
+      const CertifiedAction& c = loop_->certified(e);
       status_[i] = c.status;
       qp_[i] = c.qp;
-      fallback_[i] = c.fallback;
+      fallback_[i] = IsFallback(step.status);
       plan_age_[i] = c.plan_age;
-      solve_ms_[i] = c.solve_ms;
-      tube_flag_[i] = certification_->Monitor(e, info);
+      solve_ms_[i] = step.certify_ms;
+      tube_flag_[i] = step.TubeFlag();
     }
     if (info.done) needs_reset_[i] = next_step;
   }
-  for (const EpisodeSummary& s : batch_.finished) {
+  for (const EpisodeSummary& s : batch.finished) {
     const auto i = static_cast<std::size_t>(s.env);
     episode_done_[i] = 1;
     ep_return_[i] = s.return_total;
@@ -288,13 +281,13 @@ void VecEnv::Step(const double* u_rl) {
     ep_T_error_[i] = s.mean_abs_T_error;
     ep_profile_id_[i] = s.profile_id;
     if (!next_step) {  // same-step: the world has reset the env already
-      if (certification_) certification_->ResetEnv(s.env);
+      loop_->ResetLane(s.env);
       const std::size_t D = static_cast<std::size_t>(obs_dim_);
-      std::copy_n(batch_.next_observation.data() + i * D, D, final_obs_.data() + i * D);
+      std::copy_n(batch.next_observation.data() + i * D, D, final_obs_.data() + i * D);
     }
   }
   if (next_step) {
-    std::copy(batch_.next_observation.begin(), batch_.next_observation.end(), obs_.begin());
+    std::copy(batch.next_observation.begin(), batch.next_observation.end(), obs_.begin());
   } else {
     world_->Observations(obs_.data());
   }

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "lib/config/experiment_config.h"
-#include "lib/experiment/certification_stage.h"
+#include "lib/loop/closed_loop_step.h"
 #include "lib/world/vec_world.h"
 
 namespace ecodrive {
@@ -102,17 +102,14 @@ class VecEnv {
   std::uint64_t pool_seed_ = 0;
   LeaderPoolPtr pool_;
   std::unique_ptr<VecWorld> world_;
-  std::unique_ptr<CertificationStage> certification_;
-  StepBatch batch_;
-  std::vector<CertifiedAction> certified_;
+  std::unique_ptr<ClosedLoopStep> loop_;  ///< certify → step → record
   std::vector<std::uint8_t> stepping_;  ///< 0: env held this step (next-step reset)
   std::vector<std::uint8_t> needs_reset_;
-  std::vector<std::uint8_t> all_active_;
 
   // Output arrays (VecEnvField points into them).
   std::vector<double> obs_, final_obs_, reward_;
   std::vector<std::uint8_t> terminated_, truncated_, reset_, collision_, collision_ch_, violation_, tube_flag_,
-      fallback_, episode_done_;
+      fallback_, intervention_, episode_done_;
   std::vector<double> u_rl_, u_safe_, u_applied_, r_c_, r_h_, r_t_, r_s_, power_c_, power_h_, T_hat_, T_true_, a_p_,
       a_h_, gap_pc_, gap_ch_, x_before_, x_after_, solve_ms_;
   std::vector<std::int32_t> k_, status_, qp_, plan_age_;

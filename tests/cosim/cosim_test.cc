@@ -69,7 +69,7 @@ TEST(Cosim, ScriptedCutInInFrontOfACertifiedCav) {
   EXPECT_EQ(cut->status, "backup_brake");
   EXPECT_DOUBLE_EQ(cut->u, config.mpc.u_min);
   EXPECT_EQ(cut->reset, "plan+warm_start");
-  EXPECT_GE(c.backup_brakes, 1);
+  EXPECT_GE(c.tally.fallbacks_backup_brake, 1);
   EXPECT_EQ(c.cut_ins_backup, 1);
   // Braking at u_min saved it: no collision in SUMO and a positive gap throughout.
   EXPECT_EQ(c.collisions, 0);
@@ -82,7 +82,7 @@ TEST(Cosim, ScriptedCutInInFrontOfACertifiedCav) {
   EXPECT_NEAR(r.traces.front().t_rel, -config.cosim.trace_before_s, 1e-9);
   // SUMO's ballistic update realised exactly the commanded accelerations.
   EXPECT_LT(c.max_accel_error, 1e-9);
-  EXPECT_EQ(c.input_violations, 0);
+  EXPECT_EQ(c.tally.input_violations, 0);
 }
 
 TEST(Cosim, UncertifiedIdmMeetsTheSameCutIn) {
@@ -91,8 +91,8 @@ TEST(Cosim, UncertifiedIdmMeetsTheSameCutIn) {
   const CosimRunResult r = RunOne(config, "idm", FreshDir("cut_in_idm"));
   ASSERT_EQ(r.cases.size(), 1u);
   EXPECT_EQ(r.cases[0].cut_ins, 1);
-  EXPECT_EQ(r.cases[0].backup_brakes, 0);
-  EXPECT_GT(r.cases[0].input_violations, 0);
+  EXPECT_EQ(r.cases[0].tally.fallbacks_backup_brake, 0);
+  EXPECT_GT(r.cases[0].tally.input_violations, 0);
 }
 
 ExperimentConfig ShortTraffic() {
@@ -122,8 +122,8 @@ TEST(Cosim, CertifiedControllerSafetyCountsInTraffic) {
   EXPECT_GT(r.traffic.inserted, 30);
   for (const auto& c : r.cases) {
     EXPECT_EQ(c.collisions, 0) << c.cav;
-    EXPECT_EQ(c.violations_certified_in_W, 0) << c.cav;  // the tube guarantee where its assumption held
-    EXPECT_EQ(c.input_violations, 0) << c.cav;
+    EXPECT_EQ(c.tally.violations_certified_in_W, 0) << c.cav;  // the tube guarantee where its assumption held
+    EXPECT_EQ(c.tally.input_violations, 0) << c.cav;
     EXPECT_LT(c.max_accel_error, 1e-9) << c.cav;
     if (!std::isnan(c.min_gap)) {
       EXPECT_GT(c.min_gap, 0.0) << c.cav;  // NaN: it never met a leader
@@ -154,7 +154,7 @@ TEST(Cosim, TheBrakeSavableRowKeepsCertifiedCavsSavableInTraffic) {
   const auto on = totals(with_row);
   EXPECT_EQ(on[0], 0);
   EXPECT_EQ(on[1], 0);
-  for (const auto& c : with_row.cases) EXPECT_EQ(c.input_violations, 0) << c.cav;
+  for (const auto& c : with_row.cases) EXPECT_EQ(c.tally.input_violations, 0) << c.cav;
   config.mpc.brake_savable = false;
   const auto off = totals(RunOne(config, "rmpc", FreshDir("savable_off")));
   EXPECT_GT(off[0], 0);

@@ -9,7 +9,7 @@
 #include <random>
 
 #include "lib/config/experiment_config.h"
-#include "lib/experiment/certification_stage.h"
+#include "lib/loop/certification_stage.h"
 #include "lib/safety/tube_mpc.h"
 #include "lib/world/vec_world.h"
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "lib/config/config_error.h"
-#include "lib/experiment/certification_stage.h"
+#include "lib/loop/certification_stage.h"
 #include "lib/control/controller_registry.h"
 #include "lib/experiment/episode_runner.h"
 #include "lib/control/model_assumptions.h"

@@ -21,7 +21,6 @@
 #include "lib/experiment/evaluation.h"
 #include "lib/experiment/evaluation_cases.h"
 #include "lib/experiment/evaluation_summary.h"
-#include "lib/experiment/intervention_stats.h"
 #include "lib/experiment/recorded_follower.h"
 #include "lib/experiment/trainer.h"
 #include "lib/world/leader_loaders.h"
@@ -363,21 +362,6 @@ TEST(EvaluationMetrics, HandMadeTrace) {
   // over 18 − (−4 − (−10)) m.
   EXPECT_DOUBLE_EQ(r.cav_kj_per_km_steady, 1000.0 / 14.0);
   EXPECT_DOUBLE_EQ(r.hdv_kj_per_km_steady, 500.0 / 12.0);
-}
-
-TEST(InterventionStats, HandComputedMeanPercentileAndShare) {
-  // Finite values 0, 0.05, 0.2, 0.3: mean 0.1375; two of four above 0.1; p95 at position
-  // 0.95·3 = 2.85 between 0.2 and 0.3: 0.285 (numpy.percentile gives the same).
-  const InterventionStats s = SummariseInterventions({0.3, std::nan(""), 0.0, 0.2, 0.05});
-  EXPECT_EQ(s.steps, 4);
-  EXPECT_DOUBLE_EQ(s.mean, 0.1375);
-  EXPECT_DOUBLE_EQ(s.frac_above, 0.5);
-  EXPECT_NEAR(s.p95, 0.285, 1e-15);
-  // Exactly at the threshold is not above it; one value is its own percentile.
-  const InterventionStats one = SummariseInterventions({kInterventionThreshold});
-  EXPECT_EQ(one.frac_above, 0.0);
-  EXPECT_EQ(one.p95, kInterventionThreshold);
-  EXPECT_TRUE(std::isnan(SummariseInterventions({std::nan("")}).mean));
 }
 
 /// Motor power of SPEC §4 (written out here independently of lib/world/energy).

@@ -1,4 +1,4 @@
-#include "lib/experiment/certification_stage.h"
+#include "lib/loop/certification_stage.h"
 
 #include <istream>
 #include <ostream>
