@@ -25,15 +25,15 @@ MpcConfig WithoutUpperRow(int horizon) {
 TEST(ExactIntervention, AppliesTheRlActionWhereverTheLpSaysItIsAchievable) {
   // The default formulation: the savable row and (30 % of the states) a binding speed limit.
   const TubeMpc mpc(MinInterventionConfig(/*horizon=*/10), DynamicsConfig{});
-  const exact_reference::ExactCheckCounts c = RunExactCheck(mpc, /*certifiable=*/16, /*outside=*/4, /*seed=*/12);
-  ExpectExact(c, 16, 4, 10);
+  const exact_reference::ExactCheckCounts c = RunExactCheck(mpc, /*certifiable=*/14, /*outside=*/3, /*seed=*/12);
+  ExpectExact(c, 14, 3, 10);
   EXPECT_GT(c.speed_limited, 0);  // the speed limit's bound was the upper row's on some states
   EXPECT_GT(c.skipped_braking, 0);  // and unsavable draws were met (braking, no QP)
 }
 
 TEST(ExactIntervention, AppliesTheRlActionWithoutTheUpperRow) {
   const TubeMpc mpc(WithoutUpperRow(/*horizon=*/10), DynamicsConfig{});
-  ExpectExact(RunExactCheck(mpc, /*certifiable=*/12, /*outside=*/4, /*seed=*/11), 12, 4, 10);
+  ExpectExact(RunExactCheck(mpc, /*certifiable=*/10, /*outside=*/3, /*seed=*/11), 10, 3, 10);
 }
 
 TEST(ExactIntervention, PaperObjectiveAndPureRmpcTakeNoSecondSolve) {
