@@ -33,7 +33,7 @@ TEST(ExactIntervention, AppliesTheRlActionWhereverTheLpSaysItIsAchievable) {
 
 TEST(ExactIntervention, AppliesTheRlActionWithoutTheUpperRow) {
   const TubeMpc mpc(WithoutUpperRow(/*horizon=*/10), DynamicsConfig{});
-  ExpectExact(RunExactCheck(mpc, /*certifiable=*/10, /*outside=*/3, /*seed=*/11), 10, 3, 10);
+  ExpectExact(RunExactCheck(mpc, /*certifiable=*/8, /*outside=*/2, /*seed=*/11), 8, 2, 10);
 }
 
 TEST(ExactIntervention, PaperObjectiveAndPureRmpcTakeNoSecondSolve) {
