@@ -17,7 +17,7 @@ namespace ecodrive {
 
 /// What the CAV observes at step k of one env (all physical units).
 struct ControllerInput {
-  const VecWorld* world = nullptr;  ///< the world (model(), config(), pool() …), read-only
+  const StepWorld* world = nullptr;  ///< the world (model(), predictions …), read-only
   int env = 0;                      ///< env index in `world`
   int k = 0;                        ///< episode step
   double t_s = 0.0;                 ///< k·τ, s

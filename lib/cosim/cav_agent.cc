@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "lib/control/constraint_check.h"
+#include "lib/loop/closed_loop_step.h"
 #include "lib/safety/brake_backup.h"
 #include "lib/world/observation.h"
 #include "lib/world/vehicle.h"
@@ -217,11 +218,7 @@ double CavAgent::Step(const CavObservation& now) {
   prev_.u = u;
   prev_.ap0 = std::isfinite(out.a_p0_model) ? out.a_p0_model : prediction_[0];
   prev_.real_leader = real_leader;
-  prev_.step = StepRecord{};
-  prev_.step.u_L = out.u_rl;
-  prev_.step.u_s = out.u;
-  prev_.step.status = out.status;
-  prev_.step.preview_beyond_bound = out.preview_beyond_bound;
+  prev_.step = DecisionOf(out);
   prev_.step.u_applied_in_U = InInputSet(cfg.mpc, u);
   prev_.step.judged = false;  // until the next step shows the transition
   return std::max(0.0, now.v_c + u * tau);

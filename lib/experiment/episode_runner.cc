@@ -1,11 +1,12 @@
 #include "lib/experiment/episode_runner.h"
 
-#include <chrono>
 #include <fstream>
 #include <iomanip>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
+
+#include "lib/loop/closed_loop_step.h"
 
 namespace ecodrive {
 
@@ -15,38 +16,15 @@ EpisodeTrace RunEpisode(VecWorld& world, int env, Controller& controller, const 
   EpisodeTrace trace;
   trace.controller = controller.Name();
   trace.extra_columns = controller.ExtraColumns();
-  const int horizon = controller.PredictionHorizon();
-  const int dim = world.observation_dim();
-  const double tau = world.model().tau;
-  std::vector<double> obs(static_cast<std::size_t>(dim));
-  std::vector<double> prediction(static_cast<std::size_t>(horizon));
-  std::vector<double> u(static_cast<std::size_t>(world.num_envs()), 0.0);
-  StepBatch batch;
+  ClosedLoopStep step(options.constraints, world.num_envs());
+  std::vector<Controller*> controllers(static_cast<std::size_t>(world.num_envs()), nullptr);
+  controllers[static_cast<std::size_t>(env)] = &controller;  // the other envs step with u = 0
   for (;;) {
-    ControllerInput in;
-    in.world = &world;
-    in.env = env;
-    in.k = world.EpisodeStep(env);
-    in.t_s = tau * in.k;
-    world.Observation(env, obs.data());
-    in.observation = obs.data();
-    in.observation_dim = dim;
-    in.x = world.CarFollowingState(env);
-    if (horizon > 0) {
-      world.PredictLeaderAcceleration(env, horizon, prediction.data());
-      in.a_p_prediction = prediction.data();
-      in.horizon = horizon;
-    }
-    in.state = world.State(env);
-    in.T_hat = world.EstimatedTimeHeadway(env);
-    const auto start = std::chrono::steady_clock::now();
-    ControllerOutput out = controller.Act(in);
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (out.solve_time_s <= 0.0) out.solve_time_s = elapsed;
-
-    u[static_cast<std::size_t>(env)] = out.u;
-    const double T_true = world.TrueTimeHeadway(env);  // before Step: the last step auto-resets the env
-    world.Step(u.data(), &batch);
+    const double T_true = world.TrueTimeHeadway(env);  // before the step: the last one auto-resets the env
+    step.Step(world, controllers.data(), InactiveLanes::kStepWithZero, nullptr);
+    const ControllerInput& in = step.input(env);
+    ControllerOutput& out = step.output(env);
+    const StepBatch& batch = step.batch();
     const StepInfo& info = batch.info[static_cast<std::size_t>(env)];
     TrajectoryRow row;
     row.k = in.k;

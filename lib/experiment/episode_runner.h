@@ -45,6 +45,7 @@ struct EpisodeTrace {
 struct EpisodeRunOptions {
   bool reset = true;          ///< reset the env first with `reset_options` (false: continue)
   EnvResetOptions reset_options;
+  MpcConfig constraints;      ///< X and U the step's records judge (the run's mpc config)
 };
 
 /// Runs env `env` of `world` until its episode ends (time limit or terminal collision),

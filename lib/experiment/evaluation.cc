@@ -495,6 +495,7 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
     ro.reset_options.time_headway = ec.time_headway;
     ro.reset_options.gap_pc = gap_pc0;
     ro.reset_options.speed_c = ec.speed_c0;
+    ro.constraints = cfg.mpc;
     PredictionRecorder recorder(*ctrl);
     EpisodeTrace trace = RunEpisode(world, 0, recorder, ro);
     CaseMetricContext ctx;

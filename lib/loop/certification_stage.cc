@@ -39,7 +39,7 @@ CertificationStage::CertificationStage(const ExperimentConfig& config, int num_e
 
 CertificationStage::~CertificationStage() = default;
 
-void CertificationStage::Certify(const VecWorld& world, const double* u_rl, const std::uint8_t* active,
+void CertificationStage::Certify(const StepWorld& world, const double* u_rl, const std::uint8_t* active,
                                  CertifiedAction* out) {
   Impl& m = *impl_;
   const int E = static_cast<int>(m.requests.size());

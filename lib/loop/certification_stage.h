@@ -36,7 +36,7 @@ class CertificationStage {
 
   /// For each env e with active[e] != 0: x = world.CarFollowingState(e), predictions
   /// ā_p(·|k) over the horizon, certify u_rl[e] → out[e]. Inactive envs get u_safe = 0.
-  void Certify(const VecWorld& world, const double* u_rl, const std::uint8_t* active, CertifiedAction* out);
+  void Certify(const StepWorld& world, const double* u_rl, const std::uint8_t* active, CertifiedAction* out);
 
   /// After the world stepped: lets the tube monitor check the realised transition of env e
   /// (x_before, the certified u_s of the last Certify, x_after). Returns true if it flagged

@@ -16,7 +16,8 @@ namespace ecodrive {
 /// changed the proposed action by more than a rounding or a solver tolerance would.
 constexpr double kInterventionThreshold = 0.1;
 
-/// One lane's step k: the decision and what the transition k → k+1 showed.
+/// One lane's step k: the decision and what the transition k → k+1 showed. An aggregate: the
+/// decision's five members come first (DecisionOf builds it so).
 struct StepRecord {
   /// The proposed action u_L (the learner's, or the controller a certifier wraps), m/s²;
   /// NaN: the controller proposes none (an uncertified model-based controller).
@@ -30,7 +31,7 @@ struct StepRecord {
   bool x_in_X = true;          ///< x(k) ∈ X
   bool x_next_in_X = true;     ///< x(k+1) ∈ X
   bool u_applied_in_U = true;  ///< the realised input (after the stop clamp) ∈ U
-  std::optional<bool> w_in_W;  ///< the tube monitor's verdict on the realised w (none: not monitored)
+  std::optional<bool> w_in_W = std::nullopt;  ///< the tube monitor's verdict on the realised w (none: not monitored)
   bool prediction_error = false;  ///< |ā_p(0|k) − a_p(k)| > world.disturbance.prediction_bound (A2)
 
   /// |u_s − u_L| (NaN without u_L).

@@ -15,6 +15,7 @@
 #include "lib/world/idm.h"
 #include "lib/world/leader_profile.h"
 #include "lib/world/reward.h"
+#include "lib/world/step_world.h"
 #include "lib/world/time_headway_estimator.h"
 #include "lib/world/vehicle.h"
 
@@ -42,61 +43,6 @@ struct EnvResetOptions {
   double speed_c = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// Positions (m) and speeds (m/s) of the three vehicles of one env. In scenario A the CAV
-/// slot is empty: s_c = v_c = NaN.
-struct PhysicalState {
-  double s_p, v_p, s_c, v_c, s_h, v_h;
-};
-
-/// What one env did in one Step (the transition k → k+1).
-struct StepInfo {
-  int k = 0;                  ///< episode step of the transition (state before it)
-  double reward = 0.0;        ///< Σ terms, or collision_penalty (terminate_on_collision)
-  RewardTerms terms;          ///< r_c, r_h, r_t, r_s (A: all 0; B: r_h = 0)
-  bool collision = false;     ///< gap_pc ≤ collision_gap after the step (A: PV–HDV gap)
-  bool collision_ch = false;  ///< gap_ch ≤ collision_gap after the step (reported only)
-  bool terminal = false;      ///< ended by a collision (only with terminate_on_collision)
-  bool truncated = false;     ///< ended by the time limit episode_steps
-  bool done = false;          ///< terminal || truncated
-  double gap_pc = 0.0;        ///< s_p − s_c after the step, m (A: s_p − s_h)
-  double gap_ch = 0.0;        ///< s_c − s_h after the step, m (A: NaN)
-  Eigen::Vector2d x_before{0.0, 0.0};  ///< car-following state x(k) (A: PV–HDV)
-  Eigen::Vector2d x_after{0.0, 0.0};   ///< x(k+1), before any auto-reset
-  double u_applied = 0.0;     ///< CAV acceleration realised after the stop clamp, m/s²
-  double a_p = 0.0;           ///< PV profile acceleration a_p(k), m/s²
-  double a_h = 0.0;           ///< HDV realised acceleration (IDM × noise, clamp), m/s²
-  double a_h_estimated = 0.0; ///< â_h = f_IDM(T̂(k), …) used by r_h, m/s²
-  double power_c_W = 0.0;     ///< P_mot(v_c(k), u_applied), W (A: 0)
-  double power_h_W = 0.0;     ///< P_mot(v_h(k), a_h), W
-  double T_hat = 0.0;         ///< T̂ after this step's update, s
-};
-
-/// Statistics of one finished episode.
-struct EpisodeSummary {
-  int env = 0;
-  std::uint64_t episode = 0;  ///< per-env episode serial (0 = first)
-  int profile_index = 0, profile_id = 0;
-  int steps = 0;
-  double time_headway = 0.0;     ///< HDV's true T, s
-  double mean_abs_T_error = 0.0; ///< mean over steps of |T̂(k) − T|, s
-  double final_T_hat = 0.0;
-  double return_total = 0.0;     ///< Σ reward
-  double energy_c_J = 0.0, distance_c_m = 0.0, kj_per_km_c = 0.0;  ///< A: NaN
-  double energy_h_J = 0.0, distance_h_m = 0.0, kj_per_km_h = 0.0;
-  double holistic_kj_per_km = 0.0;  ///< CAV + HDV kJ/km (A: HDV only)
-  double min_gap_pc = 0.0, min_gap_ch = 0.0;  ///< over the episode incl. k = 0, m
-  int collisions = 0;     ///< steps with gap_pc ≤ collision_gap
-  int collisions_ch = 0;  ///< steps with gap_ch ≤ collision_gap
-  bool ended_by_collision = false;
-};
-
-/// Output of one Step, owned by the caller and reused between steps.
-struct StepBatch {
-  std::vector<StepInfo> info;            ///< [E]
-  std::vector<double> next_observation;  ///< [E × observation_dim], before any auto-reset
-  std::vector<EpisodeSummary> finished;  ///< one entry per env whose episode ended
-};
-
 /// E independent episodes of the world, stepped together. Per env: its own RNG stream
 /// (std::mt19937_64 seeded from (run seed, env index)), leader profile (from a shared
 /// immutable pool), HDV T, episode clock, T̂ estimator, energy accounting; automatic
@@ -122,17 +68,17 @@ struct StepBatch {
 /// Reset draws the profile index (unless given), then the T index (unless given/fixed).
 /// Positions at reset: s_h = 0, s_c = s_ch(0), s_p = s_ch(0) + s_pc(0)
 /// (A: s_h = 0, s_p = s_pc(0), v_h(0) = v_c(0)).
-class VecWorld {
+class VecWorld : public StepWorld {
  public:
   /// The pool must be non-empty; the world keeps the shared pointer.
   VecWorld(const WorldConfig& config, LeaderPoolPtr pool, const WorldOptions& options);
 
-  int num_envs() const { return num_envs_; }
+  int num_envs() const override { return num_envs_; }
   /// 3 (scenarios A, B) or 5 (C).
-  int observation_dim() const { return obs_dim_; }
+  int observation_dim() const override { return obs_dim_; }
   const WorldConfig& config() const { return config_; }
   const WorldOptions& options() const { return options_; }
-  const CarFollowingModel& model() const { return model_; }
+  const CarFollowingModel& model() const override { return model_; }
   const EnergyModel& energy() const { return energy_; }
   const IdmModel& idm() const { return idm_; }
   const LeaderPool& pool() const { return *pool_; }
@@ -146,24 +92,24 @@ class VecWorld {
   void Observations(double* out) const;
   void Observations(float* out) const;
   /// Writes env `env`'s observation to out[0..dim−1].
-  void Observation(int env, double* out) const;
+  void Observation(int env, double* out) const override;
 
   /// x(k) = [s_pc − h v_c − d0, v_p − v_c] that the CAV measures (A: of the HDV). With a
   /// measurement mode of world.disturbance.pv_noise, s_p and v_p carry the measurement
   /// error (as do the observation and StepInfo::x_before / x_after); State() is the truth.
-  Eigen::Vector2d CarFollowingState(int env) const;
+  Eigen::Vector2d CarFollowingState(int env) const override;
   /// ā_p(0..N−1 | k) written to out[0..N−1] (DisturbanceConfig::predictor). Deterministic:
   /// derived from (env stream, episode serial, k), so repeated calls agree and asking for
   /// it does not change the world's own random stream.
-  void PredictLeaderAcceleration(int env, int horizon, double* out) const;
+  void PredictLeaderAcceleration(int env, int horizon, double* out) const override;
   std::vector<double> PredictLeaderAcceleration(int env, int horizon) const;
 
-  int EpisodeStep(int env) const { return k_[Idx(env)]; }
+  int EpisodeStep(int env) const override { return k_[Idx(env)]; }
   std::uint64_t EpisodeSerial(int env) const { return episode_[Idx(env)]; }
   int ProfileIndex(int env) const { return profile_[Idx(env)]; }
   double TrueTimeHeadway(int env) const { return T_[Idx(env)]; }
-  double EstimatedTimeHeadway(int env) const { return est_[Idx(env)].estimate; }
-  PhysicalState State(int env) const;
+  double EstimatedTimeHeadway(int env) const override { return est_[Idx(env)].estimate; }
+  PhysicalState State(int env) const override;
   /// a_p(k) of env's profile at its current step, m/s².
   double LeaderAcceleration(int env) const;
 
@@ -176,7 +122,7 @@ class VecWorld {
   /// left untouched (no state change, no random draw): its info has only k set (done =
   /// false) and its next observation is its current one. Lets a caller hold an env for one
   /// call, e.g. the step on which gymnasium's next-step auto-reset returns the reset state.
-  void Step(const double* u_applied, StepBatch* out, const std::uint8_t* active);
+  void Step(const double* u_applied, StepBatch* out, const std::uint8_t* active) override;
 
   /// All mutable state (vehicles, clocks, RNGs, estimators, accumulators), binary. Load
   /// requires a world built with the same config, pool and options; a loaded world then

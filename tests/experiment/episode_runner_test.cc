@@ -31,7 +31,8 @@ class ProbeController : public Controller {
   void Reset(const VecWorld&, int) override { ++resets; }
   ControllerOutput Act(const ControllerInput& in) override {
     EXPECT_EQ(in.horizon, 6);
-    const auto expected = in.world->PredictLeaderAcceleration(in.env, 6);
+    std::vector<double> expected(6);
+    in.world->PredictLeaderAcceleration(in.env, 6, expected.data());
     for (int i = 0; i < 6; ++i) EXPECT_EQ(in.a_p_prediction[i], expected[static_cast<std::size_t>(i)]);
     EXPECT_DOUBLE_EQ(in.observation[0], in.state.s_p - in.state.s_c);
     EXPECT_DOUBLE_EQ(in.x(1), in.state.v_p - in.state.v_c);

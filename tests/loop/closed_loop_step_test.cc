@@ -140,5 +140,54 @@ TEST(ClosedLoopStep, HeldLanesAreLeftUntouched) {
   EXPECT_EQ(step.u_s()[1], 0.0);
 }
 
+/// u = a fixed gain on x1 and the gap's speed difference; claims a u_L and a status so that the
+/// record's decision half can be checked.
+class GainController : public Controller {
+ public:
+  std::string Name() const override { return "gain"; }
+  int PredictionHorizon() const override { return 4; }
+  ControllerOutput Act(const ControllerInput& in) override {
+    ++calls;
+    EXPECT_EQ(in.horizon, 4);
+    std::vector<double> expected(4);
+    in.world->PredictLeaderAcceleration(in.env, 4, expected.data());
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(in.a_p_prediction[i], expected[static_cast<std::size_t>(i)]);
+    ControllerOutput out;
+    out.u = 0.2 * in.x(0) + 0.5 * in.x(1);
+    out.u_rl = out.u + 0.25;
+    out.status = CertificationStatus::kFallbackShiftedPlan;
+    return out;
+  }
+  int calls = 0;
+};
+
+TEST(ClosedLoopStep, ControllerLanesActOnTheirObservationAndTheOthersStepWithZero) {
+  const ExperimentConfig cfg = Config();
+  const int E = 2;
+  VecWorld a = World(cfg, Pool(), E), b = World(cfg, Pool(), E);
+  ClosedLoopStep step(cfg.mpc, E);
+  GainController gain;
+  std::vector<Controller*> controllers{nullptr, &gain};
+  std::vector<StepTally> tallies(E);
+  StepBatch direct;
+  for (int k = 0; k < 30; ++k) {
+    const Eigen::Vector2d x = b.CarFollowingState(1);
+    std::vector<double> u{0.0, 0.2 * x(0) + 0.5 * x(1)};
+    step.Step(a, controllers.data(), InactiveLanes::kStepWithZero, tallies.data());
+    b.Step(u.data(), &direct);
+    EXPECT_EQ(step.input(1).k, direct.info[1].k);
+    EXPECT_EQ(step.input(1).x, x);
+    EXPECT_EQ(step.record(1).u_s, u[1]);
+    EXPECT_EQ(step.record(1).u_L, u[1] + 0.25);
+    EXPECT_GT(step.output(1).solve_time_s, 0.0);  // measured: the controller gave none
+    for (int e = 0; e < E; ++e) ASSERT_EQ(step.batch().info[e].x_after, direct.info[e].x_after) << "k " << k;
+  }
+  EXPECT_EQ(gain.calls, 30);
+  EXPECT_EQ(tallies[1].steps, 30);
+  EXPECT_EQ(tallies[1].fallbacks_shifted_plan, 30);
+  EXPECT_EQ(tallies[1].interventions, 30);  // |u_s − u_L| = 0.25 > 0.1
+  EXPECT_EQ(tallies[0].steps, 0);
+}
+
 }  // namespace
 }  // namespace ecodrive
