@@ -9,30 +9,11 @@
 #include <stdexcept>
 #include <vector>
 
+#include "lib/core/csv_line.h"
 #include "lib/core/number_text.h"
 
 namespace ecodrive {
 namespace {
-
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  for (char c : line) {
-    if (c == ',') {
-      cells.push_back(cell);
-      cell.clear();
-    } else if (c != '\r') {
-      cell += c;
-    }
-  }
-  cells.push_back(cell);
-  for (auto& s : cells) {  // trim blanks
-    const auto a = s.find_first_not_of(" \t");
-    const auto b = s.find_last_not_of(" \t");
-    s = a == std::string::npos ? "" : s.substr(a, b - a + 1);
-  }
-  return cells;
-}
 
 // `where` is "header (line 1)" or "row R (line L)": R is the output's `row` column.
 [[noreturn]] void Fail(const std::string& name, const std::string& where, const std::string& column,
@@ -78,7 +59,9 @@ CertifyCsvSummary CertifyCsv(const TubeMpc& mpc, std::istream& in, const std::st
   const int N = mpc.horizon();
   std::string line;
   if (!std::getline(in, line)) Fail(name, kHeader, "", "empty file (expected a header x1,x2,u_rl[,ap_0,...])");
-  const std::vector<std::string> header = SplitCsv(line);
+  StripCarriageReturn(line);
+  StripByteOrderMark(line);
+  const std::vector<std::string> header = SplitCsvLine(line);
   int c_x1 = -1, c_x2 = -1, c_u = -1, c_v = -1;
   std::vector<int> c_ap;
   for (int c = 0; c < static_cast<int>(header.size()); ++c) {
@@ -115,10 +98,11 @@ CertifyCsvSummary CertifyCsv(const TubeMpc& mpc, std::istream& in, const std::st
   int line_number = 1, row = 0;
   while (std::getline(in, line)) {
     ++line_number;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank line: no row
+    StripCarriageReturn(line);
+    if (IsBlankLine(line)) continue;  // blank line: no row
     ++row;
     const std::string where = "row " + std::to_string(row) + " (line " + std::to_string(line_number) + ")";
-    const std::vector<std::string> cells = SplitCsv(line);
+    const std::vector<std::string> cells = SplitCsvLine(line);
     if (cells.size() != header.size()) {
       Fail(name, where, "", "has " + std::to_string(cells.size()) + " cells, the header has " + std::to_string(header.size()));
     }

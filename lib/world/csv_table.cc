@@ -5,30 +5,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "lib/core/csv_line.h"
 #include "lib/core/number_text.h"
 
 namespace ecodrive {
-namespace {
-
-std::vector<std::string> SplitFields(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string::size_type start = 0;
-  for (;;) {
-    const auto comma = line.find(',', start);
-    fields.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  for (auto& f : fields) {
-    const auto b = f.find_first_not_of(" \t");
-    const auto e = f.find_last_not_of(" \t");
-    f = b == std::string::npos ? std::string() : f.substr(b, e - b + 1);
-  }
-  return fields;
-}
-
-}  // namespace
-
 std::string CsvTable::Where(std::size_t r, std::size_t c) const {
   std::ostringstream s;
   s << file << ":" << lines[r] << ":" << column_numbers[c] << " (" << columns[c] << "): ";
@@ -46,11 +26,10 @@ CsvTable ReadNumericCsv(const std::string& path, const std::vector<std::string>&
   std::vector<std::string> header;
   while (std::getline(in, line)) {
     ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    // A UTF-8 byte-order mark (spreadsheet exports) is no part of the first column's name.
-    if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
-    if (line.find_first_not_of(" \t") == std::string::npos) continue;
-    header = SplitFields(line);
+    StripCarriageReturn(line);
+    if (line_no == 1) StripByteOrderMark(line);
+    if (IsBlankLine(line)) continue;
+    header = SplitCsvLine(line);
     break;
   }
   if (header.empty()) throw DataError(path + ": empty file, expected a header row");
@@ -76,9 +55,9 @@ CsvTable ReadNumericCsv(const std::string& path, const std::vector<std::string>&
   }
   while (std::getline(in, line)) {
     ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.find_first_not_of(" \t") == std::string::npos) continue;
-    const auto fields = SplitFields(line);
+    StripCarriageReturn(line);
+    if (IsBlankLine(line)) continue;
+    const auto fields = SplitCsvLine(line);
     if (fields.size() != header.size()) {
       std::ostringstream m;
       m << path << ":" << line_no << ":" << (fields.size() < header.size() ? fields.size() + 1 : header.size() + 1)

@@ -109,6 +109,26 @@ TEST(CertifyCsv, MalformedInputNamesRowAndColumn) {
   EXPECT_NE(ErrorOf("x1,x3,u_rl\n").find("header (line 1), column x3"), std::string::npos);
 }
 
+// A spreadsheet export (UTF-8 byte-order mark, CRLF line ends) certifies exactly as the same
+// file without them, as the data readers of lib/world accept it.
+TEST(CertifyCsv, AcceptsAByteOrderMarkAndCrlfLikeTheDataReaders) {
+  const std::string plain = "x1,x2,u_rl,v_c,ap_0\n5,1,2.5,20,0.1\n\n-3,0,,3,0\n";
+  const std::string exported = "\xEF\xBB\xBFx1,x2,u_rl,v_c,ap_0\r\n5,1,2.5,20,0.1\r\n\r\n-3,0,,3,0\r\n";
+  CertifyCsvSummary a, b;
+  auto expected = OutputLines(plain, &a);
+  auto got = OutputLines(exported, &b);
+  ASSERT_EQ(expected.size(), 3u);
+  ASSERT_EQ(expected[0][13], "solve_us");  // a wall time: the one cell that may differ
+  for (auto* lines : {&expected, &got}) {
+    for (auto& cells : *lines) cells.erase(cells.begin() + 13);
+  }
+  EXPECT_EQ(got, expected);
+  EXPECT_EQ(b.rows, a.rows);
+  EXPECT_EQ(b.certified, a.certified);
+  // The mark belongs before the header only: inside a cell it stays an error.
+  EXPECT_NE(ErrorOf("x1,x2,u_rl\n\xEF\xBB\xBF" "1,2,0\n").find("column x1: '"), std::string::npos);
+}
+
 // D7: a non-finite number makes its row invalid_input; the rows after it are certified
 // exactly as in a file without it; denormals are numbers; row numbers skip blank lines.
 TEST(CertifyCsv, NonFiniteRowsAreInvalidInputAndTheFileGoesOn) {

@@ -1,0 +1,44 @@
+#pragma once
+/// @file The one way the project's CSV readers cut a line of text into cells, so that every
+/// reader (the data files of lib/world, the states of `ecodrive certify`) accepts the same
+/// files: CRLF line ends, a UTF-8 byte-order mark before the header (spreadsheet exports),
+/// blanks around a cell. Cells are not quoted (every CSV the project reads is numeric or
+/// plain names).
+
+#include <string>
+#include <vector>
+
+namespace ecodrive {
+
+/// Removes the '\r' of a CRLF line end, if there is one.
+inline void StripCarriageReturn(std::string& line) {
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+}
+
+/// Removes a leading UTF-8 byte-order mark (EF BB BF): it is no part of the first column's
+/// name. Call it on the first line of a file only.
+inline void StripByteOrderMark(std::string& line) {
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
+}
+
+/// True when the line holds nothing but blanks and tabs (a blank line is no row).
+inline bool IsBlankLine(const std::string& line) { return line.find_first_not_of(" \t") == std::string::npos; }
+
+/// The comma-separated cells of `line`, each without the blanks and tabs around it; n commas
+/// give n + 1 cells (an empty line gives one empty cell).
+inline std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string::size_type start = 0;
+  for (;;) {
+    const auto comma = line.find(',', start);
+    std::string cell = line.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const auto b = cell.find_first_not_of(" \t");
+    const auto e = cell.find_last_not_of(" \t");
+    cells.push_back(b == std::string::npos ? std::string() : cell.substr(b, e - b + 1));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return cells;
+}
+
+}  // namespace ecodrive
