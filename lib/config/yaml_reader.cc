@@ -15,11 +15,12 @@ void YamlSource::AddOverride(const std::string& key_path, const std::string& ass
 }
 
 const std::string* YamlSource::OverrideOf(const std::string& key_path) const {
+  // Up the path one step at a time: "a.b[1]" (a list item) → "a.b" → "a".
   for (std::string p = key_path;;) {
     if (const auto it = overrides.find(p); it != overrides.end()) return &it->second;
-    const auto dot = p.rfind('.');
-    if (dot == std::string::npos) return nullptr;
-    p.erase(dot);
+    const auto up = p.find_last_of(".[");
+    if (up == std::string::npos) return nullptr;
+    p.erase(up);
   }
 }
 

@@ -36,7 +36,8 @@ struct YamlSource {
 
   /// Records `assignment` ("a.b=v") as the source of `key_path` and everything below it.
   void AddOverride(const std::string& key_path, const std::string& assignment);
-  /// The `--set` text that set `key_path` (or a mapping above it); nullptr: the file.
+  /// The `--set` text that set `key_path` (or a mapping or list above it, e.g. the list of
+  /// the item "a.b[1]"); nullptr: the file.
   const std::string* OverrideOf(const std::string& key_path) const;
 };
 

@@ -167,6 +167,15 @@ TEST(ConfigLoader, OverrideErrorsCiteTheOverrideNotAFileLine) {
   // A mapping set by --set is the source of the keys below it.
   const std::string nested = ErrorOf(path, {"mpc={horizon: -1}"});
   EXPECT_TRUE(Has(nested, "--set 'mpc={horizon: -1}'")) << nested;
+  // So is a list set by --set for its items: no "line 1" of the override's own text.
+  const std::string item = ErrorOf(path, {"td3.hidden=[32,abc]"});
+  EXPECT_TRUE(Has(item, "--set 'td3.hidden=[32,abc]': key 'td3.hidden[1]'")) << item;
+  EXPECT_FALSE(Has(item, "line")) << item;
+  EXPECT_FALSE(Has(item, "lines.yaml")) << item;
+  const std::string in_list = WriteTemp("list_item.yaml", "name: a\ntd3:\n  hidden: [32,\n    abc]\n");
+  const std::string listed = ErrorOf(in_list, {"seed=4"});
+  EXPECT_TRUE(Has(listed, "list_item.yaml: key 'td3.hidden[1]'")) << listed;
+  EXPECT_TRUE(Has(listed, "(line 4)")) << listed;
   // With overrides present, an error in the file still cites the file and its line.
   const std::string in_file = ErrorOf(WriteTemp("bad_line.yaml", "name: a\nmpc:\n  horizon: 0\n"), {"seed=4"});
   EXPECT_TRUE(Has(in_file, "bad_line.yaml: key 'mpc.horizon'")) << in_file;
