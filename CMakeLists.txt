@@ -34,6 +34,7 @@ add_subdirectory(lib/control)
 add_subdirectory(lib/loop)
 add_subdirectory(lib/experiment)
 add_subdirectory(lib/falsify)
+add_subdirectory(lib/bound)
 # SUMO co-simulation (ecodrive cosim): only when libsumo is installed (Debian: sumo, scripts/setup.sh).
 find_path(SUMO_INCLUDE_DIR libsumo/libsumo.h)
 find_library(SUMO_LIBRARY sumocpp)

@@ -10,12 +10,13 @@ add_executable(ecodrive
   cmd_export.cc
   cmd_sweep.cc
   cmd_falsify.cc
+  cmd_bound.cc
 )
 # The default report script of `ecodrive sweep`.
 set_source_files_properties(cmd_sweep.cc PROPERTIES COMPILE_DEFINITIONS ECODRIVE_SOURCE_DIR="${ECODRIVE_ROOT}")
 target_include_directories(ecodrive PRIVATE ${ECODRIVE_ROOT})
 target_link_libraries(ecodrive PRIVATE
-  ecodrive_falsify ecodrive_experiment ecodrive_safety ecodrive_rl ecodrive_config CLI11::CLI11 ecodrive_warnings)
+  ecodrive_falsify ecodrive_bound ecodrive_experiment ecodrive_safety ecodrive_rl ecodrive_config CLI11::CLI11 ecodrive_warnings)
 if(ECODRIVE_HAVE_SUMO)
   target_sources(ecodrive PRIVATE cmd_cosim.cc)
   target_compile_definitions(ecodrive PRIVATE ECODRIVE_HAVE_SUMO=1)

@@ -15,6 +15,7 @@ void RegisterTrainCommand(CLI::App& app);
 void RegisterExportCommand(CLI::App& app);
 void RegisterSweepCommand(CLI::App& app);
 void RegisterFalsifyCommand(CLI::App& app);
+void RegisterBoundCommand(CLI::App& app);
 #ifdef ECODRIVE_HAVE_SUMO
 void RegisterCosimCommand(CLI::App& app);
 #endif

@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   ecodrive::app::RegisterExportCommand(app);
   ecodrive::app::RegisterSweepCommand(app);
   ecodrive::app::RegisterFalsifyCommand(app);
+  ecodrive::app::RegisterBoundCommand(app);
 #ifdef ECODRIVE_HAVE_SUMO
   ecodrive::app::RegisterCosimCommand(app);
 #endif
