@@ -16,7 +16,7 @@
 //
 // Counters: cpu_p50_us / cpu_p99_us / cpu_max_us (thread CPU time per certification),
 // p50_us / p99_us / max_us (wall), certified / infeasible / not_solved (shares of the QP
-// outcomes), it_max (active-set changes), ipopt = share that ran Ipopt, max_du = max |u_safe −
+// outcomes), it_p50 / it_max (active-set changes), ipopt = share that ran Ipopt, max_du = max |u_safe −
 // u_safe(Ipopt)| over the compared rows (Ipopt tol 1e-8), status_mismatch = rows certified by
 // one solver only, ipopt_timeout / ipopt_inexact = Ipopt over max_cpu_time / its point
 // violating G z ≤ h (not accepted).
@@ -124,7 +124,9 @@ struct Timing {
   std::vector<double> us, cpu_us;  // wall and thread-CPU time per certification
   long fast = 0, ipopt = 0, certified = 0, infeasible = 0, not_solved = 0;
   int it_max = 0;
+  std::vector<double> its;  // active-set changes per certification
   void Add(const CertifyResult& r, double wall, double cpu) {
+    its.push_back(r.iterations);
     us.push_back(wall);
     cpu_us.push_back(cpu);
     fast += r.fast_path;
@@ -153,6 +155,7 @@ void Report(benchmark::State& st, const Timing& t) {
   st.counters["certified"] = t.certified / n;
   st.counters["infeasible"] = t.infeasible / n;
   st.counters["not_solved"] = t.not_solved / n;
+  st.counters["it_p50"] = Percentile(t.its, 0.5);
   st.counters["it_max"] = t.it_max;
   st.counters["ipopt"] = t.ipopt / n;
 }

@@ -27,6 +27,7 @@ mpc:
   backup: linear_feedback
   brake_savable: false
   respect_speed_limit: false
+  shift_warm_start: true   # the solver path of 48c5bb6 (same optimum, other rounding)
   horizon: 50
 eval:
   protocol: paper

@@ -34,6 +34,7 @@ mpc:
   backup: linear_feedback
   brake_savable: false
   respect_speed_limit: false
+  shift_warm_start: true   # the solver path of 48c5bb6 (same optimum, other rounding)
 td3:
   replay_capacity: 20000
   gamma: 0.9

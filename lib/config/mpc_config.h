@@ -57,9 +57,17 @@ struct MpcConfig {
   std::string solver = "active_set";
   /// Cap on the active-set changes per certification (0: 6·(N + 2)); bounds the decision time.
   int active_set_max_iterations = 0;
+  /// Warm start of the active set: false = the last step's active rows as they are; true = those
+  /// rows shifted by one stage (the paper formulation's pin, as at 48c5bb6). With the
+  /// brake-savable and speed rows the plan is re-made at each step rather than shifted, and the
+  /// rows as they are were measured the better guess (certify_benchmark, US06 warm: 15 → 4 median
+  /// active-set changes, lib/safety/README.md "Speed"). Same optimum either way; only the path
+  /// and its rounding differ.
+  bool shift_warm_start = false;
   // Safe formulation (lib/safety/README.md "What is guaranteed"). The paper's formulation is
   // x2_max_hard: true, terminal_set: nominal, stop_aware: false, preview_memory: false,
-  // backup: linear_feedback, brake_savable: false, respect_speed_limit: false.
+  // backup: linear_feedback, brake_savable: false, respect_speed_limit: false (and its
+  // solver path: shift_warm_start: true).
   /// x2 ≤ x2_max (CAV slower than the PV by at most 5 m/s) as a hard constraint. It is not a
   /// safety constraint and a leader that accelerates harder than U allows must break it, so
   /// the safe formulation drops it.
@@ -117,6 +125,7 @@ struct MpcConfig {
     c.backup = "linear_feedback";
     c.brake_savable = false;
     c.respect_speed_limit = false;
+    c.shift_warm_start = true;
     return c;
   }
 
@@ -139,6 +148,7 @@ struct MpcConfig {
     v.Field("terminal_max_iterations", terminal_max_iterations, AtLeast(1));
     v.Choice("solver", solver, {"active_set", "ipopt"});
     v.Field("active_set_max_iterations", active_set_max_iterations, NonNegative());
+    v.Field("shift_warm_start", shift_warm_start);
     v.Field("x2_max_hard", x2_max_hard);
     v.Choice("terminal_set", terminal_set, {"robust", "nominal"});
     v.Field("terminal_leader_decel", terminal_leader_decel, Positive());

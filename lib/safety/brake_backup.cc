@@ -37,23 +37,48 @@ double BrakeBackupMinGapAfter(double u, double gap, double v_c, double v_p, doub
 
 SavableInputBound BrakeSavableInputBound(double gap, double v_c, double v_p, double u_min, double u_max,
                                          double leader_decel, double tau, double min_gap) {
-  auto saves = [&](double u) {
-    return BrakeBackupMinGapAfter(u, gap, v_c, v_p, u_min, leader_decel, tau) > min_gap;
-  };
+  // g(u) = (gap one step after u, then braking) − min_gap: continuous and strictly decreasing
+  // in u (the first sample alone falls by τ²/2 per m/s²); the bound is its root.
+  auto g = [&](double u) { return BrakeBackupMinGapAfter(u, gap, v_c, v_p, u_min, leader_decel, tau) - min_gap; };
   SavableInputBound out;
   double lo = BrakeBackupInput(v_c, u_min, tau);
   out.u_bound = lo;
-  out.savable = saves(lo);
+  double g_lo = g(lo);
+  out.savable = g_lo > 0.0;
   if (!out.savable) return out;
   double hi = u_max;
-  if (saves(hi)) {
+  double g_hi = g(hi);
+  if (g_hi > 0.0) {
     out.u_bound = hi;
     return out;
   }
-  // Invariant: saves(lo), !saves(hi). 45 halvings of ≤ 6 m/s² reach < 2e-13.
-  for (int i = 0; i < 45 && hi - lo > 1e-12; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (saves(mid) ? lo : hi) = mid;
+  // Invariant: g(lo) > 0 ≥ g(hi), so lo always saves. Regula falsi with the Illinois
+  // modification (g is piecewise quadratic: ~6 evaluations instead of bisection's ~42),
+  // safeguarded by a bisection step whenever a step leaves more than half the bracket.
+  int side = 0;  // which end moved last: −1 lo, +1 hi
+  for (int i = 0; i < 100 && hi - lo > 1e-12; ++i) {
+    const double width = hi - lo;
+    double u = lo + g_lo * width / (g_lo - g_hi);
+    if (!(u > lo && u < hi)) u = 0.5 * (lo + hi);
+    const double g_u = g(u);
+    if (g_u > 0.0) {
+      lo = u;
+      g_lo = g_u;
+      if (side == -1) g_hi *= 0.5;
+      side = -1;
+    } else {
+      hi = u;
+      g_hi = g_u;
+      if (side == 1) g_lo *= 0.5;
+      side = 1;
+    }
+    if (hi - lo > 0.5 * width) {  // slow progress: bisect once
+      const double mid = 0.5 * (lo + hi);
+      const double g_mid = g(mid);
+      (g_mid > 0.0 ? lo : hi) = mid;
+      (g_mid > 0.0 ? g_lo : g_hi) = g_mid;
+      side = 0;
+    }
   }
   out.u_bound = lo;
   return out;

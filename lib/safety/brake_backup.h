@@ -38,8 +38,9 @@ struct SavableInputBound {
   bool savable = false;
 };
 
-/// Computes the bound by bisection: BrakeBackupMinGapAfter is continuous and non-increasing
-/// in u (a larger input lowers the next gap and raises the next CAV speed).
+/// Computes the bound by a bracketing root search (regula falsi, Illinois, with bisection
+/// steps): BrakeBackupMinGapAfter is continuous and strictly decreasing in u (a larger input
+/// lowers the next gap and raises the next CAV speed).
 SavableInputBound BrakeSavableInputBound(double gap, double v_c, double v_p, double u_min, double u_max,
                                          double leader_decel, double tau, double min_gap);
 

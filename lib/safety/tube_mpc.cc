@@ -241,9 +241,10 @@ CertifyResult TubeMpc::SolveWithIpopt(const CertifyRequest& request, TubeMpcWork
   return Solve(request, nullptr, workspace, Mode::kIpoptOnly);
 }
 
-std::vector<int> TubeMpc::ShiftedActiveSet(const CondensedQp& qp, const TubeMpcState* state) const {
+std::vector<int> TubeMpc::WarmStartGuess(const CondensedQp& qp, const TubeMpcState* state) const {
   std::vector<int> guess;
   if (!state) return guess;
+  if (!config_.shift_warm_start) return state->active_;  // mpc.shift_warm_start (mpc_config.h)
   for (int r : state->active_) {
     int s = r;
     for (int k = 0; k <= state->plan_age_ && s >= 0; ++k) s = qp.ShiftedRow(s);
@@ -439,7 +440,7 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
     res.qp = QpOutcome::kInfeasible;
     res.message = "x outside X̄ ⊕ Z";
   } else if (mode == Mode::kConfigured && !ipopt_solver_) {
-    solved = SolveActiveSet(qp, inst, ShiftedActiveSet(qp, state), ws, &res, &z);
+    solved = SolveActiveSet(qp, inst, WarmStartGuess(qp, state), ws, &res, &z);
   } else {
     solved = SolveIpopt(request.x, ap, u_pull, with_rl, v_c_row, u_upper, qp, inst,
                         mode == Mode::kConfigured ? state : nullptr,

@@ -202,7 +202,8 @@ class TubeMpc {
   double ClipU(double u) const;
   // Solver selection (mpc.solver): each returns whether z is a certified optimum and sets
   // res->qp, message, iterations, fast_path / ipopt_used and kkt.
-  std::vector<int> ShiftedActiveSet(const CondensedQp& qp, const TubeMpcState* state) const;
+  // The active-set guess from the last certified step (mpc.shift_warm_start).
+  std::vector<int> WarmStartGuess(const CondensedQp& qp, const TubeMpcState* state) const;
   bool SolveActiveSet(const CondensedQp& qp, const QpInstance& inst, const std::vector<int>& guess,
                       TubeMpcWorkspace& ws, CertifyResult* res, Eigen::VectorXd* z) const;
   bool SolveIpopt(const Eigen::Vector2d& x, const Eigen::VectorXd& ap, double u_pull, bool with_rl,
