@@ -47,6 +47,8 @@ class ConfigChecker {
     Fail(Join(key), expected, "'" + value + "'");
   }
 
+  void Removed(const char*, const char*) {}  // an in-memory config has no removed keys
+
   void Check(bool ok, const char* key, const std::string& expected) {
     if (!ok) throw ConfigError(origin_ + ": key '" + Join(key) + "': expected " + expected);
   }

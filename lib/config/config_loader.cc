@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <memory>
 #include <sstream>
 
@@ -51,10 +52,27 @@ void ApplyOverride(YAML::Node root, const std::string& assignment, YamlSource& s
   source.AddOverride(key, assignment);
 }
 
+// Removed keys mark a config of an older version; then the keys it lacks are most likely
+// the ones added since, which take today's defaults (perhaps not what the run used).
+std::vector<std::string> OlderVersionNotes(const YamlSource& source) {
+  std::vector<std::string> notes;
+  if (source.removed_keys.empty()) return notes;
+  for (const auto& [key, meaning] : source.removed_keys)
+    notes.push_back(source.file + " was written by an older version: key '" + key +
+                    "' is ignored: " + meaning);
+  std::string absent;
+  for (const auto& a : source.absent_keys) absent += (absent.empty() ? "" : ", ") + a;
+  if (!absent.empty())
+    notes.push_back(source.file + " lacks " + std::to_string(source.absent_keys.size()) +
+                    " keys, which take today's defaults (`ecodrive config` prints them): " + absent);
+  return notes;
+}
+
 }  // namespace
 
 ExperimentConfig LoadExperimentConfig(const std::string& path,
-                                      const std::vector<std::string>& overrides) {
+                                      const std::vector<std::string>& overrides,
+                                      std::vector<std::string>* notes) {
   YAML::Node root(YAML::NodeType::Map);
   auto source = std::make_shared<YamlSource>();
   source->file = "<embedded defaults>";
@@ -84,6 +102,12 @@ ExperimentConfig LoadExperimentConfig(const std::string& path,
   YamlReader reader(root, "", std::shared_ptr<const YamlSource>(source));
   config.Visit(reader);
   reader.Finish();
+  std::vector<std::string> found = OlderVersionNotes(*source);
+  if (notes) {
+    *notes = std::move(found);
+  } else {
+    for (const auto& n : found) std::cerr << "ecodrive: note: " << n << "\n";
+  }
   return config;
 }
 

@@ -149,6 +149,10 @@ struct MpcConfig {
     v.Choice("solver", solver, {"active_set", "ipopt"});
     v.Field("active_set_max_iterations", active_set_max_iterations, NonNegative());
     v.Field("shift_warm_start", shift_warm_start);
+    v.Removed("fast_path",
+              "removed at f4702f9 (2026-12-16). true tried a KKT-verified active-set guess before Ipopt, "
+              "false solved with Ipopt only; today mpc.solver: active_set (the verified fast path, "
+              "no Ipopt; the default) or ipopt (Ipopt, its point polished by the active set)");
     v.Field("x2_max_hard", x2_max_hard);
     v.Choice("terminal_set", terminal_set, {"robust", "nominal"});
     v.Field("terminal_leader_decel", terminal_leader_decel, Positive());

@@ -32,12 +32,24 @@ YamlReader::YamlReader(YAML::Node node, std::string path, std::shared_ptr<const 
 
 bool YamlReader::Take(const char* key, YAML::Node& child) {
   taken_.insert(key);
-  if (!node_.IsDefined() || !node_.IsMap()) return false;
+  const bool is_map = node_.IsDefined() && node_.IsMap();
   const YAML::Node& map = node_;  // const lookup: never inserts the key
-  const YAML::Node found = map[key];
-  if (!found.IsDefined()) return false;
+  const YAML::Node found = is_map ? map[key] : YAML::Node();
+  if (!is_map || !found.IsDefined()) {
+    source_->absent_keys.push_back(Join(key));
+    return false;
+  }
   child = found;
   return true;
+}
+
+void YamlReader::Removed(const char* key, const char* meaning) {
+  YAML::Node child;
+  if (!Take(key, child)) {
+    source_->absent_keys.pop_back();  // a removed key is never "absent"
+    return;
+  }
+  source_->removed_keys.emplace_back(Join(key), meaning);
 }
 
 std::string YamlReader::Join(const char* key) const {

@@ -13,6 +13,7 @@
 #include <set>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "lib/config/bounds.h"
@@ -33,6 +34,9 @@ struct YamlSource {
   std::string file;  ///< file name, or "<embedded defaults>"
   /// Dotted key path → the `--set` text that set it (a key below it came from it too).
   std::map<std::string, std::string> overrides;
+  /// What the read found beyond the fields (filled while reading, hence mutable).
+  mutable std::vector<std::pair<std::string, std::string>> removed_keys;  ///< {key path, what it meant} that Removed() accepted
+  mutable std::vector<std::string> absent_keys;   ///< fields the YAML did not give (defaults kept)
 
   /// Records `assignment` ("a.b=v") as the source of `key_path` and everything below it.
   void AddOverride(const std::string& key_path, const std::string& assignment);
@@ -84,6 +88,11 @@ class YamlReader {
 
   /// A string field restricted to a fixed set of words.
   void Choice(const char* key, std::string& value, std::initializer_list<const char*> allowed);
+
+  /// A key that an older version wrote and this one no longer has: accepted (so that old
+  /// resolved configs, e.g. committed results/, still load) and recorded with `meaning`, what
+  /// it did and what replaced it; its value is ignored.
+  void Removed(const char* key, const char* meaning);
 
   /// A cross-field condition; `expected` says what must hold, in words.
   void Check(bool ok, const char* key, const std::string& expected);
@@ -156,6 +165,7 @@ class YamlWriter {
   void Choice(const char* key, const std::string& value, std::initializer_list<const char*>) {
     out_[key] = value;
   }
+  void Removed(const char*, const char*) {}  // never written again
   void Check(bool, const char*, const std::string&) {}
 
  private:

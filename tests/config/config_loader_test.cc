@@ -216,6 +216,44 @@ TEST(ConfigLoader, EveryShippedConfigLoads) {
   }
 }
 
+TEST(ConfigLoader, ARemovedKeyOfAnOlderVersionLoadsWithWhatItMeant) {
+  const std::string path = WriteTemp("old.yaml", "mpc:\n  horizon: 20\n  fast_path: false\n");
+  std::vector<std::string> notes;
+  const ExperimentConfig c = LoadExperimentConfig(path, {}, &notes);
+  EXPECT_EQ(c.mpc.horizon, 20);
+  ASSERT_EQ(notes.size(), 2u);
+  // The removed key, with what it did and what replaced it.
+  EXPECT_NE(notes[0].find(path), std::string::npos) << notes[0];
+  EXPECT_NE(notes[0].find("'mpc.fast_path' is ignored"), std::string::npos) << notes[0];
+  EXPECT_NE(notes[0].find("mpc.solver"), std::string::npos) << notes[0];
+  // The keys it lacks take today's defaults: named (a whole absent mapping by its name), the
+  // ones it has are not.
+  EXPECT_NE(notes[1].find("mpc.brake_savable"), std::string::npos) << notes[1];
+  EXPECT_NE(notes[1].find(" world,"), std::string::npos) << notes[1];
+  EXPECT_EQ(notes[1].find("mpc.horizon"), std::string::npos) << notes[1];
+  EXPECT_EQ(notes[1].find("mpc.fast_path"), std::string::npos) << notes[1];
+  // A removed key given twice is still a duplicate; a current config gets no notes.
+  EXPECT_NE(ErrorOf(WriteTemp("old2.yaml", "mpc:\n  fast_path: true\n  fast_path: true\n")).find("given twice"),
+            std::string::npos);
+  LoadExperimentConfig(WriteTemp("new.yaml", "mpc:\n  horizon: 20\n"), {}, &notes);
+  EXPECT_TRUE(notes.empty());
+}
+
+TEST(ConfigLoader, EveryCommittedResultConfigLoads) {
+  int n = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(std::string(ECODRIVE_SOURCE_DIR) + "/results")) {
+    if (entry.path().filename() != "config.yaml") continue;
+    std::vector<std::string> notes;
+    try {
+      LoadExperimentConfig(entry.path().string(), {}, &notes);
+    } catch (const ConfigError& e) {
+      ADD_FAILURE() << e.what();
+    }
+    ++n;
+  }
+  EXPECT_GT(n, 0);
+}
+
 }  // namespace
 }  // namespace ecodrive
 
