@@ -20,8 +20,11 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/third_party.cmake)
 add_library(ecodrive_warnings INTERFACE)
 target_compile_options(ecodrive_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
-# Every library includes from the repository root: #include "lib/world/idm.h".
+# Every library includes from the repository root: #include "lib/world/idm.h"; installed,
+# from P/include/ecodrive (cmake/install.cmake).
 set(ECODRIVE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+include(GNUInstallDirs)
+set(ECODRIVE_INCLUDES "$<BUILD_INTERFACE:${ECODRIVE_ROOT}>" "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ecodrive>")
 
 add_subdirectory(lib/core)
 add_subdirectory(lib/distributed)
@@ -59,3 +62,4 @@ endif()
 if(ECODRIVE_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+include(cmake/install.cmake)

@@ -48,6 +48,14 @@ foreach(f ${ECODRIVE_PYTHON_SOURCES})
 endforeach()
 add_custom_target(ecodrive_python ALL DEPENDS ${copied} ecodrive_python_core)
 
+# cmake --install: the package under P/lib/python3.X/site-packages/ecodrive (PYTHONPATH=that).
+set(ECODRIVE_PYTHON_INSTALL_DIR lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages
+  CACHE PATH "Where cmake --install puts the Python package ecodrive (relative: to the prefix)")
+install(TARGETS ecodrive_python_core LIBRARY DESTINATION ${ECODRIVE_PYTHON_INSTALL_DIR}/ecodrive)
+foreach(f ${ECODRIVE_PYTHON_SOURCES})
+  install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/${f} DESTINATION ${ECODRIVE_PYTHON_INSTALL_DIR}/ecodrive)
+endforeach()
+
 if(ECODRIVE_BUILD_TESTS)
   # pytest suite (python/tests): VecEnv against `ecodrive simulate`, Certifier against
   # `ecodrive certify`, bad inputs; it runs the CLI, so it needs the executable built.

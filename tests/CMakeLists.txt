@@ -35,6 +35,9 @@ add_subdirectory(app)
 if(ECODRIVE_HAVE_SUMO)
   add_subdirectory(cosim)
 endif()
+if(ECODRIVE_BUILD_PYTHON)  # the install test also checks the installed Python package
+  add_subdirectory(install)
+endif()
 
 # Issue 22's bitwise check against the references of 48c5bb6 (tests/data/bitwise_48c5bb6):
 # training + validation, evaluation, SUMO and the Python VecEnv, ~20 s.

@@ -4,7 +4,7 @@
 # ecodrive_model_assumptions: no LibTorch, position-independent (the Python extension links
 # it through ecodrive_env).
 add_library(ecodrive_model_assumptions model_assumptions.cc)
-target_include_directories(ecodrive_model_assumptions PUBLIC ${ECODRIVE_ROOT})
+target_include_directories(ecodrive_model_assumptions PUBLIC ${ECODRIVE_INCLUDES})
 target_link_libraries(ecodrive_model_assumptions PUBLIC ecodrive_config ecodrive_world
   PRIVATE ecodrive_warnings)
 set_target_properties(ecodrive_model_assumptions PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -18,7 +18,7 @@ add_library(ecodrive_control
   rmpc_controller.cc
   policy_controller.cc
 )
-target_include_directories(ecodrive_control PUBLIC ${ECODRIVE_ROOT})
+target_include_directories(ecodrive_control PUBLIC ${ECODRIVE_INCLUDES})
 target_link_libraries(ecodrive_control
   PUBLIC ecodrive_model_assumptions ecodrive_config ecodrive_world ecodrive_safety ecodrive_rl ecodrive_torch
   PRIVATE ecodrive_warnings)

@@ -3,7 +3,7 @@
 add_library(ecodrive_env
   vec_env.cc
 )
-target_include_directories(ecodrive_env PUBLIC ${ECODRIVE_ROOT})
+target_include_directories(ecodrive_env PUBLIC ${ECODRIVE_INCLUDES})
 target_link_libraries(ecodrive_env PUBLIC ecodrive_loop ecodrive_config ecodrive_world ecodrive_safety
   PRIVATE ecodrive_core ecodrive_warnings)
 set_target_properties(ecodrive_env PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -29,7 +29,7 @@ add_library(ecodrive_experiment
   # episode runner, trajectories (world engineer)
   episode_runner.cc
 )
-target_include_directories(ecodrive_experiment PUBLIC ${ECODRIVE_ROOT})
+target_include_directories(ecodrive_experiment PUBLIC ${ECODRIVE_INCLUDES})
 target_link_libraries(ecodrive_experiment
   PUBLIC ecodrive_control ecodrive_env ecodrive_config ecodrive_distributed ecodrive_world ecodrive_safety ecodrive_rl ecodrive_torch ${CMAKE_DL_LIBS}
   PRIVATE ecodrive_core ecodrive_warnings)

@@ -7,6 +7,6 @@ add_library(ecodrive_falsify
   leader_families.cc
   start_state.cc
 )
-target_include_directories(ecodrive_falsify PUBLIC ${ECODRIVE_ROOT})
+target_include_directories(ecodrive_falsify PUBLIC ${ECODRIVE_INCLUDES})
 target_link_libraries(ecodrive_falsify PUBLIC ecodrive_config ecodrive_world ecodrive_safety ecodrive_experiment
   PRIVATE ecodrive_warnings)

@@ -4,5 +4,5 @@ add_library(ecodrive_geometry
   invariant_sets.cc
   robust_control_invariant.cc
 )
-target_include_directories(ecodrive_geometry PUBLIC ${ECODRIVE_ROOT})
+target_include_directories(ecodrive_geometry PUBLIC ${ECODRIVE_INCLUDES})
 target_link_libraries(ecodrive_geometry PUBLIC Eigen3::Eigen PRIVATE ecodrive_warnings)

@@ -5,7 +5,7 @@ add_library(ecodrive_loop
   certification_stage.cc
   closed_loop_step.cc
 )
-target_include_directories(ecodrive_loop PUBLIC ${ECODRIVE_ROOT})
+target_include_directories(ecodrive_loop PUBLIC ${ECODRIVE_INCLUDES})
 target_link_libraries(ecodrive_loop PUBLIC ecodrive_model_assumptions ecodrive_config ecodrive_world ecodrive_safety
   PRIVATE ecodrive_core ecodrive_warnings)
 set_target_properties(ecodrive_loop PROPERTIES POSITION_INDEPENDENT_CODE ON)

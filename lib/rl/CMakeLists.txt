@@ -15,7 +15,7 @@ add_library(ecodrive_rl
   math_threads.cc
   side_thread.cc
 )
-target_include_directories(ecodrive_rl PUBLIC ${ECODRIVE_ROOT})
+target_include_directories(ecodrive_rl PUBLIC ${ECODRIVE_INCLUDES})
 find_package(Threads REQUIRED)
 target_link_libraries(ecodrive_rl PUBLIC ecodrive_core ecodrive_config ecodrive_torch PRIVATE ecodrive_cblas Threads::Threads ecodrive_warnings ${CMAKE_DL_LIBS})
 # Lets the fused Adam loop vectorise std::sqrt (no errno side effect needed); no FMA

@@ -17,7 +17,7 @@ add_library(ecodrive_safety
   tube_sets_json.cc
   certify_csv.cc
 )
-target_include_directories(ecodrive_safety PUBLIC ${ECODRIVE_ROOT})
+target_include_directories(ecodrive_safety PUBLIC ${ECODRIVE_INCLUDES})
 target_link_libraries(ecodrive_safety PUBLIC ecodrive_geometry ecodrive_config Eigen3::Eigen
   PRIVATE PkgConfig::IPOPT ecodrive_core ecodrive_warnings)
 find_package(Threads REQUIRED)

@@ -12,6 +12,6 @@ add_library(ecodrive_world
   time_headway_estimator.cc
   vec_world.cc
 )
-target_include_directories(ecodrive_world PUBLIC ${ECODRIVE_ROOT})
+target_include_directories(ecodrive_world PUBLIC ${ECODRIVE_INCLUDES})
 find_package(Threads REQUIRED)
 target_link_libraries(ecodrive_world PUBLIC ecodrive_config Eigen3::Eigen Threads::Threads PRIVATE ecodrive_core ecodrive_warnings)
