@@ -3,6 +3,6 @@ add_library(ecodrive_bound
   clairvoyant_bound.cc
   world_problem.cc
 )
-target_include_directories(ecodrive_bound PUBLIC ${ECODRIVE_ROOT})
+target_include_directories(ecodrive_bound PUBLIC ${ECODRIVE_INCLUDES})
 target_link_libraries(ecodrive_bound PUBLIC ecodrive_config ecodrive_world
   PRIVATE PkgConfig::IPOPT ecodrive_warnings)
