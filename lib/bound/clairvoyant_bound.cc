@@ -20,6 +20,9 @@ constexpr int kVarsPerStep = 6;   // u_k, a_k, s_c(k+1), v_c(k+1), s_h(k+1), v_h
 constexpr int kRowsPerStep = 8;   // 4 dynamics, IDM, X row, time-gap row, CAV–HDV gap row
 constexpr int kIdmRow = 4;
 constexpr double kInf = 2e19;     // Ipopt's default nlp_{lower,upper}_bound_inf is ±1e19
+// The rows X and the band are met with this margin (m): Ipopt meets constraints to its tolerances
+// only, and the world's checks (InStateSet) allow 1e-9.
+constexpr double kRowMargin = 1e-6;
 enum State { kSc = 0, kVc = 1, kSh = 2, kVh = 3 };
 
 void Check(const BoundProblem& p) {
@@ -299,12 +302,12 @@ class BoundNlp {
       state(x1, k + 1, kSc, 1.0);
       state(x1, k + 1, kVc, p_.dynamics.headway);
       x1.lower = -kInf;
-      x1.upper = sp - p_.dynamics.standstill_distance - p_.mpc.x1_min;
+      x1.upper = sp - p_.dynamics.standstill_distance - p_.mpc.x1_min - kRowMargin;
       // Time gap: s_p − s_c ≤ TG v_c + standstill_gap.
       LinearRow& tg = rows[6];
       state(tg, k + 1, kSc, 1.0);
       state(tg, k + 1, kVc, p_.band.time_gap_max);
-      tg.lower = k + 1 >= p_.band.start_step ? sp - p_.band.standstill_gap : -kInf;
+      tg.lower = k + 1 >= p_.band.start_step ? sp - p_.band.standstill_gap + kRowMargin : -kInf;
       tg.upper = kInf;
       LinearRow& ch = rows[7];
       state(ch, k + 1, kSc, 1.0);
@@ -464,6 +467,9 @@ BoundSolution SolveClairvoyantBound(const BoundProblem& problem, const BoundOpti
   o.SetIntegerValue("print_level", options.print_level);
   o.SetStringValue("sb", "yes");
   o.SetStringValue("mu_strategy", "adaptive");
+  // Ipopt relaxes every bound by 1e-8·max(1, |bound|) by default: positions of 10 km would then
+  // leave X and the band by 1e-4 m.
+  o.SetNumericValue("bound_relax_factor", 0.0);
   BoundSolution out;
   Ipopt::ApplicationReturnStatus status = app->Initialize();
   if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(Ipopt::GetRawPtr(tnlp));
