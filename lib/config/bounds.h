@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 namespace ecodrive {
 
@@ -35,16 +36,19 @@ struct Bounds {
     return s.str();
   }
   /// In words, e.g. "a finite number > 0" or, with noun "an integer", "an integer in [1, 10]".
-  std::string Describe(const char* noun = "a finite number") const {
+  std::string Describe(const char* noun = "a finite number") const { return DescribeWith(noun, &Number); }
+  /// As Describe, with each finite end point written by `number(double) -> std::string`.
+  template <class Format>
+  std::string DescribeWith(const char* noun, Format number) const {
     std::ostringstream s;
     const bool has_lo = lo > -std::numeric_limits<double>::infinity();
     const bool has_hi = hi < std::numeric_limits<double>::infinity();
     if (has_lo && has_hi) {
-      s << noun << " in " << (lo_open ? "(" : "[") << Number(lo) << ", " << Number(hi) << (hi_open ? ")" : "]");
+      s << noun << " in " << (lo_open ? "(" : "[") << number(lo) << ", " << number(hi) << (hi_open ? ")" : "]");
     } else if (has_lo) {
-      s << noun << " " << (lo_open ? "> " : ">= ") << Number(lo);
+      s << noun << " " << (lo_open ? "> " : ">= ") << number(lo);
     } else if (has_hi) {
-      s << noun << " " << (hi_open ? "< " : "<= ") << Number(hi);
+      s << noun << " " << (hi_open ? "< " : "<= ") << number(hi);
     } else {
       s << noun;
     }
@@ -60,6 +64,22 @@ inline Bounds Intersect(const Bounds& a, const Bounds& b) {
   r.hi = std::min(a.hi, b.hi);
   r.hi_open = (a.hi == r.hi && a.hi_open) || (b.hi == r.hi && b.hi_open);
   return r;
+}
+
+/// In words for an integer field of type T: `bounds` within T's range, each end written as
+/// an integer of T in full, e.g. "an integer in [0, 9223372036854775807]" for an int64 >= 0
+/// (not 9.22337e+18: the largest int64 has no double, its nearest double is 2^63).
+template <class T>
+std::string DescribeInteger(const Bounds& bounds, const char* noun = "an integer") {
+  static_assert(std::is_integral_v<T>, "DescribeInteger is for integer fields");
+  using Limits = std::numeric_limits<T>;
+  const Bounds within = Intersect(bounds, {static_cast<double>(Limits::min()), static_cast<double>(Limits::max())});
+  return within.DescribeWith(noun, [](double x) {
+    if (x >= static_cast<double>(Limits::max())) return std::to_string(Limits::max());
+    if (x <= static_cast<double>(Limits::min())) return std::to_string(Limits::min());
+    if (x == std::floor(x)) return std::to_string(static_cast<T>(x));  // |x| < 2^63: exact
+    return Bounds::Number(x);
+  });
 }
 
 inline Bounds Any() { return {}; }

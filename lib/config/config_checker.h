@@ -61,7 +61,11 @@ class ConfigChecker {
     if (bounds.Contains(static_cast<double>(value))) return;
     std::ostringstream got;
     got << value;
-    Fail(full, bounds.Describe(std::is_integral_v<T> ? "an integer" : "a finite number"), got.str());
+    if constexpr (std::is_integral_v<T>) {
+      Fail(full, DescribeInteger<T>(bounds), got.str());
+    } else {
+      Fail(full, bounds.Describe(), got.str());
+    }
   }
 
   [[noreturn]] void Fail(const std::string& full, const std::string& expected, const std::string& got) const {

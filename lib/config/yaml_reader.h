@@ -125,9 +125,7 @@ class YamlReader {
   template <class T>
   T Number(const char* key, const YAML::Node& n, const Bounds& bounds) const {
     if constexpr (std::is_integral_v<T>) {
-      const Bounds type_range{static_cast<double>(std::numeric_limits<T>::min()),
-                              static_cast<double>(std::numeric_limits<T>::max())};
-      const std::string expected = Intersect(bounds, type_range).Describe("an integer");
+      const std::string expected = DescribeInteger<T>(bounds);
       if (!n.IsScalar()) Fail(key, expected, n);
       const auto v = number_text::ParseInteger<T>(n.Scalar());
       if (!v || !bounds.Contains(static_cast<double>(*v))) Fail(key, expected, n);

@@ -106,6 +106,19 @@ TEST(ConfigLoader, IntegerBeyondItsTypeIsRejectedNotWrappedAround) {
   const std::int64_t seed_max = std::numeric_limits<std::int64_t>::max();
   EXPECT_EQ(LoadExperimentConfig("", {"seed=" + std::to_string(seed_max)}).seed, seed_max);
   EXPECT_TRUE(Has(ErrorOf("", {"seed=9223372036854775808"}), "key 'seed'"));
+  // The range is printed in the type's integers, its largest value in full (not 9.22337e+18),
+  // by the reader and by the checker of configs built in code alike.
+  const std::string seed_range = "an integer in [0, " + std::to_string(seed_max) + "]";
+  const std::string negative_seed = ErrorOf("", {"seed=-1"});
+  EXPECT_TRUE(Has(negative_seed, seed_range)) << negative_seed;
+  ExperimentConfig built;
+  built.seed = -1;
+  try {
+    ValidateExperimentConfig(built, "test");
+    ADD_FAILURE() << "seed -1 passed the checker";
+  } catch (const ConfigError& e) {
+    EXPECT_TRUE(Has(e.what(), seed_range)) << e.what();
+  }
   EXPECT_EQ(LoadExperimentConfig("", {"eval.leader_time_headways=[+1.5]"}).eval.leader_time_headways[0], 1.5);
   // Not integers: a fraction, an exponent, hex.
   for (const char* v : {"2.5", "1e3", "0x10", "12abc"}) {
