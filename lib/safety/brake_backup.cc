@@ -53,8 +53,9 @@ SavableInputBound BrakeSavableInputBound(double gap, double v_c, double v_p, dou
     return out;
   }
   // Invariant: g(lo) > 0 ≥ g(hi), so lo always saves. Regula falsi with the Illinois
-  // modification (g is piecewise quadratic: ~6 evaluations instead of bisection's ~42),
-  // safeguarded by a bisection step whenever a step leaves more than half the bracket.
+  // modification (g is piecewise quadratic, so it needs far fewer evaluations than bisection's
+  // ~42; the gain was measured as part of certify_benchmark's decision time), safeguarded by a
+  // bisection step whenever a step leaves more than half the bracket.
   int side = 0;  // which end moved last: −1 lo, +1 hi
   for (int i = 0; i < 100 && hi - lo > 1e-12; ++i) {
     const double width = hi - lo;
