@@ -8,5 +8,5 @@ add_library(ecodrive_falsify
   start_state.cc
 )
 target_include_directories(ecodrive_falsify PUBLIC ${ECODRIVE_INCLUDES})
-target_link_libraries(ecodrive_falsify PUBLIC ecodrive_config ecodrive_world ecodrive_safety ecodrive_experiment
+target_link_libraries(ecodrive_falsify PUBLIC ecodrive_config ecodrive_world ecodrive_safety ecodrive_loop ecodrive_experiment
   PRIVATE ecodrive_warnings)

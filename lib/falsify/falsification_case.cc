@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <limits>
-#include <vector>
 
+#include "lib/loop/closed_loop_step.h"
 #include "lib/safety/tube_monitor.h"
 #include "lib/world/vec_world.h"
 
@@ -34,42 +34,25 @@ CaseRobustness RunFalsificationCase(const ExperimentConfig& config, const Leader
   controller.Reset(world, 0);
 
   const double collision_gap = config.world.dynamics.collision_gap;
-  const double tau = world.model().tau;
-  const int horizon = controller.PredictionHorizon();
-  std::vector<double> obs(static_cast<std::size_t>(world.observation_dim()));
-  std::vector<double> prediction(static_cast<std::size_t>(std::max(horizon, 1)));
+  // The one closed-loop step, acting by the controller (a certified one certifies itself);
+  // the tube monitor here is the falsifier's own: w against the certified input and the
+  // ā_p(0|k) its QP used, on the measured states, as the certification stage monitors it.
+  ClosedLoopStep step(config.mpc, 1);
+  Controller* const controllers[] = {&controller};
   TubeMonitor monitor(mpc.sets());
-  StepBatch batch;
   CaseRobustness r;
   r.min_gap = start.gap;
   r.x_excursion = -std::numeric_limits<double>::infinity();
   for (bool done = false; !done;) {
-    ControllerInput in;
-    in.world = &world;
-    in.env = 0;
-    in.k = world.EpisodeStep(0);
-    in.t_s = tau * in.k;
-    world.Observation(0, obs.data());
-    in.observation = obs.data();
-    in.observation_dim = world.observation_dim();
-    in.x = world.CarFollowingState(0);
-    if (horizon > 0) {
-      world.PredictLeaderAcceleration(0, horizon, prediction.data());
-      in.a_p_prediction = prediction.data();
-      in.horizon = horizon;
-    }
-    in.state = world.State(0);
-    in.T_hat = world.EstimatedTimeHeadway(0);
-    const ControllerOutput out = controller.Act(in);
-    world.Step(&out.u, &batch);
-    const StepInfo& info = batch.info[0];
+    step.Step(world, controllers, InactiveLanes::kStepWithZero, nullptr);
+    const ControllerOutput& out = step.output(0);
+    const StepInfo& info = step.batch().info[0];
     ++r.steps;
     if (info.gap_pc < r.min_gap) {
       r.min_gap = info.gap_pc;
       r.min_gap_step = info.k + 1;
     }
     r.collision = r.collision || info.gap_pc <= collision_gap;
-    // As the certification stage monitors it: the certified input, the ā_p(0|k) the QP used.
     const bool w_in_W = monitor.Record(info.x_before, out.u, out.a_p0_model, info.x_after).inside;
     r.w_outside_W += w_in_W ? 0 : 1;
     if (out.status == CertificationStatus::kCertified) {

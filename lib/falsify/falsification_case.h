@@ -1,7 +1,7 @@
 #pragma once
 /// @file One falsification case: a leader profile and a start state run through the real
-/// closed loop (VecWorld → Controller → tube MPC certificate → VecWorld::Step), and the
-/// robustness of the safety claims on it.
+/// closed loop (lib/loop's ClosedLoopStep: VecWorld → Controller → tube MPC certificate →
+/// VecWorld::Step), and the robustness of the safety claims on it.
 
 #include <cstdint>
 #include <memory>

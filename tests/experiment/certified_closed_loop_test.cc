@@ -1,15 +1,15 @@
 // Recursive feasibility and safety of the safe formulation in closed loop through the real
 // world (VecWorld: stop clamps, PV measurement noise in the PV transition, the noisy
-// per-(k, i) predictor, HDV noise) and the trainer's certification stage, behind
-// adversarial leaders inside the stated bounds (lib/safety/README.md), and the brake backup
-// behind a leader outside them.
+// per-(k, i) predictor, HDV noise) and the trainer's certification stage, stepped as training
+// steps (lib/loop's ClosedLoopStep), behind adversarial leaders inside the stated bounds
+// (lib/safety/README.md), and the brake backup behind a leader outside them.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 
 #include "lib/config/experiment_config.h"
-#include "lib/loop/certification_stage.h"
+#include "lib/loop/closed_loop_step.h"
 #include "lib/safety/tube_mpc.h"
 #include "lib/world/vec_world.h"
 
@@ -56,28 +56,27 @@ ClosedLoopCounts RunClosedLoop(const ExperimentConfig& cfg, LeaderPoolPtr pool, 
     r.profile_index = e;
     world.ResetEnv(e, r);
   }
-  CertificationStage cert(cfg, E);
+  ClosedLoopStep step(cfg, E, /*certify=*/true);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> U(-3.0, 3.0);
-  std::vector<double> u_rl(E), u(E);
+  std::vector<double> u_rl(E);
   std::vector<std::uint8_t> active(E, 1);
-  std::vector<CertifiedAction> out(E);
-  StepBatch batch;
   ClosedLoopCounts c;
   for (int k = 0; k < episodes * cfg.world.episode_steps; ++k) {
     for (int e = 0; e < E; ++e) u_rl[e] = rl ? U(rng) : 0.0;
-    cert.Certify(world, u_rl.data(), active.data(), out.data());
-    for (int e = 0; e < E; ++e) u[e] = out[e].u_safe;
     const int k_episode = world.EpisodeStep(0);
-    world.Step(u.data(), &batch);
+    step.Step(world, u_rl.data(), active.data(), InactiveLanes::kStepWithZero, nullptr);
+    const StepBatch& batch = step.batch();
     for (int e = 0; e < E; ++e) {
       const StepInfo& info = batch.info[e];
+      const StepRecord& r = step.record(e);
       ++c.steps;
-      c.not_certified += out[e].status != static_cast<int>(CertificationStatus::kCertified);
-      const bool backup = out[e].status == static_cast<int>(CertificationStatus::kBackupBrake);
+      c.not_certified += r.status != CertificationStatus::kCertified;
+      const bool backup = r.status == CertificationStatus::kBackupBrake;
       c.backups += backup;
       if (backup && e == 0 && k_episode == spike_step) ++c.backup_at_spike;
-      c.flags += cert.Monitor(e, info);
+      c.flags += !r.w_in_W.value();
+      // X from the world's own state, not from the record's verdict.
       c.violations += info.x_after(0) < cfg.mpc.x1_min - 1e-9 || info.x_after(1) < cfg.mpc.x2_min - 1e-9;
       c.collisions += info.collision;
     }
@@ -85,7 +84,7 @@ ClosedLoopCounts RunClosedLoop(const ExperimentConfig& cfg, LeaderPoolPtr pool, 
       EnvResetOptions r;
       r.profile_index = s.env;
       world.ResetEnv(s.env, r);
-      cert.ResetEnv(s.env);
+      step.ResetLane(s.env);
     }
   }
   return c;
