@@ -150,6 +150,10 @@ struct CosimConfig {
   double trace_after_s = 20.0;
   /// Also trace the windows around cut-outs and follower changes (cut_in_traces.csv).
   bool trace_all_events = false;
+  /// Write recorded_leaders_LABEL.csv per run: each CAV's leader speeds over every stretch
+  /// of at least record_leaders_min_s behind the same leader (a pool file, world.leader).
+  bool record_leaders = false;
+  double record_leaders_min_s = 60.0;
   CosimScriptedCutInConfig scripted_cut_in;
   CosimRingConfig ring;
 
@@ -172,6 +176,8 @@ struct CosimConfig {
     v.Field("trace_before_s", trace_before_s, NonNegative());
     v.Field("trace_after_s", trace_after_s, NonNegative());
     v.Field("trace_all_events", trace_all_events);
+    v.Field("record_leaders", record_leaders);
+    v.Field("record_leaders_min_s", record_leaders_min_s, Positive());
     v.Field("scripted_cut_in", scripted_cut_in);
     v.Field("ring", ring);
     v.Check(!controllers.empty(), "controllers", "at least one controller");

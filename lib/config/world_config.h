@@ -220,7 +220,8 @@ struct SyntheticLeaderConfig {
 
 /// Where the PV's speed profiles come from.
 struct LeaderConfig {
-  /// "synthetic" (embedded, seeded), "ngsim_events", "ngsim_platoons", "drive_cycle", or
+  /// "synthetic" (embedded, seeded), "ngsim_events", "ngsim_platoons", "drive_cycle",
+  /// "recorded" (`file`: a recorded_leaders_LABEL.csv of `ecodrive cosim`), or
   /// "pool": the profiles of every file in `pool_files` plus `pool_synthetic` synthetic
   /// ones, each cut into consecutive pieces of `window_length` s (see LoadLeaderPool).
   std::string source = "synthetic";
@@ -248,14 +249,14 @@ struct LeaderConfig {
   SyntheticLeaderConfig synthetic;
   /// NGSIM events (ngsim_events, and the events file of a pool): only ids the split keeps.
   IdSplit split;
-  /// source pool: files relative to the data directory (the source follows from the path:
-  /// drive_cycles/…, ngsim_i80_platoons/…, ngsim_i80_events/…)
+  /// source pool: files relative to the data directory or absolute (the source follows from
+  /// the path: drive_cycles/…, ngsim_i80_platoons/…, ngsim_i80_events/…, recorded_leaders…)
   std::vector<std::string> pool_files;
   int pool_synthetic = 0;  ///< source pool: synthetic profiles added (seeded from the run seed)
 
   template <class V>
   void Visit(V& v) {
-    v.Choice("source", source, {"synthetic", "ngsim_events", "ngsim_platoons", "drive_cycle", "pool"});
+    v.Choice("source", source, {"synthetic", "ngsim_events", "ngsim_platoons", "drive_cycle", "recorded", "pool"});
     v.Field("file", file);
     v.Field("ids", ids, AtLeast(0));
     v.Field("window_start", window_start, NonNegative());
@@ -269,6 +270,7 @@ struct LeaderConfig {
     v.Field("split", split);
     v.Field("pool_files", pool_files);
     v.Field("pool_synthetic", pool_synthetic, NonNegative());
+    v.Check(source != "recorded" || !file.empty(), "file", "a recorded_leaders*.csv file for source 'recorded'");
     v.Check(source != "pool" || window_length > 0.0, "window_length", "window_length > 0 for source 'pool'");
     v.Check(source != "pool" || !pool_files.empty() || pool_synthetic > 0, "pool_files",
             "at least one file or pool_synthetic > 0 for source 'pool'");

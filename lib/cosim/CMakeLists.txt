@@ -8,6 +8,7 @@ add_library(ecodrive_cosim
   cav_agent.cc
   cosim_run.cc
   cosim_outputs.cc
+  leader_recording.cc
   fleet_energy.cc
   ring_measures.cc
   ring_traffic.cc

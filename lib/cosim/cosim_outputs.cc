@@ -10,6 +10,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "lib/cosim/leader_recording.h"
 #include "lib/cosim/ring_outputs.h"
 #include "lib/experiment/atomic_file.h"
 
@@ -190,6 +191,10 @@ void WriteCosimOutputs(const std::vector<CosimRunResult>& runs, const Experiment
   WriteCutInTracesCsv(runs, dir + "/cut_in_traces.csv");
   WriteTrafficCsv(runs, dir + "/traffic.csv");
   WriteTimingCsv(runs, dir + "/timing.csv");
+  if (config.cosim.record_leaders)
+    for (const auto& r : runs)
+      WriteFileAtomically(dir + "/" + RecordedLeadersFileName(r.spec.label),
+                          RecordedLeadersCsv(r.spec.label, r.recorded_leaders));
   if (config.cosim.scenario == "ring") {
     WriteRingCsv(runs, config, dir + "/ring.csv");
     WriteRingTrajectoriesCsv(runs, dir + "/ring_trajectories.csv");

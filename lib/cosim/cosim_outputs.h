@@ -20,7 +20,8 @@ void WriteTimingCsv(const std::vector<CosimRunResult>& runs, const std::string& 
 /// violations, fallbacks, interventions, energy, traffic; and what the certificate means here.
 std::string SummaryMarkdown(const std::vector<CosimRunResult>& runs, const ExperimentConfig& config);
 
-/// All of the above into `dir` (created), summary.md included.
+/// All of the above into `dir` (created), summary.md included, and with cosim.record_leaders
+/// recorded_leaders_LABEL.csv per run (lib/cosim/leader_recording.h).
 void WriteCosimOutputs(const std::vector<CosimRunResult>& runs, const ExperimentConfig& config,
                        const std::string& dir);
 

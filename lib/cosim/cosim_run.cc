@@ -127,6 +127,7 @@ CosimRunResult RunCosimulation(const ExperimentConfig& config, const CosimContro
   double speed_sum = 0.0;
   long vehicle_steps = 0;
   TrafficStats& tr = result.traffic;
+  LeaderRecorder recorder(tau, c.record_leaders_min_s);
 
   auto finish = [&](const std::string& id, bool completed) {
     auto it = agents.find(id);
@@ -137,6 +138,7 @@ CosimRunResult RunCosimulation(const ExperimentConfig& config, const CosimContro
     finished_traces[id] = a.trace();
     pool.Release(a.controller());
     agents.erase(it);
+    recorder.Finish(id);
   };
 
   const int total_steps = static_cast<int>(std::llround(c.duration_s / tau));
@@ -211,6 +213,7 @@ CosimRunResult RunCosimulation(const ExperimentConfig& config, const CosimContro
       o.follower = sim.Follower(id, c.lookahead_m);
       if (!o.follower.id.empty()) o.v_h = sim.Speed(o.follower.id);
       o.speed_limit = sim.LaneSpeedLimit(id);
+      if (c.record_leaders) recorder.Observe(id, t, o.leader.id, o.leader.gap, o.v_c, o.v_p);
       sim.CommandSpeed(id, agent->Step(o));
       ++result.decisions;
     }
@@ -229,6 +232,7 @@ CosimRunResult RunCosimulation(const ExperimentConfig& config, const CosimContro
   std::vector<std::string> still;
   for (const auto& [id, a] : agents) still.push_back(id);
   for (const auto& id : still) finish(id, false);
+  result.recorded_leaders = recorder.TakeSegments();
 
   tr.simulated_s = tr.steps * tau;
   tr.throughput_veh_h = tr.arrived / (tr.simulated_s / 3600.0);

@@ -9,6 +9,7 @@
 #include "lib/config/experiment_config.h"
 #include "lib/control/controller_spec.h"
 #include "lib/cosim/cav_agent.h"
+#include "lib/cosim/leader_recording.h"
 #include "lib/cosim/ring_traffic.h"
 
 namespace ecodrive::cosim {
@@ -55,6 +56,7 @@ struct CosimRunResult {
   long decisions = 0;                ///< controller decisions (CAV-steps)
   RingMeasures ring;                 ///< scenario ring only
   std::vector<RingTrajectoryRow> ring_trajectory;  ///< scenario ring only
+  std::vector<RecordedSegment> recorded_leaders;   ///< cosim.record_leaders only
 };
 
 /// Where the SUMO inputs are (written once, shared by the runs).

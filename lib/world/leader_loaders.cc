@@ -88,29 +88,45 @@ std::string BaseName(const std::string& path) {
 
 }  // namespace
 
-std::vector<LeaderProfile> LoadNgsimEventLeaders(const std::string& path, double tau, double accel_limit) {
-  const CsvTable t = ReadNumericCsv(path, {"event_id", "t_s", "v_leader_mps"});
+namespace {
+
+/// The columns of a file of car-following pairs, one pair per key (NGSIM events, recorded
+/// SUMO segments): the same checks and resampling for both.
+struct PairLayout {
+  const char* key;
+  const char* gap;
+  const char* gap_word;  ///< the gap, in messages
+  const char* v_follower;
+  const char* source;  ///< the profiles' source prefix
+  const char* what;    ///< one pair, in messages
+};
+constexpr PairLayout kNgsimEventLayout{"event_id", "spacing_m", "spacing", "v_follower_mps", "ngsim_events", "event"};
+constexpr PairLayout kRecordedLayout{"segment", "gap_m", "gap", "v_cav_mps", "recorded", "segment"};
+
+std::vector<LeaderProfile> LoadPairLeaders(const std::string& path, double tau, double accel_limit,
+                                           const PairLayout& layout) {
+  const CsvTable t = ReadNumericCsv(path, {layout.key, "t_s", "v_leader_mps"});
   std::vector<LeaderProfile> out;
   for (const auto& [id, rows] : GroupRows(t, 0, 1)) {
-    CheckTwoSamples(t, rows, 0, "event");
+    CheckTwoSamples(t, rows, 0, layout.what);
     for (std::size_t r : rows) CheckSpeed(t, r, 2);
     CheckAccelerations(t, rows, 1, 2, accel_limit);
-    out.push_back(LeaderProfile::FromSpeeds(id, "ngsim_events:" + BaseName(path), tau,
+    out.push_back(LeaderProfile::FromSpeeds(id, std::string(layout.source) + ":" + BaseName(path), tau,
                                             ResampleLinear(Column(t, rows, 1), Column(t, rows, 2), tau)));
   }
   return out;
 }
 
-std::vector<CarFollowingPair> LoadNgsimEventPairs(const std::string& path) {
-  const CsvTable t = ReadNumericCsv(path, {"event_id", "t_s", "spacing_m", "v_follower_mps", "v_leader_mps"});
+std::vector<CarFollowingPair> LoadPairs(const std::string& path, const PairLayout& layout) {
+  const CsvTable t = ReadNumericCsv(path, {layout.key, "t_s", layout.gap, layout.v_follower, "v_leader_mps"});
   std::vector<CarFollowingPair> out;
   for (const auto& [id, rows] : GroupRows(t, 0, 1)) {
-    CheckTwoSamples(t, rows, 0, "event");
+    CheckTwoSamples(t, rows, 0, layout.what);
     for (std::size_t r : rows) {
       CheckSpeed(t, r, 3);
       CheckSpeed(t, r, 4);
       if (t.rows[r][2] < 0.0) {
-        throw DataError(t.Where(r, 2) + "expected a spacing >= 0 m, got " + std::to_string(t.rows[r][2]));
+        throw DataError(t.Where(r, 2) + "expected a " + layout.gap_word + " >= 0 m, got " + std::to_string(t.rows[r][2]));
       }
     }
     CarFollowingPair p;
@@ -123,6 +139,20 @@ std::vector<CarFollowingPair> LoadNgsimEventPairs(const std::string& path) {
   }
   return out;
 }
+
+}  // namespace
+
+std::vector<LeaderProfile> LoadNgsimEventLeaders(const std::string& path, double tau, double accel_limit) {
+  return LoadPairLeaders(path, tau, accel_limit, kNgsimEventLayout);
+}
+
+std::vector<CarFollowingPair> LoadNgsimEventPairs(const std::string& path) { return LoadPairs(path, kNgsimEventLayout); }
+
+std::vector<LeaderProfile> LoadRecordedLeaders(const std::string& path, double tau, double accel_limit) {
+  return LoadPairLeaders(path, tau, accel_limit, kRecordedLayout);
+}
+
+std::vector<CarFollowingPair> LoadRecordedPairs(const std::string& path) { return LoadPairs(path, kRecordedLayout); }
 
 std::vector<PlatoonLane> LoadNgsimPlatoons(const std::string& path, double tau, double accel_limit) {
   const CsvTable t = ReadNumericCsv(path, {"platoon_lane", "pos_from_rear", "t_s", "v_mps", "space_headway_m"});
@@ -241,6 +271,9 @@ LeaderProfile GenerateSyntheticLeader(const SyntheticLeaderConfig& c, double tau
 
 std::string LeaderFilePath(const LeaderConfig& c, const std::string& data_dir) {
   if (c.source == "synthetic" || c.source == "pool") return {};
+  if (c.source == "recorded" && c.file.empty())
+    throw std::invalid_argument("world.leader.file: source 'recorded' has no standard file (name a " +
+                                std::string(kRecordedLeadersFilePrefix) + "*.csv of `ecodrive cosim`)");
   std::string rel = c.file;
   if (rel.empty()) {
     if (c.source == "ngsim_events") rel = "ngsim_i80_events/events.csv";
@@ -252,11 +285,14 @@ std::string LeaderFilePath(const LeaderConfig& c, const std::string& data_dir) {
 }
 
 std::string LeaderSourceOfPath(const std::string& rel) {
+  // A recorded file may be written anywhere (a run directory): its file name decides, first.
+  if (BaseName(rel).find(kRecordedLeadersFilePrefix) != std::string::npos) return "recorded";
   if (rel.find("drive_cycles") != std::string::npos) return "drive_cycle";
   if (rel.find("platoons") != std::string::npos) return "ngsim_platoons";
   if (rel.find("events") != std::string::npos) return "ngsim_events";
   throw std::invalid_argument("cannot tell the leader source of '" + rel +
-                              "' (expected a path under drive_cycles/, ngsim_i80_platoons/ or ngsim_i80_events/)");
+                              "' (expected a path under drive_cycles/, ngsim_i80_platoons/ or ngsim_i80_events/, or a file named *" +
+                              kRecordedLeadersFilePrefix + "*.csv)");
 }
 
 namespace {
@@ -334,6 +370,8 @@ LeaderPool LoadLeaderPool(const LeaderConfig& c, const std::string& data_dir, do
     all = LoadNgsimPlatoonLeaders(path, tau, c.accel_limit);
   } else if (c.source == "drive_cycle") {
     all.push_back(LoadDriveCycle(path, tau, 0, c.accel_limit));
+  } else if (c.source == "recorded") {
+    all = LoadRecordedLeaders(path, tau, c.accel_limit);
   } else {
     throw std::invalid_argument("world.leader.source: unknown source '" + c.source + "'");
   }

@@ -31,6 +31,21 @@ struct CarFollowingPair {
 /// The same events file as leader/follower pairs, for calibrating the follower's IDM T.
 std::vector<CarFollowingPair> LoadNgsimEventPairs(const std::string& path);
 
+/// The file name of recorded car-following segments contains this (`ecodrive cosim` with
+/// cosim.record_leaders writes recorded_leaders_LABEL.csv per controller run).
+constexpr const char* kRecordedLeadersFilePrefix = "recorded_leaders";
+
+/// Recorded car-following segments (`segment,run,cav,leader,k,t_s,gap_m,v_cav_mps,v_leader_mps`;
+/// run, cav, leader and k are read by people, not here): one profile per segment from
+/// v_leader_mps, id = segment, source "recorded:FILE". Rows of a segment contiguous with
+/// strictly increasing t_s; spikes beyond accel_limit rejected as for the events.
+std::vector<LeaderProfile> LoadRecordedLeaders(const std::string& path, double tau,
+                                               double accel_limit = LeaderConfig{}.accel_limit);
+
+/// The same file as pairs, the recorded vehicle (the CAV) in the follower's place, at the
+/// file's own sampling interval (the bound behind recorded leaders starts from its state).
+std::vector<CarFollowingPair> LoadRecordedPairs(const std::string& path);
+
 /// One vehicle of a raw NGSIM platoon, resampled to τ.
 struct PlatoonVehicle {
   int pos_from_rear = 0;             ///< 0 = last car; j+1 leads j
@@ -73,14 +88,15 @@ LeaderProfile GenerateSyntheticLeader(const SyntheticLeaderConfig& config, doubl
 /// Source "pool" (training over many leaders): L = window_length. NGSIM events (those the
 /// split keeps, in file order) are stitched, stitch_blend s at each junction, into
 /// consecutive groups of at least L s, each cut to L; every other profile (drive cycle,
-/// platoon leader, `pool_synthetic` synthetic profiles) is cut from window_start into
+/// platoon leader, recorded segment, `pool_synthetic` synthetic profiles) is cut from window_start into
 /// consecutive pieces of L s. A rest shorter than L is dropped (an episode never runs past
 /// its leader). Profiles get ids 0, 1, … and a `source` naming file and part.
 LeaderPool LoadLeaderPool(const LeaderConfig& config, const std::string& data_dir, double tau,
                           std::uint64_t seed);
 
-/// The leader source of a data file from its path: drive_cycles/… → "drive_cycle",
-/// …platoons… → "ngsim_platoons", …events… → "ngsim_events"; throws otherwise.
+/// The leader source of a data file from its path: a file named …recorded_leaders… →
+/// "recorded" (wherever it is), drive_cycles/… → "drive_cycle", …platoons… →
+/// "ngsim_platoons", …events… → "ngsim_events"; throws otherwise.
 std::string LeaderSourceOfPath(const std::string& relative_path);
 
 /// The file LoadLeaderPool reads for this config (empty for synthetic and pool).

@@ -1,21 +1,27 @@
 // Real SUMO (libsumo, headless): the scripted cut-in in front of a certified CAV, the exact
-// double integrator, determinism for a seed, and the safety counts of a certified controller
-// in traffic. Each run is a few hundred steps.
+// double integrator, determinism for a seed, the safety counts of a certified controller in
+// traffic, and the recorded leaders. Each run is a few hundred steps.
 #include <gtest/gtest.h>
 
 #include <array>
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "lib/config/config_error.h"
 #include "lib/config/config_loader.h"
+#include "lib/core/csv_line.h"
 #include "lib/cosim/cosim_outputs.h"
 #include "lib/cosim/cosim_run.h"
+#include "lib/cosim/leader_recording.h"
 #include "lib/cosim/scenario_files.h"
 #include "lib/cosim/sumo_simulation.h"
 #include "lib/experiment/atomic_file.h"
+#include "lib/world/leader_loaders.h"
 
 namespace ecodrive::cosim {
 namespace {
@@ -158,6 +164,89 @@ TEST(Cosim, TheBrakeSavableRowKeepsCertifiedCavsSavableInTraffic) {
   config.mpc.brake_savable = false;
   const auto off = totals(RunOne(config, "rmpc", FreshDir("savable_off")));
   EXPECT_GT(off[0], 0);
+}
+
+struct TraceStep {
+  std::string leader;
+  double v_p = 0.0;
+};
+
+// cosim.record_leaders: the recorded file loads as a leader pool, and its segments are exactly
+// the stretches of one leader found independently in the run's own per-step output
+// (cut_in_traces.csv with every event traced over the whole run).
+TEST(Cosim, RecordedLeadersAreTheRunsOwnLeaderStretches) {
+  const double min_s = 20.0;
+  const ExperimentConfig config = LoadExperimentConfig(
+      kConfigs + "sumo_quick.yaml",
+      {"cosim.duration_s=150", "cosim.controllers=[idm]", "cosim.record_leaders=true",
+       "cosim.record_leaders_min_s=" + std::to_string(min_s), "cosim.trace_all_events=true",
+       "cosim.trace_before_s=1000", "cosim.trace_after_s=1000"});
+  const double tau = config.world.dynamics.tau;
+  const std::string dir = FreshDir("record_leaders");
+  const CosimRunResult run = RunOne(config, "idm", dir);
+  WriteCosimOutputs({run}, config, dir);
+  const std::string file = dir + "/recorded_leaders_idm.csv";
+  ASSERT_TRUE(std::filesystem::exists(file));
+
+  // Every step of every CAV with an event, from the traces (one copy per event: deduplicated).
+  std::map<std::string, std::map<double, TraceStep>> steps;
+  std::ifstream traces(dir + "/cut_in_traces.csv");
+  std::string line;
+  std::getline(traces, line);
+  ASSERT_EQ(line.rfind("event,run,cav,t_rel_s,t_s,leader,gap_m,v_c_m_s,v_p_m_s", 0), 0u) << line;
+  while (std::getline(traces, line)) {
+    const auto f = SplitCsvLine(line);
+    ASSERT_GE(f.size(), 9u) << line;
+    steps[f[2]][std::stod(f[4])] = {f[5], std::stod(f[8])};
+  }
+  ASSERT_FALSE(steps.empty());
+  // Their stretches of one real leader lasting at least min_s.
+  std::map<std::string, std::vector<std::pair<std::string, std::vector<double>>>> expected;
+  for (const auto& [cav, by_t] : steps) {
+    std::string leader;
+    std::vector<double> t, v;
+    auto close = [&] {
+      if (!leader.empty() && t.size() >= 2 && t.back() - t.front() >= min_s - 1e-9) expected[cav].push_back({leader, v});
+      t.clear();
+      v.clear();
+    };
+    for (const auto& [ts, s] : by_t) {
+      if (s.leader != leader || (!t.empty() && ts - t.back() > 1.5 * tau)) close();
+      leader = s.leader;
+      t.push_back(ts);
+      v.push_back(s.v_p);
+    }
+    close();
+  }
+
+  // The file as the world reads it (its segment i is run.recorded_leaders[i]).
+  const auto profiles = LoadRecordedLeaders(file, tau);
+  ASSERT_EQ(profiles.size(), run.recorded_leaders.size());
+  ASSERT_GE(profiles.size(), 2u) << "too few segments of " << min_s << " s to test";
+  std::map<std::string, std::vector<std::size_t>> recorded_of;
+  for (std::size_t i = 0; i < run.recorded_leaders.size(); ++i) recorded_of[run.recorded_leaders[i].cav].push_back(i);
+  int compared = 0;
+  for (const auto& [cav, _] : steps) {
+    const auto& exp = expected[cav];
+    const auto& got = recorded_of[cav];
+    ASSERT_EQ(got.size(), exp.size()) << cav;
+    for (std::size_t j = 0; j < exp.size(); ++j) {
+      const RecordedSegment& seg = run.recorded_leaders[got[j]];
+      EXPECT_EQ(seg.leader, exp[j].first) << cav;
+      const LeaderProfile& p = profiles[got[j]];
+      ASSERT_EQ(p.speed.size(), exp[j].second.size()) << cav;
+      for (std::size_t k = 0; k < p.speed.size(); ++k) EXPECT_NEAR(p.speed[k], exp[j].second[k], 1e-9) << cav << " " << k;
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 1);
+  for (const auto& seg : run.recorded_leaders) EXPECT_GE(seg.duration_s(), min_s - 1e-9) << seg.cav;
+
+  LeaderConfig pool;
+  pool.source = "pool";
+  pool.pool_files = {file};
+  pool.window_length = min_s;
+  EXPECT_GE(LoadLeaderPool(pool, "/nonexistent", tau, 1).size(), static_cast<int>(profiles.size()));
 }
 
 TEST(Cosim, OneLibsumoSimulationAtATime) {

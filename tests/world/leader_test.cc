@@ -226,6 +226,78 @@ TEST(Loaders, ByteOrderMarkDuplicateColumnsAndHex) {
   ExpectDataError([&] { LoadNgsimEventPairs(negative); }, {negative + ":3:4", "spacing >= 0"});
 }
 
+// Recorded car-following segments (`ecodrive cosim` with cosim.record_leaders): values worked
+// out by hand; the source follows from the file name wherever the file lies.
+const std::string kRecordedHeader = "segment,run,cav,leader,k,t_s,gap_m,v_cav_mps,v_leader_mps\n";
+
+// Two segments sampled at 1 s: 3 s behind h.7 (20 → 22 m/s) and 2 s behind h.9 (25 m/s).
+const std::string kTwoSegments = kRecordedHeader +
+                                 "0,idm,cav.1,h.7,0,10,30,19,20\n"
+                                 "0,idm,cav.1,h.7,1,11,31,19.5,21\n"
+                                 "0,idm,cav.1,h.7,2,12,32,20,22\n"
+                                 "0,idm,cav.1,h.7,3,13,33,21,22\n"
+                                 "1,idm,cav.4,h.9,0,50,40,24,25\n"
+                                 "1,idm,cav.4,h.9,1,51,40,24,25\n"
+                                 "1,idm,cav.4,h.9,2,52,40,25,25\n";
+
+TEST(RecordedLeaders, HandMadeFileLoadsAsProfilesPairsAndPool) {
+  const std::string path = TempFile("recorded_leaders_idm.csv", kTwoSegments);
+  EXPECT_EQ(LeaderSourceOfPath(path), "recorded");
+  EXPECT_EQ(LeaderSourceOfPath("runs/events_2400/recorded_leaders_idm.csv"), "recorded");
+  EXPECT_EQ(LeaderSourceOfPath("ngsim_i80_events/events.csv"), "ngsim_events");
+
+  // At τ = 0.5 s the speeds are the linear interpolation of the 1 s samples.
+  const auto profiles = LoadRecordedLeaders(path, 0.5);
+  ASSERT_EQ(profiles.size(), 2u);
+  EXPECT_EQ(profiles[0].id, 0);
+  EXPECT_EQ(profiles[1].id, 1);
+  EXPECT_EQ(profiles[0].source, "recorded:world_test_recorded_leaders_idm.csv");
+  const std::vector<double> v0 = {20.0, 20.5, 21.0, 21.5, 22.0, 22.0, 22.0};
+  ASSERT_EQ(profiles[0].speed.size(), v0.size());
+  for (std::size_t k = 0; k < v0.size(); ++k) EXPECT_NEAR(profiles[0].speed[k], v0[k], 1e-12) << k;
+  EXPECT_EQ(profiles[1].speed.size(), 5u);
+
+  const auto pairs = LoadRecordedPairs(path);
+  ASSERT_EQ(pairs.size(), 2u);
+  EXPECT_EQ(pairs[1].event_id, 1);
+  EXPECT_EQ(pairs[0].t_s, (std::vector<double>{10, 11, 12, 13}));
+  EXPECT_EQ(pairs[0].gap_m, (std::vector<double>{30, 31, 32, 33}));
+  EXPECT_EQ(pairs[0].v_follower, (std::vector<double>{19, 19.5, 20, 21}));
+  EXPECT_EQ(pairs[1].v_leader, (std::vector<double>{25, 25, 25}));
+
+  // As its own source, and as a pool file cut into 1 s pieces: 3 + 2.
+  LeaderConfig one;
+  one.source = "recorded";
+  one.file = path;
+  EXPECT_EQ(LoadLeaderPool(one, "/nonexistent", 0.5, 1).size(), 2);
+  LeaderConfig pool;
+  pool.source = "pool";
+  pool.pool_files = {path};
+  pool.window_length = 1.0;
+  const LeaderPool pieces = LoadLeaderPool(pool, "/nonexistent", 0.5, 1);
+  ASSERT_EQ(pieces.size(), 5);
+  EXPECT_NEAR(pieces.profiles[1].speed[0], 21.0, 1e-12);  // 11 s of segment 0
+  EXPECT_NEAR(pieces.profiles[3].speed[2], 25.0, 1e-12);
+  EXPECT_NE(pieces.profiles[0].source.find("recorded:world_test_recorded_leaders_idm.csv"), std::string::npos);
+
+  one.file.clear();
+  EXPECT_THROW(LeaderFilePath(one, "/data"), std::invalid_argument);
+}
+
+TEST(RecordedLeaders, BrokenFilesNameFileLineColumn) {
+  const auto negative = TempFile("recorded_leaders_neg.csv", kRecordedHeader + "0,idm,c,h,0,0,5,1,1\n0,idm,c,h,1,0.5,-1,1,1\n");
+  ExpectDataError([&] { LoadRecordedPairs(negative); }, {negative + ":3:7", "gap >= 0"});
+  const auto split = TempFile("recorded_leaders_split.csv",
+                                  kRecordedHeader + "0,idm,c,h,0,0,5,1,1\n1,idm,c,h,0,0,5,1,1\n0,idm,c,h,1,0.5,5,1,1\n");
+  ExpectDataError([&] { LoadRecordedLeaders(split, 0.5); }, {split + ":4:1", "segment 0", "contiguous"});
+  const auto lone = TempFile("recorded_leaders_lone.csv", kRecordedHeader + "0,idm,c,h,0,0,5,1,1\n");
+  ExpectDataError([&] { LoadRecordedLeaders(lone, 0.5); }, {lone + ":2:1", "at least 2 samples per segment"});
+  const auto no_speed = TempFile("recorded_leaders_nospeed.csv", "segment,t_s\n0,0\n");
+  ExpectDataError([&] { LoadRecordedLeaders(no_speed, 0.5); }, {no_speed + ":1", "'v_leader_mps'"});
+  const auto spike = TempFile("recorded_leaders_spike.csv", kRecordedHeader + "0,idm,c,h,0,0,5,1,1\n0,idm,c,h,1,0.5,5,1,40\n");
+  ExpectDataError([&] { LoadRecordedLeaders(spike, 0.5, 30.0); }, {spike + ":3:9", "spike"});
+}
+
 TEST(SyntheticLeader, SeededWithinAccelerationAndJerkBounds) {
   SyntheticLeaderConfig c;
   c.duration = 2000.0;
