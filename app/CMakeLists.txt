@@ -11,6 +11,7 @@ add_executable(ecodrive
   cmd_sweep.cc
   cmd_falsify.cc
   cmd_bound.cc
+  bound_recorded.cc
 )
 # The default report script of `ecodrive sweep`.
 set_source_files_properties(cmd_sweep.cc PROPERTIES COMPILE_DEFINITIONS ECODRIVE_SOURCE_DIR="${ECODRIVE_ROOT}")

@@ -3,6 +3,8 @@
 // minimum holistic energy with the leader's whole trajectory known and the IDM follower
 // noise-free, under X, U, the stop row and the time-gap band; the inputs are then replayed in
 // the noise-free world and measured by evaluate's own metrics. Writes config.yaml and cases.csv.
+// With --recorded FILE: the CAV-only bound behind the segments of a recorded_leaders_LABEL.csv
+// instead (app/bound_recorded.h).
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -11,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "app/bound_recorded.h"
 #include "app/commands.h"
 #include "app/config_options.h"
 #include "lib/bound/clairvoyant_bound.h"
@@ -33,6 +36,7 @@ struct BoundCommandOptions {
   double standstill_allowance = 2.0;
   double min_gap_ch = bound::kDefaultMinGapCh;
   double band_start_s = 10.0;
+  std::string recorded;  ///< recorded_leaders_LABEL.csv: the CAV-only bound behind its segments
 };
 
 // Applies the bound's inputs, step by step (the world adds its stop clamp, inactive here).
@@ -149,8 +153,22 @@ void RegisterBoundCommand(CLI::App& app) {
       ->check(InBounds(NonNegative()));
   cmd->add_option("--min-gap-ch", o->min_gap_ch, "CAV-HDV gap kept >= this, m (above world.idm.gap_guard)")
       ->check(InBounds(Positive()));
-  cmd->add_option("--out", o->out, "new output directory: config.yaml, cases.csv")->required();
-  cmd->callback([o] { RunBound(*o); });
+  cmd->add_option("--recorded", o->recorded,
+                  "a recorded_leaders_LABEL.csv of `ecodrive cosim` (cosim.record_leaders): the CAV-only bound behind "
+                  "its segments, band at the recorded CAVs' mean time gap unless --time-gap-max is given")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", o->out, "new output directory: config.yaml, cases.csv (--recorded: and summary.md)")->required();
+  cmd->callback([o, cmd] {
+    if (o->recorded.empty()) return RunBound(*o);
+    RecordedBoundOptions r;
+    r.recorded = o->recorded;
+    r.out = o->out;
+    r.time_gap_max = cmd->count("--time-gap-max") > 0 ? o->time_gap_max : 0.0;
+    r.standstill_allowance = o->standstill_allowance;
+    r.band_start_s = o->band_start_s;
+    r.min_gap_ch = o->min_gap_ch;
+    RunRecordedBound(o->config.Load(), r);
+  });
 }
 
 }  // namespace ecodrive::app

@@ -34,7 +34,7 @@ void Check(const BoundProblem& p) {
   for (std::size_t k = 0; k < p.s_p.size(); ++k)
     if (!std::isfinite(p.s_p[k]) || !std::isfinite(p.v_p[k]))
       throw std::invalid_argument("bound: leader point " + std::to_string(k) + " is not finite");
-  for (double v : {p.dynamics.tau, p.start.s_c, p.start.v_c, p.start.s_h, p.start.v_h, p.band.time_gap_max, p.band.standstill_gap, p.time_headway})
+  for (double v : {p.dynamics.tau, p.start.s_c, p.start.v_c, p.start.s_h, p.start.v_h, p.band.time_gap_max, p.band.standstill_gap, p.time_headway, p.follower_weight})
     if (!std::isfinite(v)) throw std::invalid_argument("bound: a non-finite scalar in the problem");
   if (!(p.dynamics.tau > 0)) throw std::invalid_argument("bound: tau must be > 0");
   if (!(p.mpc.u_min < p.mpc.u_max)) throw std::invalid_argument("bound: u_min must be < u_max");
@@ -42,6 +42,12 @@ void Check(const BoundProblem& p) {
     throw std::invalid_argument("bound: min_gap_ch must exceed world.idm.gap_guard (the guard is not smoothed)");
   if (!(p.start.s_h + p.min_gap_ch <= p.start.s_c)) throw std::invalid_argument("bound: the initial CAV-HDV gap is below min_gap_ch");
   if (!(p.idm.exponent >= 2.0)) throw std::invalid_argument("bound: world.idm.exponent must be >= 2 (C2 free-road term)");
+  if (!std::isnan(p.terminal_speed_c)) {
+    const double vp = p.v_p.back();
+    if (!(p.terminal_speed_c >= std::max(0.0, vp - p.mpc.x2_max) && p.terminal_speed_c <= vp - p.mpc.x2_min))
+      throw std::invalid_argument("bound: terminal_speed_c " + std::to_string(p.terminal_speed_c) +
+                                  " m/s is outside X's speed rows at N (leader " + std::to_string(vp) + " m/s)");
+  }
 }
 
 struct LinearRow {
@@ -119,6 +125,7 @@ class BoundNlp {
       lo[StateIndex(k + 1, kVc)] = std::max(0.0, vp - p_.mpc.x2_max);
       hi[StateIndex(k + 1, kVc)] = vp - p_.mpc.x2_min;
     }
+    if (!std::isnan(p_.terminal_speed_c)) lo[StateIndex(n_steps_, kVc)] = hi[StateIndex(n_steps_, kVc)] = p_.terminal_speed_c;
   }
   void RowBounds(double* lo, double* hi) const {
     for (int r = 0; r < m(); ++r) {
@@ -160,25 +167,27 @@ class BoundNlp {
     t.d_h = StateValue(x, n_steps_, kSh) - p_.start.s_h;
     return t;
   }
-  // Holistic consumption E_c/D_c + E_h/D_h, J/m = kJ/km.
+  // Holistic consumption E_c/D_c + w E_h/D_h, J/m = kJ/km (w = follower_weight).
   double Objective(const double* x) const {
     const Totals t = Energies(x);
-    return t.e_c / t.d_c + t.e_h / t.d_h;
+    return t.e_c / t.d_c + p_.follower_weight * t.e_h / t.d_h;
   }
+  // The objective's weight of one vehicle.
+  double Weight(bool cav) const { return cav ? 1.0 : p_.follower_weight; }
   void Gradient(const double* x, double* g) const {
     std::fill(g, g + n(), 0.0);
     const Totals t = Energies(x);
     for (int k = 0; k < n_steps_; ++k) {
       for (bool cav : {true, false}) {
         const Dual2<2> P = Power(x, k, cav);
-        const double d = cav ? t.d_c : t.d_h;
+        const double w = Weight(cav) / (cav ? t.d_c : t.d_h);
         const int iv = StateIndex(k, cav ? kVc : kVh);
-        if (iv >= 0) g[iv] += p_.dynamics.tau * P.g[0] / d;
-        g[cav ? U(k) : A(k)] += p_.dynamics.tau * P.g[1] / d;
+        if (iv >= 0) g[iv] += p_.dynamics.tau * P.g[0] * w;
+        g[cav ? U(k) : A(k)] += p_.dynamics.tau * P.g[1] * w;
       }
     }
     g[StateIndex(n_steps_, kSc)] -= t.e_c / (t.d_c * t.d_c);
-    g[StateIndex(n_steps_, kSh)] -= t.e_h / (t.d_h * t.d_h);
+    g[StateIndex(n_steps_, kSh)] -= p_.follower_weight * t.e_h / (t.d_h * t.d_h);
   }
   void Constraints(const double* x, double* g) const {
     for (int r = 0; r < m(); ++r) {
@@ -217,12 +226,12 @@ class BoundNlp {
     for (int k = 0; k < n_steps_; ++k) {
       for (bool cav : {true, false}) {
         const Dual2<2> P = Power(x, k, cav);
-        const double d = cav ? t.d_c : t.d_h;
+        const double d = cav ? t.d_c : t.d_h, sw = sigma * Weight(cav);
         const int idx[2] = {StateIndex(k, cav ? kVc : kVh), cav ? U(k) : A(k)};
         const int dist = cav ? sc_n : sh_n;
         for (int a = 0; a < 2; ++a) {
-          for (int b = 0; b <= a; ++b) add(idx[a], idx[b], sigma * p_.dynamics.tau * P.h[a][b] / d);
-          add(idx[a], dist, -sigma * p_.dynamics.tau * P.g[a] / (d * d));
+          for (int b = 0; b <= a; ++b) add(idx[a], idx[b], sw * p_.dynamics.tau * P.h[a][b] / d);
+          add(idx[a], dist, -sw * p_.dynamics.tau * P.g[a] / (d * d));
         }
       }
       if (k > 0) {
@@ -233,7 +242,7 @@ class BoundNlp {
       }
     }
     add(sc_n, sc_n, sigma * 2.0 * t.e_c / (t.d_c * t.d_c * t.d_c));
-    add(sh_n, sh_n, sigma * 2.0 * t.e_h / (t.d_h * t.d_h * t.d_h));
+    add(sh_n, sh_n, sigma * p_.follower_weight * 2.0 * t.e_h / (t.d_h * t.d_h * t.d_h));
   }
 
   // Forward simulation of the NLP's own model (CAV exact, HDV smoothed) under inputs u.

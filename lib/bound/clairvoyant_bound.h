@@ -1,9 +1,10 @@
 #pragma once
 /// @file The clairvoyant bound (issue 24 item 2): given the leader's whole trajectory and the
 /// noise-free IDM follower, the CAV inputs u_c(0..N−1) of minimum holistic consumption
-/// (CAV kJ/km + HDV kJ/km) subject to X, U, the stop row and a time-gap band, solved by Ipopt
+/// (CAV kJ/km + HDV kJ/km; or the CAV's alone, follower_weight = 0) subject to X, U, the stop row and a time-gap band, solved by Ipopt
 /// with exact sparse first and second derivatives (README.md of this room).
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,12 @@ struct BoundProblem {
   std::vector<double> s_p, v_p;           ///< PV at k = 0..N (size N + 1)
   double min_gap_ch = kDefaultMinGapCh;  ///< CAV–HDV gap kept ≥ this (> world.idm.gap_guard), m
   IdmSmoothing smoothing;
+  /// Weight of the HDV's kJ/km in the objective: 1 holistic, 0 the CAV alone (the HDV is then
+  /// still simulated behind the CAV, and the CAV–HDV gap row still holds).
+  double follower_weight = 1.0;
+  /// If finite: v_c(N) is fixed to this, m/s (a window that must end at a given speed: no energy
+  /// bought back by ending slower). It must lie within X's speed rows at N.
+  double terminal_speed_c = std::numeric_limits<double>::quiet_NaN();
 
   int steps() const { return static_cast<int>(s_p.size()) - 1; }
 };

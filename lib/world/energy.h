@@ -11,6 +11,14 @@ class EnergyModel {
  public:
   explicit EnergyModel(const EnergyConfig& config = EnergyConfig());
 
+  /// K(v) = Σ_i p_i1 v^{i+1}/(i+1) = p01 v + p11 v²/2 + p21 v³/3 + p31 v⁴/4, J: what the
+  /// terms of P_mot linear in a integrate to over a speed change from 0 to v (∫ c1(v) a dt =
+  /// ∫ c1(v) dv). A window that ends at another speed than it began is kinetic-neutral
+  /// with E − (K(v_end) − K(v_start)): what it would have used ending at its start speed.
+  double KineticEnergy(double v) const {
+    return v * (p_[0][1] + v * (p_[1][1] / 2.0 + v * (p_[2][1] / 3.0 + v * p_[3][1] / 4.0)));
+  }
+
   /// Motor power, W.
   double Power(double v, double a) const {
     // Horner in v for each power of a.

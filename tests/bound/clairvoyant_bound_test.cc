@@ -109,9 +109,14 @@ TEST(SmoothModels, PowerIsTheWorldsPolynomialAndTheIdmIsWithinItsSmoothingBound)
   }
 }
 
-TEST(BoundNlp, DerivativesMatchFiniteDifferences) {
+// Holistic (follower weight 1), CAV-only (0) and in between.
+class BoundNlpDerivatives : public ::testing::TestWithParam<double> {};
+
+TEST_P(BoundNlpDerivatives, MatchFiniteDifferences) {
   const Case c = ConstantLeader(4, 3.0);
-  const BoundNlpFunctions f(ProblemOf(c));
+  BoundProblem problem = ProblemOf(c);
+  problem.follower_weight = GetParam();
+  const BoundNlpFunctions f(problem);
   std::vector<double> x = f.Simulate({0.3, -0.5, 1.0, -1.2});
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> jitter(-0.2, 0.2);
@@ -146,6 +151,28 @@ TEST(BoundNlp, DerivativesMatchFiniteDifferences) {
       EXPECT_NEAR(hess[static_cast<std::size_t>(j * n + i)], (lp[static_cast<std::size_t>(j)] - lm[static_cast<std::size_t>(j)]) / (2 * h), 1e-3)
           << "hessian " << j << "," << i;
   }
+}
+
+INSTANTIATE_TEST_SUITE_P(FollowerWeights, BoundNlpDerivatives, ::testing::Values(1.0, 0.3, 0.0));
+
+// The CAV-only bound (follower_weight 0) uses no more CAV energy than the holistic one, which
+// uses no more holistic energy than the CAV-only one; the CAV-only NLP objective is the CAV's
+// true kJ/km (the CAV's model is not smoothed).
+TEST(ClairvoyantBound, CavOnlyAndHolisticOptimaOrderEachOther) {
+  Case c = ConstantLeader(30, 3.0);
+  c.reset.gap_pc = 22.0;  // inside the band (2.5 s · 8.4 m/s + 5 m) from the start
+  BoundProblem holistic = ProblemOf(c), cav_only = holistic;
+  cav_only.follower_weight = 0.0;
+  const BoundSolution h = SolveClairvoyantBound(holistic), o = SolveClairvoyantBound(cav_only);
+  ASSERT_TRUE(h.solved && o.solved) << h.status << " " << o.status;
+  const EpisodeSummary hs = RunInputsInWorld(c.config.world, c.pool, c.reset, 1, h.u).summary;
+  const EpisodeSummary os = RunInputsInWorld(c.config.world, c.pool, c.reset, 1, o.u).summary;
+  // Both optima share one feasible set; the world's HDV is the unsmoothed IDM (ε ln 2 apart).
+  EXPECT_LE(os.kj_per_km_c, hs.kj_per_km_c + 1e-4);
+  EXPECT_LE(hs.holistic_kj_per_km, os.holistic_kj_per_km + 1e-3);
+  EXPECT_NEAR(o.objective_kj_per_km, os.kj_per_km_c, 1e-6);
+  std::cout << "CAV-only: CAV " << os.kj_per_km_c << " holistic " << os.holistic_kj_per_km << "; holistic: CAV "
+            << hs.kj_per_km_c << " holistic " << hs.holistic_kj_per_km << "\n";
 }
 
 TEST(ClairvoyantBound, BelowIdmCAndRmpcAndFeasibleInTheWorldBehindAConstantLeader) {
@@ -211,6 +238,21 @@ TEST(ClairvoyantBound, RefusesABadProblem) {
   p.s_p = {0.0, 5.0};
   p.v_p = {10.0};
   EXPECT_THROW(SolveClairvoyantBound(p), std::invalid_argument);
+  BoundProblem fast = ProblemOf(ConstantLeader(10, 3.0));
+  fast.terminal_speed_c = 10.0 - fast.mpc.x2_min + 0.1;  // faster than X's speed rows allow behind 10 m/s
+  EXPECT_THROW(SolveClairvoyantBound(fast), std::invalid_argument);
+}
+
+// A fixed end speed holds, and costs at least as much as a free one (a subset of the set).
+TEST(ClairvoyantBound, TerminalSpeedIsMetAndCostsNoLess) {
+  const Case c = ConstantLeader(30, 3.0);
+  BoundProblem free_end = ProblemOf(c), fixed = free_end;
+  fixed.terminal_speed_c = 10.5;
+  const BoundSolution f = SolveClairvoyantBound(free_end), t = SolveClairvoyantBound(fixed);
+  ASSERT_TRUE(f.solved && t.solved) << f.status << " " << t.status;
+  const WorldRun run = RunInputsInWorld(c.config.world, c.pool, c.reset, 1, t.u);
+  EXPECT_NEAR(run.states.back().v_c, 10.5, 1e-6);
+  EXPECT_GE(t.objective_kj_per_km, f.objective_kj_per_km - 1e-6);
 }
 
 }  // namespace

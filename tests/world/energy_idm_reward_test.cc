@@ -23,6 +23,27 @@ TEST(EnergyModel, PolynomialByHand) {
   EXPECT_NEAR(EnergyModel(c).Power(2.0, 3.0) - m.Power(2.0, 3.0), 12.0, 1e-9);
 }
 
+TEST(EnergyModel, KineticEnergyByHandAndAsTheIntegralOfTheAccelerationTerms) {
+  const EnergyModel m;
+  // v = 10: 1213·10 + 2484·100/2 + 1.374·1000/3.
+  EXPECT_NEAR(m.KineticEnergy(10.0), 12130.0 + 124200.0 + 458.0, 1e-9);
+  EXPECT_EQ(m.KineticEnergy(0.0), 0.0);
+  EnergyConfig c;
+  c.p31 = 2.0;
+  EXPECT_NEAR(EnergyModel(c).KineticEnergy(2.0) - m.KineticEnergy(2.0), 2.0 * 16.0 / 4.0, 1e-9);
+  // Only the terms linear in a: E of a fine acceleration 5 → 15 m/s (and back) is the change of K.
+  EnergyConfig linear;
+  linear.p00 = linear.p10 = linear.p20 = linear.p30 = linear.p02 = linear.p12 = linear.p22 = linear.p32 = 0.0;
+  linear.p31 = 0.5;
+  const EnergyModel lm(linear);
+  for (double a : {1.0, -1.0}) {
+    const double tau = 1e-4, v0 = a > 0 ? 5.0 : 15.0;
+    double e = 0.0, v = v0;
+    for (int k = 0; k < 100000; ++k, v += a * tau) e += lm.Power(v + 0.5 * a * tau, a) * tau;  // midpoint rule
+    EXPECT_NEAR(e, lm.KineticEnergy(v0 + 10.0 * a) - lm.KineticEnergy(v0), 1e-6 * std::abs(e)) << a;
+  }
+}
+
 TEST(EnergyAccount, KilojoulePerKilometre) {
   EnergyAccount acc;
   EXPECT_TRUE(std::isnan(acc.KjPerKm()));
