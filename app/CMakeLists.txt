@@ -2,6 +2,7 @@ add_executable(ecodrive
   main.cc
   cmd_config.cc
   cmd_simulate.cc
+  cmd_controllers.cc
   cmd_calibrate.cc
   cmd_evaluate.cc
   cmd_sets.cc

@@ -7,6 +7,7 @@ namespace ecodrive::app {
 
 void RegisterConfigCommand(CLI::App& app);
 void RegisterSimulateCommand(CLI::App& app);
+void RegisterControllersCommand(CLI::App& app);
 void RegisterCalibrateCommand(CLI::App& app);
 void RegisterEvaluateCommand(CLI::App& app);
 void RegisterSetsCommand(CLI::App& app);

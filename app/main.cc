@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   ecodrive::app::RegisterConfigCommand(app);
   ecodrive::app::RegisterSimulateCommand(app);
+  ecodrive::app::RegisterControllersCommand(app);
   ecodrive::app::RegisterCalibrateCommand(app);
   ecodrive::app::RegisterEvaluateCommand(app);
   ecodrive::app::RegisterSetsCommand(app);

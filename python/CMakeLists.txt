@@ -15,6 +15,7 @@ endif()
 
 # A shared module links the static libraries below: they must be position-independent.
 set_target_properties(ecodrive_config ecodrive_world ecodrive_geometry ecodrive_safety ecodrive_model_assumptions ecodrive_env
+  ecodrive_controller_table
   PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(ECODRIVE_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
@@ -23,9 +24,10 @@ pybind11_add_module(ecodrive_python_core NO_EXTRAS  # no LTO: a faster link, the
   bindings/config_binding.cc
   bindings/vec_env_binding.cc
   bindings/certifier_binding.cc
+  bindings/controller_binding.cc
 )
 target_include_directories(ecodrive_python_core PRIVATE ${ECODRIVE_ROOT})
-target_link_libraries(ecodrive_python_core PRIVATE ecodrive_env ecodrive_safety ecodrive_config ecodrive_warnings)
+target_link_libraries(ecodrive_python_core PRIVATE ecodrive_env ecodrive_controller_table ecodrive_safety ecodrive_config ecodrive_warnings)
 set_target_properties(ecodrive_python_core PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${ECODRIVE_PYTHON_DIR}/ecodrive)

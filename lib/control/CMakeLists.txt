@@ -9,7 +9,14 @@ target_link_libraries(ecodrive_model_assumptions PUBLIC ecodrive_config ecodrive
   PRIVATE ecodrive_warnings)
 set_target_properties(ecodrive_model_assumptions PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# ecodrive_control: the controllers and their registry (LibTorch for the policies).
+# ecodrive_controller_table: what every controller is (name, certified, needs a policy, default
+# scenario), without LibTorch, position-independent: the Python extension exposes it.
+add_library(ecodrive_controller_table controller_table.cc)
+target_include_directories(ecodrive_controller_table PUBLIC ${ECODRIVE_INCLUDES})
+target_link_libraries(ecodrive_controller_table PUBLIC ecodrive_config PRIVATE ecodrive_warnings)
+set_target_properties(ecodrive_controller_table PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# ecodrive_control: the controllers and their factories (LibTorch for the policies).
 add_library(ecodrive_control
   controller_registry.cc
   controller_spec.cc
@@ -20,5 +27,5 @@ add_library(ecodrive_control
 )
 target_include_directories(ecodrive_control PUBLIC ${ECODRIVE_INCLUDES})
 target_link_libraries(ecodrive_control
-  PUBLIC ecodrive_model_assumptions ecodrive_config ecodrive_world ecodrive_safety ecodrive_rl ecodrive_torch
+  PUBLIC ecodrive_controller_table ecodrive_model_assumptions ecodrive_config ecodrive_world ecodrive_safety ecodrive_rl ecodrive_torch
   PRIVATE ecodrive_warnings)

@@ -11,13 +11,14 @@
 #include <random>
 #include <string>
 
+#include "lib/config/controller_names.h"
 #include "lib/control/controller.h"
 #include "lib/world/random.h"
 
 namespace ecodrive {
 
-inline constexpr char kAdversarialMax[] = "adversarial_max";
-inline constexpr char kAdversarialRandom[] = "adversarial_random";
+using controller_names::kAdversarialMax;
+using controller_names::kAdversarialRandom;
 
 class AdversarialProposal : public Controller {
  public:

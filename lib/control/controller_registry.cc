@@ -1,5 +1,7 @@
 #include "lib/control/controller_registry.h"
 
+#include <stdexcept>
+
 #include "lib/config/config_error.h"
 #include "lib/config/controller_names.h"
 #include "lib/control/adversarial_proposal.h"
@@ -44,46 +46,40 @@ std::unique_ptr<Controller> Certified(const ExperimentConfig& config, const Cont
   return std::make_unique<CertifiedController>(Name, Make(config, options), TubeMpcOf(config, options));
 }
 
-constexpr char kRmpcFollowerStopper[] = "rmpc_follower_stopper";
-constexpr char kRmpcPiSaturation[] = "rmpc_pi_saturation";
+struct FactoryEntry {
+  const char* name;  ///< a name of the descriptor table
+  ControllerFactory factory;
+};
 
-}  // namespace
-
-const std::vector<ControllerDescriptor>& ControllerRegistry() {
+/// One factory per row of ControllerTable(), in its order.
+const std::vector<FactoryEntry>& Factories() {
   using namespace controller_names;
-  // name, certified, needs a policy, default scenario ("": world.scenario), factory
-  static const std::vector<ControllerDescriptor> registry = {
-      {kIdm, false, false, "A",
+  static const std::vector<FactoryEntry> factories = {
+      {kIdm,
        [](const ExperimentConfig& c, const ControllerOptions&) -> std::unique_ptr<Controller> {
          return std::make_unique<IdmController>(c.world.idm, c.world.idm.time_headway);
        }},
-      {kRmpc, true, false, "",
+      {kRmpc,
        [](const ExperimentConfig& c, const ControllerOptions& o) -> std::unique_ptr<Controller> {
          return std::make_unique<RmpcController>(TubeMpcOf(c, o));
        }},
-      {kRmpcRl, true, true, "", Certified<kRmpcRl, Policy>},
-      {kRl, false, true, "", Policy},
-      {"follower_stopper", false, false, "", Stopper},
-      {kRmpcFollowerStopper, true, false, "", Certified<kRmpcFollowerStopper, Stopper>},
-      {kAdversarialMax, true, false, "", Certified<kAdversarialMax, Adversarial<AdversarialProposal::Kind::kMax>>},
-      {kAdversarialRandom, true, false, "", Certified<kAdversarialRandom, Adversarial<AdversarialProposal::Kind::kRandom>>},
-      {"pi_saturation", false, false, "", PiSat},
-      {kRmpcPiSaturation, true, false, "", Certified<kRmpcPiSaturation, PiSat>},
+      {kRmpcRl, Certified<kRmpcRl, Policy>},
+      {kRl, Policy},
+      {kFollowerStopper, Stopper},
+      {kRmpcFollowerStopper, Certified<kRmpcFollowerStopper, Stopper>},
+      {kAdversarialMax, Certified<kAdversarialMax, Adversarial<AdversarialProposal::Kind::kMax>>},
+      {kAdversarialRandom, Certified<kAdversarialRandom, Adversarial<AdversarialProposal::Kind::kRandom>>},
+      {kPiSaturation, PiSat},
+      {kRmpcPiSaturation, Certified<kRmpcPiSaturation, PiSat>},
   };
-  return registry;
+  return factories;
 }
 
-const ControllerDescriptor& FindController(const std::string& name) {
-  for (const auto& d : ControllerRegistry())
-    if (d.name == name) return d;
-  std::string known;
-  for (const auto& d : ControllerRegistry()) known += (known.empty() ? "" : ", ") + d.name;
-  throw ConfigError("unknown controller '" + name + "' (known: " + known + ")");
-}
+}  // namespace
 
-std::vector<std::string> ControllerNames() {
+std::vector<std::string> FactoryNames() {
   std::vector<std::string> names;
-  for (const auto& d : ControllerRegistry()) names.push_back(d.name);
+  for (const auto& f : Factories()) names.push_back(f.name);
   return names;
 }
 
@@ -93,7 +89,10 @@ std::unique_ptr<Controller> MakeController(const std::string& name, const Experi
   if (d.certified) RequireDisturbanceWithinMpcBound(config);
   if (d.needs_policy && options.policy_path.empty())
     throw ConfigError("controller '" + name + "' needs --policy policy.pt");
-  return d.factory(config, options);
+  for (const auto& f : Factories())
+    if (name == f.name) return f.factory(config, options);
+  // A row of the table without a factory is a programming error (FactoryNames' test).
+  throw std::logic_error("controller '" + name + "' is in controller_table.cc but has no factory");
 }
 
 }  // namespace ecodrive

@@ -1,7 +1,8 @@
 #pragma once
-/// @file The registry of every CAV controller: one table of descriptors that the evaluation,
-/// sweeps, the SUMO co-simulation and the CLI read. Adding a controller = its class plus one
-/// entry in controller_registry.cc; nothing else changes.
+/// @file The factories of every CAV controller, keyed by the names of the descriptor table
+/// (controller_table.h, which this includes: what a controller is, without LibTorch). Adding a
+/// controller = its class, its row in controller_table.cc and its factory in
+/// controller_registry.cc; nothing else changes.
 
 #include <memory>
 #include <string>
@@ -9,6 +10,7 @@
 
 #include "lib/config/experiment_config.h"
 #include "lib/control/controller.h"
+#include "lib/control/controller_table.h"
 
 namespace ecodrive {
 
@@ -26,27 +28,9 @@ struct ControllerOptions {
 using ControllerFactory = std::unique_ptr<Controller> (*)(const ExperimentConfig& config,
                                                           const ControllerOptions& options);
 
-/// What a controller is.
-struct ControllerDescriptor {
-  std::string name;
-  /// Its u passes through the tube-MPC certifier: the configured noise must lie within W
-  /// (RequireDisturbanceWithinMpcBound), and it reports a CertificationStatus every step.
-  bool certified = false;
-  bool needs_policy = false;  ///< it drives an exported policy (ControllerOptions::policy_path)
-  /// The world scenario when an evaluation spec names none: "A" (no CAV: the HDV follows
-  /// the PV) or "" for config world.scenario.
-  std::string default_scenario;
-  ControllerFactory factory = nullptr;
-};
-
-/// Every controller, in the order the CLI lists them.
-const std::vector<ControllerDescriptor>& ControllerRegistry();
-
-/// The descriptor of `name`; throws ConfigError naming the known controllers for an unknown one.
-const ControllerDescriptor& FindController(const std::string& name);
-
-/// The registered names, in registry order.
-std::vector<std::string> ControllerNames();
+/// The names the factories are registered under, in table order when they match the table
+/// (a test checks that they equal ControllerNames()).
+std::vector<std::string> FactoryNames();
 
 /// The controller `name` built from `config`: checks the certified ones' model assumptions
 /// and the presence of a policy first (ConfigError).

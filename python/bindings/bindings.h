@@ -11,5 +11,7 @@ void BindConfig(pybind11::module_& m);
 void BindVecEnv(pybind11::module_& m);
 /// ecodrive._core.Certifier (batched tube-MPC certification).
 void BindCertifier(pybind11::module_& m);
+/// ecodrive.controllers(), find_controller and ControllerDescriptor (the controller table).
+void BindControllers(pybind11::module_& m);
 
 }  // namespace ecodrive::python

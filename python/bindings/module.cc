@@ -13,6 +13,7 @@ PYBIND11_MODULE(_core, m) {
   ecodrive::python::BindConfig(m);
   ecodrive::python::BindVecEnv(m);
   ecodrive::python::BindCertifier(m);
+  ecodrive::python::BindControllers(m);
   m.def("certification_status_names", &ecodrive::CertificationStatusNames,
         "Names of the certification statuses in code order (as `ecodrive certify` writes them).");
   m.def(

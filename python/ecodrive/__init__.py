@@ -12,11 +12,14 @@ certifier and exported policies, on numpy (and PyTorch for policies).
 
     policy = ecodrive.load_policy("runs/rmpc_rl_s2/policy.pt")     # raw states [B, 5] -> m/s^2 [B, 1]
 
+    [d.name for d in ecodrive.controllers() if d.certified]       # the registered controllers
+
 Built by the project's CMake into build/python/: PYTHONPATH=build/python /usr/bin/python3.
 """
 
 from ecodrive._core import Config, ConfigError, load_config as _load_config
 from ecodrive._core import certification_status_names, qp_outcome_names
+from ecodrive._core import ControllerDescriptor, controllers, find_controller
 from ecodrive.certifier import Certifier
 from ecodrive.policy import load_policy, save_policy
 from ecodrive.vec_env import VecEnv
@@ -31,6 +34,9 @@ __all__ = [
     "save_policy",
     "certification_status_names",
     "qp_outcome_names",
+    "ControllerDescriptor",
+    "controllers",
+    "find_controller",
 ]
 
 

@@ -27,6 +27,14 @@ def run_cli(ecodrive_bin, *args):
     return done.stdout
 
 
+def policy_controller(certified):
+    """The first registered controller that drives an exported policy, certified or not: what
+    `ecodrive simulate --controller` runs for a VecEnv(certified=...) driven by that policy."""
+    import ecodrive
+
+    return next(d.name for d in ecodrive.controllers() if d.needs_policy and d.certified == certified)
+
+
 def read_csv(path):
     with open(path, newline="") as f:
         return list(csv.DictReader(f))

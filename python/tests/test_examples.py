@@ -7,7 +7,7 @@ import numpy as np
 import torch
 
 import ecodrive
-from conftest import QUICK_CONFIG, SOURCE_DIR, read_csv, run_cli
+from conftest import QUICK_CONFIG, SOURCE_DIR, policy_controller, read_csv, run_cli
 
 sys.path.insert(0, str(SOURCE_DIR / "python" / "examples"))
 
@@ -42,8 +42,8 @@ def test_td3_example_trains_and_exports_a_policy_the_cli_runs(ecodrive_bin, tmp_
     assert summary["updates"] == summary["transitions"] - config["td3.warmup_transitions"] + 2
     curve = read_csv(tmp_path / "run" / "learning_curve.csv")
     assert len(curve) == 4 and all(int(r["violations"]) == 0 for r in curve)
-    run_cli(ecodrive_bin, "simulate", QUICK_CONFIG, "--controller", "rmpc_rl", "--policy", summary["policy"],
-            "--out", tmp_path / "traj.csv")
+    run_cli(ecodrive_bin, "simulate", QUICK_CONFIG, "--controller", policy_controller(certified=True), "--policy",
+            summary["policy"], "--out", tmp_path / "traj.csv")
     rows = read_csv(tmp_path / "traj.csv")
     policy = ecodrive.load_policy(summary["policy"])
     assert policy.obs_dim == 5 and policy.action_max == config["td3.action_max"]

@@ -8,7 +8,7 @@ import torch
 
 import ecodrive
 from ecodrive.policy import weights_checksum
-from conftest import QUICK_CONFIG, run_cli
+from conftest import QUICK_CONFIG, policy_controller, run_cli
 
 
 class SmallNet(torch.nn.Module):
@@ -61,7 +61,8 @@ def test_flipped_bit_is_refused_in_python_and_cpp(saved, tmp_path, ecodrive_bin)
     assert torch.jit.load(str(damaged)) is not None  # torch alone does not notice
     with pytest.raises(ValueError, match="is damaged"):
         ecodrive.load_policy(damaged)
-    args = ["simulate", QUICK_CONFIG, "--set", "world.episode_steps=5", "--controller", "rl"]
+    args = ["simulate", QUICK_CONFIG, "--set", "world.episode_steps=5",
+            "--controller", policy_controller(certified=False)]
     # The C++ loader accepts the intact file (same checksum as Python's) and refuses the damaged one.
     run_cli(ecodrive_bin, *args, "--policy", saved, "--out", tmp_path / "ok.csv")
     done = subprocess.run([ecodrive_bin, *map(str, args), "--policy", str(damaged), "--out",

@@ -6,7 +6,7 @@ import pytest
 import torch
 
 import ecodrive
-from conftest import QUICK_CONFIG, read_csv, run_cli
+from conftest import QUICK_CONFIG, policy_controller, read_csv, run_cli
 
 LONG = ["world.episode_steps=150"]  # covers stop-and-go phases of the leader
 
@@ -62,8 +62,8 @@ def policy_file(tmp_path_factory):
 
 def test_uncertified_env_equals_the_cpp_world(ecodrive_bin, tmp_path, policy_file):
     config = ecodrive.load_config(QUICK_CONFIG, overrides=LONG)
-    run_cli(ecodrive_bin, "simulate", QUICK_CONFIG, *sum((["--set", o] for o in LONG), []), "--controller", "rl",
-            "--policy", policy_file, "--out", tmp_path / "rl.csv")
+    run_cli(ecodrive_bin, "simulate", QUICK_CONFIG, *sum((["--set", o] for o in LONG), []), "--controller",
+            policy_controller(certified=False), "--policy", policy_file, "--out", tmp_path / "rl.csv")
     rows = read_csv(tmp_path / "rl.csv")
     assert len(rows) == 150
     policy = ecodrive.load_policy(policy_file)
@@ -85,7 +85,7 @@ def test_uncertified_env_equals_the_cpp_world(ecodrive_bin, tmp_path, policy_fil
 def test_certified_env_equals_the_cpp_certified_controller(ecodrive_bin, tmp_path, policy_file):
     config = ecodrive.load_config(QUICK_CONFIG, overrides=LONG)
     run_cli(ecodrive_bin, "simulate", QUICK_CONFIG, *sum((["--set", o] for o in LONG), []), "--controller",
-            "rmpc_rl", "--policy", policy_file, "--out", tmp_path / "rmpc_rl.csv")
+            policy_controller(certified=True), "--policy", policy_file, "--out", tmp_path / "rmpc_rl.csv")
     rows = read_csv(tmp_path / "rmpc_rl.csv")
     policy = ecodrive.load_policy(policy_file)
     env = ecodrive.VecEnv(config, num_envs=1, certified=True)

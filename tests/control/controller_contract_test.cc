@@ -116,6 +116,12 @@ TEST(ControllerRegistry, NamesAreUniqueAndUnknownOnesAreRefusedWithTheKnownList)
   }
 }
 
+TEST(ControllerRegistry, EveryRowOfTheTableHasOneFactoryInTheTablesOrder) {
+  // The LibTorch-free table (controller_table.cc) and the factories (controller_registry.cc)
+  // are two lists keyed by name: neither may hold a name the other lacks.
+  EXPECT_EQ(FactoryNames(), ControllerNames());
+}
+
 TEST(ControllerSpecs, OneParserOneErrorTypeForEveryBadSpec) {
   const ExperimentConfig c = ContractConfig();
   const ControllerSpecSource eval{"eval.controllers", "eval.policies / --policy", true};
