@@ -12,8 +12,8 @@
 #include "lib/bound/clairvoyant_bound.h"
 #include "lib/bound/recorded_problem.h"
 #include "lib/config/config_loader.h"
-#include "lib/experiment/atomic_file.h"
-#include "lib/experiment/evaluation.h"
+#include "lib/run/atomic_file.h"
+#include "lib/evaluate/evaluation.h"
 #include "lib/world/leader_loaders.h"
 
 namespace ecodrive::app {

@@ -19,10 +19,10 @@
 #include "lib/bound/clairvoyant_bound.h"
 #include "lib/bound/world_problem.h"
 #include "lib/config/config_loader.h"
-#include "lib/experiment/atomic_file.h"
-#include "lib/experiment/episode_runner.h"
-#include "lib/experiment/evaluation.h"
-#include "lib/experiment/evaluation_cases.h"
+#include "lib/run/atomic_file.h"
+#include "lib/evaluate/episode_runner.h"
+#include "lib/evaluate/evaluation.h"
+#include "lib/evaluate/evaluation_cases.h"
 
 namespace ecodrive::app {
 namespace {

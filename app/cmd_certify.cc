@@ -8,7 +8,7 @@
 
 #include "app/commands.h"
 #include "app/config_options.h"
-#include "lib/experiment/atomic_file.h"
+#include "lib/run/atomic_file.h"
 #include "lib/safety/certify_csv.h"
 #include "lib/safety/tube_mpc.h"
 

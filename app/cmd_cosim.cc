@@ -13,7 +13,7 @@
 #include "app/config_options.h"
 #include "lib/cosim/cosim_outputs.h"
 #include "lib/cosim/cosim_run.h"
-#include "lib/experiment/atomic_file.h"
+#include "lib/run/atomic_file.h"
 #include "lib/rl/math_threads.h"
 
 namespace ecodrive::app {

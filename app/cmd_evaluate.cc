@@ -9,9 +9,9 @@
 #include "app/commands.h"
 #include "app/config_options.h"
 #include "lib/distributed/mpi_session.h"
-#include "lib/experiment/evaluation.h"
-#include "lib/experiment/evaluation_summary.h"
-#include "lib/experiment/progress_reporter.h"
+#include "lib/evaluate/evaluation.h"
+#include "lib/evaluate/evaluation_summary.h"
+#include "lib/run/progress_reporter.h"
 #include "lib/rl/math_threads.h"
 
 namespace ecodrive::app {

@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "app/commands.h"
-#include "lib/experiment/policy_export.h"
+#include "lib/train/run_policy_export.h"
 
 namespace ecodrive::app {
 

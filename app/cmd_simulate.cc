@@ -9,7 +9,7 @@
 #include "app/config_options.h"
 #include "lib/config/controller_names.h"
 #include "lib/control/controller_registry.h"
-#include "lib/experiment/episode_runner.h"
+#include "lib/evaluate/episode_runner.h"
 #include "lib/world/leader_loaders.h"
 #include "lib/world/vec_world.h"
 

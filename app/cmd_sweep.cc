@@ -17,10 +17,10 @@
 #include "lib/distributed/file_communicator.h"
 #include "lib/distributed/local_workers.h"
 #include "lib/distributed/mpi_session.h"
-#include "lib/experiment/stop_signal.h"
-#include "lib/experiment/sweep_ledger.h"
-#include "lib/experiment/sweep_runner.h"
-#include "lib/experiment/sweep_spec.h"
+#include "lib/run/stop_signal.h"
+#include "lib/sweep/sweep_ledger.h"
+#include "lib/sweep/sweep_runner.h"
+#include "lib/sweep/sweep_spec.h"
 #include "lib/rl/math_threads.h"
 
 namespace ecodrive::app {

@@ -11,9 +11,9 @@
 
 #include "app/commands.h"
 #include "app/config_options.h"
-#include "lib/experiment/progress_reporter.h"
-#include "lib/experiment/stop_signal.h"
-#include "lib/experiment/trainer.h"
+#include "lib/run/progress_reporter.h"
+#include "lib/run/stop_signal.h"
+#include "lib/train/trainer.h"
 #include "lib/rl/math_threads.h"
 
 namespace ecodrive::app {

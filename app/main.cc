@@ -9,7 +9,7 @@
 
 #include "app/commands.h"
 #include "lib/distributed/mpi_session.h"
-#include "lib/experiment/out_of_memory.h"
+#include "lib/train/out_of_memory.h"
 #include "lib/rl/math_threads.h"
 
 namespace {

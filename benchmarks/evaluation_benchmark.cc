@@ -9,7 +9,7 @@
 #include <string>
 
 #include "lib/config/config_loader.h"
-#include "lib/experiment/evaluation.h"
+#include "lib/evaluate/evaluation.h"
 
 namespace {
 

@@ -19,7 +19,7 @@
 #include <memory>
 
 #include "lib/config/config_loader.h"
-#include "lib/experiment/trainer.h"
+#include "lib/train/trainer.h"
 #include "lib/rl/math_threads.h"
 
 namespace ecodrive {

@@ -2,7 +2,7 @@
 // measures the same calls from Python): at E = 64, default world and mpc (N = 50) with
 // mpc.threads = 1,
 //   BM_WorldStep64          VecWorld::Step alone (the uncertified reference),
-//   BM_VecEnvStep/0|1       lib/experiment VecEnv::Step uncertified / certified,
+//   BM_VecEnvStep/0|1       lib/env VecEnv::Step uncertified / certified,
 //   BM_CertifierBatch64     safety Certifier::CertifyBatch of 64 independent rows (fresh
 //                           states, as ecodrive.Certifier and `ecodrive certify` do).
 // Actions: a constant 0.1 m/s² (as world_step_benchmark), the same from Python.
@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "lib/config/config_loader.h"
-#include "lib/experiment/vec_env.h"
+#include "lib/env/vec_env.h"
 #include "lib/safety/certifier.h"
 #include "lib/world/leader_loaders.h"
 

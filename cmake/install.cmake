@@ -13,7 +13,8 @@ set(ECODRIVE_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/ecodrive)
 set(ecodrive_safety_component ecodrive_warnings ecodrive_core ecodrive_config ecodrive_geometry ecodrive_safety)
 # Component "all": every other library.
 set(ecodrive_all_component ecodrive_torch ecodrive_cblas ecodrive_world ecodrive_distributed ecodrive_rl
-  ecodrive_model_assumptions ecodrive_loop ecodrive_controller_table ecodrive_control ecodrive_env ecodrive_experiment ecodrive_falsify
+  ecodrive_model_assumptions ecodrive_loop ecodrive_controller_table ecodrive_control ecodrive_env ecodrive_run
+  ecodrive_evaluate ecodrive_train ecodrive_sweep ecodrive_falsify
   ecodrive_bound)
 if(ECODRIVE_HAVE_SUMO)
   list(APPEND ecodrive_all_component ecodrive_cosim)

@@ -16,5 +16,5 @@ add_library(ecodrive_cosim
 )
 target_include_directories(ecodrive_cosim PUBLIC ${ECODRIVE_INCLUDES})
 target_include_directories(ecodrive_cosim SYSTEM PRIVATE ${SUMO_INCLUDE_DIR})
-target_link_libraries(ecodrive_cosim PUBLIC ecodrive_control ecodrive_experiment ecodrive_config ecodrive_world ecodrive_safety
+target_link_libraries(ecodrive_cosim PUBLIC ecodrive_control ecodrive_loop ecodrive_run ecodrive_config ecodrive_world ecodrive_safety
   PRIVATE ${SUMO_LIBRARY} ecodrive_warnings)

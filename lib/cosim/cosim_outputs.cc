@@ -12,7 +12,7 @@
 
 #include "lib/cosim/leader_recording.h"
 #include "lib/cosim/ring_outputs.h"
-#include "lib/experiment/atomic_file.h"
+#include "lib/run/atomic_file.h"
 
 namespace ecodrive::cosim {
 namespace {

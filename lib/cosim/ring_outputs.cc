@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "lib/cosim/number_text.h"
-#include "lib/experiment/atomic_file.h"
+#include "lib/run/atomic_file.h"
 
 namespace ecodrive::cosim {
 namespace {

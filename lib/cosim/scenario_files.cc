@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "lib/experiment/atomic_file.h"
+#include "lib/run/atomic_file.h"
 
 extern char** environ;
 

@@ -1,5 +1,5 @@
 # ecodrive_falsify: the falsifier (lib/falsify/README.md). Runs the real closed loop, so it
-# links the world, the certifier and the controllers (rmpc_rl: LibTorch, via experiment).
+# links the world, the certifier and the controllers (rmpc_rl: LibTorch, via lib/control).
 add_library(ecodrive_falsify
   falsification_case.cc
   falsifier.cc
@@ -8,5 +8,5 @@ add_library(ecodrive_falsify
   start_state.cc
 )
 target_include_directories(ecodrive_falsify PUBLIC ${ECODRIVE_INCLUDES})
-target_link_libraries(ecodrive_falsify PUBLIC ecodrive_config ecodrive_world ecodrive_safety ecodrive_loop ecodrive_experiment
+target_link_libraries(ecodrive_falsify PUBLIC ecodrive_config ecodrive_world ecodrive_safety ecodrive_loop ecodrive_control
   PRIVATE ecodrive_warnings)

@@ -4,6 +4,7 @@ add_library(ecodrive_safety
   error_dynamics.cc
   lqr.cc
   tube_sets.cc
+  condensed_qp.cc
   tube_qp.cc
   staged_rows.cc
   dual_active_set.cc

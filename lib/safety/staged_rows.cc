@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "lib/safety/tube_qp.h"
+#include "lib/safety/condensed_qp.h"
 
 namespace ecodrive {
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "lib/core/checksum.h"
-#include "lib/experiment/vec_env.h"
+#include "lib/env/vec_env.h"
 #include "python/bindings/bindings.h"
 
 PYBIND11_MODULE(_core, m) {

@@ -1,4 +1,4 @@
-// ecodrive._core.VecEnv: lib/experiment VecEnv with numpy in and out. Observations, rewards
+// ecodrive._core.VecEnv: lib/env VecEnv with numpy in and out. Observations, rewards
 // and done flags are fresh arrays per call; `info` is one dict of preallocated arrays that
 // view the C++ buffers (rewritten by every call: copy what you keep).
 #include <pybind11/numpy.h>
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "lib/experiment/vec_env.h"
+#include "lib/env/vec_env.h"
 #include "python/bindings/bindings.h"
 #include "python/bindings/config_binding.h"
 

@@ -12,7 +12,7 @@
 #include "lib/bound/world_problem.h"
 #include "lib/config/experiment_config.h"
 #include "lib/control/controller_registry.h"
-#include "lib/experiment/episode_runner.h"
+#include "lib/evaluate/episode_runner.h"
 #include "lib/world/energy.h"
 #include "lib/world/idm.h"
 #include "lib/world/vehicle.h"

@@ -10,7 +10,7 @@
 #include "lib/control/constraint_check.h"
 #include "lib/control/controller_registry.h"
 #include "lib/control/controller_spec.h"
-#include "lib/experiment/episode_runner.h"
+#include "lib/evaluate/episode_runner.h"
 #include "lib/world/leader_loaders.h"
 
 namespace ecodrive {

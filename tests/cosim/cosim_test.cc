@@ -20,7 +20,7 @@
 #include "lib/cosim/leader_recording.h"
 #include "lib/cosim/scenario_files.h"
 #include "lib/cosim/sumo_simulation.h"
-#include "lib/experiment/atomic_file.h"
+#include "lib/run/atomic_file.h"
 #include "lib/world/leader_loaders.h"
 
 namespace ecodrive::cosim {

@@ -13,7 +13,7 @@
 #include <set>
 
 #include "lib/core/binary_io.h"
-#include "lib/experiment/case_result_bytes.h"
+#include "lib/evaluate/case_result_bytes.h"
 #include "tests/distributed/mpi_test_support.h"
 
 namespace ecodrive {

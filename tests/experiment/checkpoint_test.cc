@@ -9,9 +9,9 @@
 
 #include <unistd.h>
 
-#include "lib/experiment/atomic_file.h"
-#include "lib/experiment/checkpoint.h"
-#include "lib/experiment/checkpoint_store.h"
+#include "lib/run/atomic_file.h"
+#include "lib/run/checkpoint.h"
+#include "lib/run/checkpoint_store.h"
 #include "lib/core/checksum.h"
 #include "tests/experiment/test_paths.h"
 

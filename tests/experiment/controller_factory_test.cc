@@ -5,7 +5,7 @@
 #include "lib/config/config_error.h"
 #include "lib/loop/certification_stage.h"
 #include "lib/control/controller_registry.h"
-#include "lib/experiment/episode_runner.h"
+#include "lib/evaluate/episode_runner.h"
 #include "lib/control/model_assumptions.h"
 #include "lib/safety/tube_mpc.h"
 #include "lib/world/leader_loaders.h"

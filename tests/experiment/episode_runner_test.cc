@@ -3,7 +3,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "lib/experiment/episode_runner.h"
+#include "lib/evaluate/episode_runner.h"
 #include "lib/control/idm_controller.h"
 #include "lib/world/leader_loaders.h"
 

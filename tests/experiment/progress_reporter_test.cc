@@ -3,7 +3,7 @@
 
 #include <sstream>
 
-#include "lib/experiment/progress_reporter.h"
+#include "lib/run/progress_reporter.h"
 
 namespace ecodrive {
 namespace {

@@ -10,12 +10,12 @@
 #include <unistd.h>
 
 #include "lib/config/config_loader.h"
-#include "lib/experiment/atomic_file.h"
+#include "lib/run/atomic_file.h"
 #include "lib/core/checksum.h"
-#include "lib/experiment/metrics_log.h"
-#include "lib/experiment/progress_reporter.h"
-#include "lib/experiment/run_directory.h"
-#include "lib/experiment/stop_signal.h"
+#include "lib/run/metrics_log.h"
+#include "lib/run/progress_reporter.h"
+#include "lib/run/run_directory.h"
+#include "lib/run/stop_signal.h"
 #include "tests/experiment/test_paths.h"
 
 namespace ecodrive {

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "lib/experiment/steady_state_energy.h"
+#include "lib/evaluate/steady_state_energy.h"
 
 namespace ecodrive {
 namespace {

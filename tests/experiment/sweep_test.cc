@@ -10,9 +10,9 @@
 #include <sstream>
 
 #include "lib/config/config_error.h"
-#include "lib/experiment/atomic_file.h"
-#include "lib/experiment/sweep_runner.h"
-#include "lib/experiment/sweep_spec.h"
+#include "lib/run/atomic_file.h"
+#include "lib/sweep/sweep_runner.h"
+#include "lib/sweep/sweep_spec.h"
 #include "tests/experiment/test_paths.h"
 
 namespace ecodrive {

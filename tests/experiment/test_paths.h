@@ -8,9 +8,9 @@
 #include <string>
 
 #include "lib/config/config_loader.h"
-#include "lib/experiment/atomic_file.h"
-#include "lib/experiment/episode_record.h"
-#include "lib/experiment/trainer.h"
+#include "lib/run/atomic_file.h"
+#include "lib/train/episode_record.h"
+#include "lib/train/trainer.h"
 
 namespace ecodrive::testing_support {
 

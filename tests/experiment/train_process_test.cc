@@ -14,8 +14,8 @@
 #include <thread>
 #include <vector>
 
-#include "lib/experiment/atomic_file.h"
-#include "lib/experiment/run_lock.h"
+#include "lib/run/atomic_file.h"
+#include "lib/run/run_lock.h"
 #include "tests/experiment/train_process_util.h"
 
 namespace ecodrive {

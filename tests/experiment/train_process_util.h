@@ -15,10 +15,10 @@
 #include <thread>
 #include <vector>
 
-#include "lib/experiment/atomic_file.h"
-#include "lib/experiment/checkpoint.h"
-#include "lib/experiment/episode_record.h"
-#include "lib/experiment/validation_tracker.h"
+#include "lib/run/atomic_file.h"
+#include "lib/run/checkpoint.h"
+#include "lib/train/episode_record.h"
+#include "lib/train/validation_tracker.h"
 #include "tests/experiment/test_paths.h"
 
 namespace ecodrive::testing_support {

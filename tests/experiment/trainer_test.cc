@@ -10,16 +10,17 @@
 #include <sstream>
 
 #include "lib/config/config_loader.h"
-#include "lib/experiment/atomic_file.h"
-#include "lib/experiment/checkpoint_store.h"
-#include "lib/experiment/episode_record.h"
+#include "lib/run/atomic_file.h"
+#include "lib/run/checkpoint_store.h"
+#include "lib/train/episode_record.h"
 #include "lib/control/certified_controller.h"
 #include "lib/control/policy_controller.h"
-#include "lib/experiment/policy_export.h"
+#include "lib/train/policy_export.h"
+#include "lib/train/run_policy_export.h"
 #include "lib/rl/td3_agent.h"
 #include "lib/rl/torchscript_policy.h"
 #include "tests/experiment/test_paths.h"
-#include "lib/experiment/trainer.h"
+#include "lib/train/trainer.h"
 
 namespace ecodrive {
 namespace {

@@ -12,12 +12,12 @@
 #include <vector>
 
 #include "lib/config/config_loader.h"
-#include "lib/experiment/atomic_file.h"
+#include "lib/run/atomic_file.h"
 #include "lib/control/constraint_check.h"
-#include "lib/experiment/policy_export.h"
-#include "lib/experiment/policy_validation.h"
-#include "lib/experiment/trainer.h"
-#include "lib/experiment/validation_tracker.h"
+#include "lib/train/run_policy_export.h"
+#include "lib/train/policy_validation.h"
+#include "lib/train/trainer.h"
+#include "lib/train/validation_tracker.h"
 #include "lib/rl/torchscript_policy.h"
 #include "lib/world/leader_loaders.h"
 #include "lib/world/vec_world.h"
