@@ -24,6 +24,10 @@ struct CaseResult {
   double cav_kj_per_km = 0.0, hdv_kj_per_km = 0.0, holistic_kj_per_km = 0.0;  ///< whole episode (A: CAV NaN)
   /// The same without the first transient_s seconds (NaN if the case is not longer).
   double cav_kj_per_km_steady = 0.0, hdv_kj_per_km_steady = 0.0, holistic_kj_per_km_steady = 0.0;
+  /// The steady part kinetic-neutral: each vehicle's energy minus K(v_end) − K(v at k0)
+  /// (EnergyModel::KineticEnergy), what it would have used ending at the speed it entered with.
+  double cav_kj_per_km_steady_kinetic_neutral = 0.0, hdv_kj_per_km_steady_kinetic_neutral = 0.0,
+         holistic_kj_per_km_steady_kinetic_neutral = 0.0;
   double min_gap_pc = 0.0;   ///< min PV–CAV gap (A: PV–HDV), m, over k = 0..N
   double min_gap_ch = 0.0;   ///< min CAV–HDV gap (A: NaN), m
   double min_ttc = 0.0;      ///< min over k of gap/closing speed behind the PV (inf: never closing), s

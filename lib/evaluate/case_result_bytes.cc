@@ -57,6 +57,9 @@ void VisitFields(Row& r, F&& f) {
   f(r.final_T_hat);
   f(r.recorded_follower_kj_per_km);
   f(r.recorded_follower_kj_per_km_steady);
+  f(r.cav_kj_per_km_steady_kinetic_neutral);
+  f(r.hdv_kj_per_km_steady_kinetic_neutral);
+  f(r.holistic_kj_per_km_steady_kinetic_neutral);
 }
 
 struct Writer {

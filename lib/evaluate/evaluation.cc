@@ -28,6 +28,7 @@
 #include "lib/safety/tube_mpc.h"
 #include "lib/safety/tube_sets_json.h"
 #include "lib/safety/tube_sets.h"
+#include "lib/world/energy.h"
 
 namespace ecodrive {
 namespace {
@@ -141,7 +142,10 @@ std::vector<std::string> CaseResult::Columns() {
           "prediction_error_flags",
           "mean_time_gap_s",
           "max_speed_c_mps",
-          "time_above_speed_limit_s"};
+          "time_above_speed_limit_s",
+          "cav_kj_per_km_steady_kinetic_neutral",
+          "hdv_kj_per_km_steady_kinetic_neutral",
+          "holistic_kj_per_km_steady_kinetic_neutral"};
 }
 
 std::vector<std::string> CaseResult::Values() const {
@@ -188,7 +192,10 @@ std::vector<std::string> CaseResult::Values() const {
           std::to_string(prediction_error_flags),
           CsvNumber(mean_time_gap_s),
           CsvNumber(max_speed_c),
-          CsvNumber(time_above_speed_limit_s)};
+          CsvNumber(time_above_speed_limit_s),
+          CsvNumber(cav_kj_per_km_steady_kinetic_neutral),
+          CsvNumber(hdv_kj_per_km_steady_kinetic_neutral),
+          CsvNumber(holistic_kj_per_km_steady_kinetic_neutral)};
 }
 
 CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& x_final,
@@ -230,20 +237,31 @@ CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& 
   // Energy without the initial transient: steps k ≥ k0, distance from the position at k0.
   const int k0 = FirstSteadyStep(ctx.transient_s, tau);
   r.cav_kj_per_km_steady = r.hdv_kj_per_km_steady = r.holistic_kj_per_km_steady = kNaN;
+  r.cav_kj_per_km_steady_kinetic_neutral = r.hdv_kj_per_km_steady_kinetic_neutral =
+      r.holistic_kj_per_km_steady_kinetic_neutral = kNaN;
   if (k0 < n) {
     double e_c = 0.0, e_h = 0.0;
     for (int k = k0; k < n; ++k) {
       e_c += rows[k].P_c_W * tau;
       e_h += rows[k].P_h_W * tau;
     }
+    const EnergyModel energy(cfg.world.energy);
+    auto kinetic_change = [&](double v_start, double v_end) { return energy.KineticEnergy(v_end) - energy.KineticEnergy(v_start); };
     const double d_h = s.distance_h_m - (rows[k0].s_h - rows[0].s_h);
     r.hdv_kj_per_km_steady = d_h > 0.0 ? e_h / d_h : kNaN;
+    r.hdv_kj_per_km_steady_kinetic_neutral =
+        d_h > 0.0 ? (e_h - kinetic_change(rows[k0].v_h, final_state.v_h)) / d_h : kNaN;
     if (no_cav) {
       r.holistic_kj_per_km_steady = r.hdv_kj_per_km_steady;
+      r.holistic_kj_per_km_steady_kinetic_neutral = r.hdv_kj_per_km_steady_kinetic_neutral;
     } else {
       const double d_c = s.distance_c_m - (rows[k0].s_c - rows[0].s_c);
       r.cav_kj_per_km_steady = d_c > 0.0 ? e_c / d_c : kNaN;
       r.holistic_kj_per_km_steady = r.cav_kj_per_km_steady + r.hdv_kj_per_km_steady;
+      r.cav_kj_per_km_steady_kinetic_neutral =
+          d_c > 0.0 ? (e_c - kinetic_change(rows[k0].v_c, final_state.v_c)) / d_c : kNaN;
+      r.holistic_kj_per_km_steady_kinetic_neutral =
+          r.cav_kj_per_km_steady_kinetic_neutral + r.hdv_kj_per_km_steady_kinetic_neutral;
     }
   }
 

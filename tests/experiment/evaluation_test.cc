@@ -362,6 +362,12 @@ TEST(EvaluationMetrics, HandMadeTrace) {
   // over 18 − (−4 − (−10)) m.
   EXPECT_DOUBLE_EQ(r.cav_kj_per_km_steady, 1000.0 / 14.0);
   EXPECT_DOUBLE_EQ(r.hdv_kj_per_km_steady, 500.0 / 12.0);
+  // Kinetic-neutral, K(v) = p01 v + p11 v²/2 + p21 v³/3 of SPEC §4: the CAV enters the steady
+  // part at 14 m/s (row 1) and ends at 8, the HDV at 0 and 8: K(8) = 89426.496 J, K(14) = 261670.752 J.
+  EXPECT_NEAR(r.cav_kj_per_km_steady_kinetic_neutral, (1000.0 - (89426.496 - 261670.752)) / 14.0, 1e-9);
+  EXPECT_NEAR(r.hdv_kj_per_km_steady_kinetic_neutral, (500.0 - 89426.496) / 12.0, 1e-9);
+  EXPECT_NEAR(r.holistic_kj_per_km_steady_kinetic_neutral,
+              r.cav_kj_per_km_steady_kinetic_neutral + r.hdv_kj_per_km_steady_kinetic_neutral, 1e-12);
 }
 
 /// Motor power of SPEC §4 (written out here independently of lib/world/energy).
