@@ -11,6 +11,7 @@
 
 #include "app/commands.h"
 #include "app/config_options.h"
+#include "lib/control/policy_settings.h"
 #include "lib/cosim/cosim_outputs.h"
 #include "lib/cosim/cosim_run.h"
 #include "lib/run/atomic_file.h"
@@ -23,6 +24,7 @@ struct CosimOptions {
   ConfigOptions config;
   std::vector<std::string> policies;
   std::string out;
+  bool allow_policy_mismatch = false;
 };
 
 void RunCosim(const CosimOptions& o) {
@@ -30,6 +32,7 @@ void RunCosim(const CosimOptions& o) {
   // Bad controllers or policies fail before anything is written.
   const auto specs = cosim::ParseCosimControllers(config, o.policies);
   CheckPolicyFiles(specs);
+  CheckPolicySettings(specs, config, config.cosim.predictor, o.allow_policy_mismatch, std::cerr);
   LimitMathThreads(1);
   const std::string sumo_dir = o.out + "/sumo";
   std::filesystem::create_directories(sumo_dir);
@@ -59,6 +62,9 @@ void RegisterCosimCommand(CLI::App& app) {
   cmd->add_option("--policy", o->policies, "policy of a learning controller: --policy rmpc_rl=results/policies/x.pt")
       ->type_name("LABEL=PATH");
   cmd->add_option("--out", o->out, "output directory")->required();
+  cmd->add_flag("--allow-policy-mismatch", o->allow_policy_mismatch,
+                "run policies whose settings file (X.settings.yaml) differs from this run's certifier, predictor "
+                "(cosim.predictor) or observation settings (a warning instead of a refusal)");
   cmd->callback([o] { RunCosim(*o); });
 }
 

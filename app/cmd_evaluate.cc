@@ -2,12 +2,14 @@
 // (config `eval`) for every listed controller; writes cases.csv, summary.csv, summary.md,
 // timing.csv. `mpirun -n K ecodrive evaluate ...` shards the cases over K ranks (same files).
 #include <iostream>
+#include <sstream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "app/commands.h"
 #include "app/config_options.h"
+#include "lib/control/policy_settings.h"
 #include "lib/distributed/mpi_session.h"
 #include "lib/evaluate/evaluation.h"
 #include "lib/evaluate/evaluation_summary.h"
@@ -23,6 +25,7 @@ struct EvaluateOptions {
   std::string out;
   int threads = 0;
   bool quiet = false;
+  bool allow_policy_mismatch = false;
 };
 
 void RunEvaluate(const EvaluateOptions& o) {
@@ -39,6 +42,9 @@ void RunEvaluate(const EvaluateOptions& o) {
   }
   // Under mpirun/srun the cases are sharded over the ranks; rank 0 writes every file.
   eo.communicator = &distributed::ProcessCommunicator();
+  std::ostringstream ignored;  // the other ranks' warnings would repeat rank 0's
+  CheckPolicySettings(ParseControllerSpecs(config, o.policies), config, config.world.disturbance.predictor,
+                      o.allow_policy_mismatch, eo.communicator->is_root() ? std::cerr : ignored);
   const EvaluationResult result = RunEvaluation(config, eo);
   if (!eo.communicator->is_root()) return;
   const auto summary = WriteEvaluationSummaries(result, config, o.out);
@@ -73,6 +79,9 @@ void RegisterEvaluateCommand(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "worker threads over cases (default: eval.threads)")
       ->check(InBounds(AtLeast(1), /*integer=*/true));
   cmd->add_flag("--quiet", o->quiet, "no progress bar");
+  cmd->add_flag("--allow-policy-mismatch", o->allow_policy_mismatch,
+                "run policies whose settings file (X.settings.yaml) differs from this run's certifier, predictor or "
+                "observation settings (a warning instead of a refusal)");
   cmd->callback([o] { RunEvaluate(*o); });
 }
 

@@ -9,6 +9,7 @@
 #include "app/config_options.h"
 #include "lib/config/controller_names.h"
 #include "lib/control/controller_registry.h"
+#include "lib/control/policy_settings.h"
 #include "lib/evaluate/episode_runner.h"
 #include "lib/world/leader_loaders.h"
 #include "lib/world/vec_world.h"
@@ -23,10 +24,14 @@ struct SimulateOptions {
   std::optional<int> case_id;
   std::optional<double> hdv_T;
   std::string policy;
+  bool allow_policy_mismatch = false;
 };
 
 void RunSimulate(const SimulateOptions& o) {
   const ExperimentConfig config = o.config.Load();
+  if (!o.policy.empty())
+    CheckPolicySettings({{o.controller, o.controller, "", o.policy}}, config, config.world.disturbance.predictor,
+                        o.allow_policy_mismatch, std::cerr);
   const WorldConfig& wc = config.world;
   const auto seed = static_cast<std::uint64_t>(config.seed);
   auto pool = std::make_shared<LeaderPool>(LoadLeaderPool(wc.leader, ResolveDataDir(config), wc.dynamics.tau, seed));
@@ -65,6 +70,9 @@ void RegisterSimulateCommand(CLI::App& app) {
   cmd->add_option("--hdv-T", o->hdv_T, "HDV time headway T, s (default: world.idm.time_headway)")
       ->check(InBounds(Positive()));
   cmd->add_option("--policy", o->policy, "exported policy for the rl / rmpc_rl controllers");
+  cmd->add_flag("--allow-policy-mismatch", o->allow_policy_mismatch,
+                "run a policy whose settings file (X.settings.yaml) differs from this run's certifier, predictor or "
+                "observation settings (a warning instead of a refusal)");
   cmd->callback([o] { RunSimulate(*o); });
 }
 

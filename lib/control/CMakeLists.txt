@@ -20,6 +20,7 @@ set_target_properties(ecodrive_controller_table PROPERTIES POSITION_INDEPENDENT_
 add_library(ecodrive_control
   controller_registry.cc
   controller_spec.cc
+  policy_settings.cc
   certified_controller.cc
   idm_controller.cc
   rmpc_controller.cc

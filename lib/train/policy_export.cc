@@ -6,6 +6,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "lib/control/policy_settings.h"
+#include "lib/run/atomic_file.h"
 #include "lib/run/run_directory.h"
 #include "lib/rl/td3_agent.h"
 #include "lib/rl/torchscript_policy.h"
@@ -34,6 +36,9 @@ void ExportActor(const Actor& actor, const ObservationNormalizer& normalizer, co
     std::filesystem::remove(tmp, ec);
     throw std::runtime_error("cannot write policy '" + path.string() + "'");
   }
+  // What it was trained with, beside it (the policy's bytes stay as they were).
+  WriteFileAtomically(PolicySettingsPath(path.string()),
+                      PolicySettingsText(PolicySettingsOf(config, config.world.disturbance.predictor)));
 }
 
 }  // namespace

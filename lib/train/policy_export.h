@@ -12,7 +12,8 @@ class Td3Agent;
 
 /// Writes agent's actor as a TorchScript module to `path` (atomically): forward(state) takes
 /// raw physical states [B, obs_dim] float32 and returns accelerations [B, 1] in m/s²; the
-/// metadata records the algorithm and the config hash.
+/// metadata records the algorithm and the config hash. Also writes the settings it was trained
+/// with beside it (lib/control/policy_settings.h: X.pt → X.settings.yaml, atomically).
 void ExportTrainedPolicy(const Td3Agent& agent, const ExperimentConfig& config, const std::filesystem::path& path);
 
 /// The same for an earlier copy of agent's actor parameters (Td3Agent::ActorParameters),

@@ -20,6 +20,7 @@
 #include "lib/rl/td3_agent.h"
 #include "lib/rl/torchscript_policy.h"
 #include "tests/experiment/test_paths.h"
+#include "lib/control/policy_settings.h"
 #include "lib/train/trainer.h"
 
 namespace ecodrive {
@@ -421,6 +422,11 @@ TEST(Trainer, ExportedPolicyActsLikeTheCheckpointedActor) {
     EXPECT_EQ(policy.metadata().algorithm, "rmpc_rl");
     policy.Act(states.data(), 32, got.data());
     for (int i = 0; i < 32; ++i) EXPECT_NEAR(got[i], want[i], 1e-6) << p << " row " << i;
+    // Beside each policy, the settings it was trained with (issue 24 item 3).
+    const PolicySettings trained = ReadPolicySettings(PolicySettingsPath(p.string()));
+    const PolicySettings expected = PolicySettingsOf(c, c.world.disturbance.predictor);
+    ASSERT_EQ(trained.size(), expected.size()) << p;
+    for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(trained[i].value, expected[i].value) << expected[i].key;
   }
 
   // The simulate controllers built on it.
