@@ -3,25 +3,37 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
 
 #include "lib/config/config_error.h"
 #include "lib/control/controller_registry.h"
 #include "lib/core/csv_line.h"
+#include "lib/core/number_text.h"
 
 namespace ecodrive {
 namespace {
 
+// The shortest text that reads back as v (0.3, not 0.29999999999999999).
 std::string Text(double v) {
-  std::ostringstream o;
-  o.precision(17);
-  o << v;
-  return o.str();
+  for (int digits = 15;; ++digits) {
+    std::ostringstream o;
+    o.precision(digits);
+    o << v;
+    if (digits >= 17 || std::stod(o.str()) == v) return o.str();
+  }
 }
 std::string Text(bool v) { return v ? "true" : "false"; }
 std::string Text(int v) { return std::to_string(v); }
 std::string Text(const std::string& v) { return v; }
 
 using Scope = PolicySetting::Scope;
+
+// The same value: the same text, or the same number (a sidecar written with other digits).
+bool SameValue(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  const auto x = number_text::ParseReal(a), y = number_text::ParseReal(b);
+  return x && y && *x == *y;
+}
 
 }  // namespace
 
@@ -109,7 +121,7 @@ void CheckPolicySettings(const std::vector<ControllerSpec>& specs, const Experim
       if (trained.scope == PolicySetting::Scope::kRecorded) continue;
       if (trained.scope == PolicySetting::Scope::kCertified && !certified) continue;
       for (const auto& now : run)
-        if (now.key == trained.key && now.value != trained.value)
+        if (now.key == trained.key && !SameValue(now.value, trained.value))
           mismatches += "\n  " + trained.key + ": trained with " + trained.value + ", this run has " + now.value;
     }
     if (mismatches.empty()) continue;

@@ -61,6 +61,7 @@ TEST(PolicySettings, SidecarPathAndRoundTrip) {
   }
   EXPECT_NE(PolicySettingsText(made).find("mpc.objective: min_intervention\n"), std::string::npos);
   EXPECT_NE(PolicySettingsText(made).find("mpc.r_l: 12.5\n"), std::string::npos);
+  EXPECT_NE(PolicySettingsText(made).find("mpc.disturbance_bound: 0.3\n"), std::string::npos);  // shortest digits
   EXPECT_NE(PolicySettingsText(made).find("predictor: constant_accel\n"), std::string::npos);
 }
 
@@ -71,9 +72,15 @@ TEST(PolicySettings, MismatchRefusedUnlessAllowedAndMissingSidecarWarns) {
   WriteSidecar(policy, trained);
   const std::vector<ControllerSpec> certified = {{"rmpc_rl", "rmpc_rl", "", policy}};
   std::string warnings;
-  // The same settings: nothing said.
+  // The same settings: nothing said, also when a number was written with other digits.
   EXPECT_EQ(Refusal(certified, trained, false, &warnings), "");
   EXPECT_EQ(warnings, "");
+  {
+    std::string text = PolicySettingsText(PolicySettingsOf(trained, trained.world.disturbance.predictor));
+    text.replace(text.find("mpc.disturbance_bound: 0.3"), 26, "mpc.disturbance_bound: 0.29999999999999999");
+    std::ofstream(PolicySettingsPath(policy)) << text;
+  }
+  EXPECT_EQ(Refusal(certified, trained, false, &warnings), "");
   // Another certifier objective and predictor: refused, naming the policy, keys, values, the flag.
   ExperimentConfig run = trained;
   run.mpc.objective = "min_intervention";
