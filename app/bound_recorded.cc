@@ -69,7 +69,8 @@ void RunRecordedBound(const ExperimentConfig& config, const RecordedBoundOptions
          "recorded_mean_time_gap_s,recorded_min_gap_m,recorded_steps_outside_bound_set,recorded_max_band_excess_m,"
          "recorded_max_gap_error_m,bound_cav_kj_per_km,bound_cav_kj_per_km_kinetic_neutral,nlp_cav_kj_per_km,"
          "bound_mean_time_gap_s,bound_min_gap_m,bound_steps_outside_bound_set,bound_max_band_excess_m,"
-         "nlp_min_gap_ch_m,status,iterations,solve_s\n";
+         "nlp_min_gap_ch_m,status,iterations,solve_s,recorded_energy_J,recorded_distance_m,bound_energy_J,"
+         "bound_distance_m\n";
   for (const CarFollowingPair& seg : segments) {
     bound::BoundProblem problem = bound::ProblemBehindRecorded(seg, config.world, config.mpc, band);
     problem.min_gap_ch = o.min_gap_ch;
@@ -89,8 +90,10 @@ void RunRecordedBound(const ExperimentConfig& config, const RecordedBoundOptions
         << CsvNumber(rec.kj_per_km) << "," << CsvNumber(rec.kj_per_km_kinetic_neutral) << ","
         << CsvNumber(rec.mean_time_gap_s) << "," << CsvNumber(rec.min_gap_m) << "," << rec.steps_outside_bound_set
         << "," << CsvNumber(rec.max_band_excess_m) << "," << CsvNumber(gap_error) << ",";
+    std::string totals = "," + CsvNumber(rec.energy_J) + "," + CsvNumber(rec.distance_m) + ",";
     if (sol.solved) {
       const bound::CavReplay b = bound::ReplayCav(problem, sol.u);
+      totals += CsvNumber(b.energy_J) + "," + CsvNumber(b.distance_m);
       const std::vector<double> x = bound::BoundNlpFunctions(problem).Simulate(sol.u);
       double min_gap_ch = std::numeric_limits<double>::infinity();
       for (std::size_t k = 0; k + 6 <= x.size(); k += 6) min_gap_ch = std::min(min_gap_ch, x[k + 2] - x[k + 4]);
@@ -102,8 +105,9 @@ void RunRecordedBound(const ExperimentConfig& config, const RecordedBoundOptions
       ++solved;
     } else {
       csv << ",,,,,,,";
+      totals += ",";
     }
-    csv << "," << sol.status << "," << sol.iterations << "," << CsvNumber(sol.seconds) << "\n";
+    csv << "," << sol.status << "," << sol.iterations << "," << CsvNumber(sol.seconds) << totals << "\n";
     std::cerr << "bound: segment " << seg.event_id << " (" << problem.steps() << " steps): " << sol.status << " in "
               << sol.iterations << " iterations, " << sol.seconds << " s; recorded CAV " << rec.kj_per_km << " kJ/km\n";
     WriteFileAtomically(out / "cases.csv", csv.str());
