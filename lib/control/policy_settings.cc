@@ -6,7 +6,7 @@
 #include <string>
 
 #include "lib/config/config_error.h"
-#include "lib/control/controller_registry.h"
+#include "lib/control/controller_table.h"
 #include "lib/core/csv_line.h"
 #include "lib/core/number_text.h"
 
