@@ -52,15 +52,16 @@ void BM_TrainPipeline(benchmark::State& state) {
   TrainerOptions options;
   options.run_dir = dir;
   options.export_policy = false;
-  options.write_checkpoints = false;
-  options.max_steps = std::max(1, 1200 / E);  // ~1200 transitions per iteration
   options.overlap_learning = state.range(4) != 0;
   Trainer trainer(config, options);
+  TrainSessionLimits limits;
+  limits.write_checkpoints = false;
+  limits.max_steps = std::max(1, 1200 / E);  // ~1200 transitions per iteration
   TrainTimeSplit sum;
   double transitions = 0;
   const double thread_cpu0 = CpuSeconds(CLOCK_THREAD_CPUTIME_ID), process_cpu0 = CpuSeconds(CLOCK_PROCESS_CPUTIME_ID);
   for (auto _ : state) {
-    const TrainResult r = trainer.Run();
+    const TrainResult r = trainer.Run(limits);
     transitions += static_cast<double>(r.session_transitions);
     sum.act += r.time.act;
     sum.certify += r.time.certify;

@@ -1,6 +1,9 @@
 # ecodrive_train: the TD3 training loop with validation and policy export (lib/train/README.md).
 add_library(ecodrive_train
   episode_record.cc
+  fallback_event.cc
+  training_counters.cc
+  training_checkpoint.cc
   policy_validation.cc
   validation_tracker.cc
   policy_export.cc

@@ -14,16 +14,17 @@
 
 #include "lib/config/config_error.h"
 #include "lib/config/config_loader.h"
-#include "lib/core/binary_io.h"
 #include "lib/run/checkpoint_store.h"
-#include "lib/core/checksum.h"
 #include "lib/train/out_of_memory.h"
 #include "lib/train/episode_record.h"
+#include "lib/train/fallback_event.h"
 #include "lib/run/metrics_log.h"
 #include "lib/train/policy_export.h"
 #include "lib/run/progress_reporter.h"
 #include "lib/run/run_directory.h"
 #include "lib/run/stop_signal.h"
+#include "lib/train/training_checkpoint.h"
+#include "lib/train/training_counters.h"
 #include "lib/train/validation_tracker.h"
 #include "lib/loop/closed_loop_step.h"
 #include "lib/rl/math_threads.h"
@@ -52,33 +53,6 @@ int LastActive(const std::vector<std::uint8_t>& active) {
 constexpr std::uint64_t kAgentStream = 1000001;
 constexpr std::uint64_t kTrainerStream = 1000002;
 
-/// Per-env sums of the episode in progress (its step counters are the env's StepTally).
-struct EnvAccumulator {
-  double r_c = 0, r_h = 0, r_t = 0, r_s = 0;
-  // Global loss sums when the episode started (the episode's mean is the difference).
-  double critic_sum0 = 0, actor_sum0 = 0, q_sum0 = 0;
-  std::int64_t critic_n0 = 0, actor_n0 = 0;
-};
-
-}  // namespace
-
-namespace {
-
-/// What the run's data are, as a checkpoint records them: the FNV-1a hash of every leader
-/// profile (id, source, τ, speeds) the run trains and validates on, and their count.
-std::string LeaderDataFingerprint(const LeaderPool& pool) {
-  std::string bytes;
-  for (const LeaderProfile& p : pool.profiles) {
-    bytes += std::to_string(p.id) + "|" + p.source + "|";
-    bytes.append(reinterpret_cast<const char*>(&p.tau), sizeof p.tau);
-    bytes.append(reinterpret_cast<const char*>(p.speed.data()), p.speed.size() * sizeof(double));
-  }
-  char text[96];
-  std::snprintf(text, sizeof text, "leader profiles %d, fnv1a64 %016llx", pool.size(),
-                static_cast<unsigned long long>(Fnv1a64(bytes)));
-  return text;
-}
-
 }  // namespace
 
 int TrainResult::ExitCode() const {
@@ -87,9 +61,11 @@ int TrainResult::ExitCode() const {
   return 0;
 }
 
-struct Trainer::State {
+/// The loop's counters (TrainingCounters, checkpointed) and the parts it drives.
+struct Trainer::State : TrainingCounters {
   ExperimentConfig config;
   TrainerOptions options;
+  TrainSessionLimits limits;  // of the session that Run is in
   std::optional<RunDirectory> run;
   std::unique_ptr<CheckpointStore> store;
   std::unique_ptr<MetricsLog> metrics;
@@ -101,22 +77,12 @@ struct Trainer::State {
   std::unique_ptr<Td3Agent> agent;
   std::unique_ptr<ClosedLoopStep> loop;  // certify (rmpc_rl) → step → tally
   std::unique_ptr<ValidationTracker> validation;  // train.validation (nullptr: off)
-  std::mt19937_64 rng;  // exploration noise
 
   int E = 1, obs_dim = 5;
   bool certify = true, store_safe_action = false;
   double action_max = 3.0;
 
-  // Run counters (checkpointed).
-  std::int64_t episodes_started = 0, episodes_done = 0, transitions = 0, updates = 0, vec_steps = 0;
-  std::int64_t last_checkpoint_episodes = 0;
-  double wall_offset = 0.0;
-  double critic_sum = 0, actor_sum = 0, q_sum = 0;
-  std::int64_t critic_n = 0, actor_n = 0;
-  std::vector<std::uint8_t> active;
-  std::vector<std::int64_t> exploration_index;
-  std::vector<EnvAccumulator> acc;
-  std::vector<StepTally> tallies;  // per env: the steps of its episode so far
+  double wall_offset = 0.0;  // the run's wall time before this session
 
   // Buffers reused by every step (no allocation in the loop).
   std::vector<float> obs, actions_f, next_obs_f;
@@ -129,9 +95,7 @@ struct Trainer::State {
   void Build();
   void StartFresh();
   void Restore(const Checkpoint& checkpoint);
-  Checkpoint Snapshot() const;
-  std::string TrainerBytes() const;
-  void LoadTrainerBytes(const std::string& bytes);
+  TrainingParts Parts();
   std::string WriteCheckpoint(TrainTimeSplit* time);
   void StartEpisode(int env);
   void FinishEpisode(int env, const EpisodeSummary& summary);
@@ -314,103 +278,17 @@ void Trainer::State::FinishEpisode(int env, const EpisodeSummary& s) {
   ++episodes_done;
 }
 
-std::string Trainer::State::TrainerBytes() const {
-  namespace io = binary_io;
-  std::ostringstream w;
-  io::WriteEngine(w, rng);
-  for (std::int64_t v : {episodes_started, episodes_done, transitions, updates, vec_steps, last_checkpoint_episodes,
-                         critic_n, actor_n}) {
-    io::Write<std::int64_t>(w, v);
-  }
-  for (double v : {critic_sum, actor_sum, q_sum}) io::Write<double>(w, v);
-  io::Write<double>(w, WallTime());
-  io::Write<std::int32_t>(w, E);
-  io::WriteVector(w, active);
-  io::WriteVector(w, exploration_index);
-  io::WriteVector(w, acc);
-  for (const StepTally& t : tallies) t.Save(w);
-  return w.str();
-}
-
-void Trainer::State::LoadTrainerBytes(const std::string& bytes) {
-  namespace io = binary_io;
-  constexpr const char* kSection = "checkpoint section 'trainer'";
-  std::istringstream r(bytes);
-  io::ReadEngine(r, &rng, kSection);
-  for (std::int64_t* v : {&episodes_started, &episodes_done, &transitions, &updates, &vec_steps,
-                          &last_checkpoint_episodes, &critic_n, &actor_n}) {
-    *v = io::Read<std::int64_t>(r, kSection);
-  }
-  for (double* v : {&critic_sum, &actor_sum, &q_sum}) *v = io::Read<double>(r, kSection);
-  wall_offset = io::Read<double>(r, kSection);
-  if (io::Read<std::int32_t>(r, kSection) != E) {
-    throw std::runtime_error("checkpoint was written with a different train.num_envs");
-  }
-  io::ReadVector(r, &active, kSection);
-  io::ReadVector(r, &exploration_index, kSection);
-  io::ReadVector(r, &acc, kSection);
-  tallies.assign(E, StepTally{});
-  for (StepTally& t : tallies) t.Load(r, kSection);
-  if (active.size() != static_cast<std::size_t>(E) || exploration_index.size() != active.size() ||
-      acc.size() != active.size() || !io::AtEnd(r)) {
-    throw std::runtime_error("checkpoint section 'trainer' is inconsistent");
-  }
-}
-
-Checkpoint Trainer::State::Snapshot() const {
-  Checkpoint c;
-  c.config_hash = config_hash;
-  c.episode = episodes_done;
-  std::ostringstream agent_bytes, world_bytes;
-  agent->Save(agent_bytes);
-  world->Save(world_bytes);
-  c.Put("agent", agent_bytes.str());
-  c.Put("world", world_bytes.str());
-  if (loop->certifies()) {
-    std::ostringstream cert_bytes;
-    loop->Save(cert_bytes);
-    c.Put("certifier", cert_bytes.str());
-  }
-  c.Put("trainer", TrainerBytes());
-  c.Put("data", LeaderDataFingerprint(*pool));
-  if (validation) c.Put("validation", validation->Bytes());
-  c.Put("metrics", metrics->text());
-  c.Put("fallbacks", events->text());
-  return c;
+TrainingParts Trainer::State::Parts() {
+  return {agent.get(), world.get(), loop.get(), validation.get(), metrics.get(), events.get(),
+          this, pool.get(), E};
 }
 
 void Trainer::State::Restore(const Checkpoint& c) {
-  // The data must be those the run was trained on (checkpoints before this check have none).
-  if (c.Has("data") && c.Get("data") != LeaderDataFingerprint(*pool) && !options.allow_changed_data) {
-    throw std::runtime_error("cannot resume " + options.run_dir.string() + ": its leader data changed since the checkpoint (" +
-                             c.Get("data") + " then, " + LeaderDataFingerprint(*pool) + " now, from data_dir '" +
-                             ResolveDataDir(config) + "'); restore the files or point --data-dir at the originals, "
-                             "or pass --allow-changed-data to continue on the new data");
-  }
-  {
-    std::istringstream in(c.Get("agent"));
-    agent->Load(in);
-  }
-  {
-    std::istringstream in(c.Get("world"));
-    world->Load(in);
-  }
-  if (loop->certifies()) {
-    std::istringstream in(c.Get("certifier"));
-    loop->Load(in);
-  }
-  LoadTrainerBytes(c.Get("trainer"));
-  if (validation) validation->LoadBytes(c.Get("validation"), *agent);
-  metrics->Restore(c.Get("metrics"));
-  events->Restore(c.Get("fallbacks"));
-  if (metrics->rows() != episodes_done) {
-    throw std::runtime_error("checkpoint is inconsistent: " + std::to_string(metrics->rows()) +
-                             " metrics rows for " + std::to_string(episodes_done) + " finished episodes");
-  }
+  wall_offset = RestoreTraining(c, Parts(), {options.run_dir, ResolveDataDir(config), options.allow_changed_data});
 }
 
 std::string Trainer::State::WriteCheckpoint(TrainTimeSplit* time) {
-  if (!options.write_checkpoints) return {};
+  if (!limits.write_checkpoints) return {};
   // Never replace finite checkpoints by a diverged state (the store prunes the oldest).
   if (!agent->ParametersFinite()) {
     Diverged("a network parameter is not finite");
@@ -420,7 +298,7 @@ std::string Trainer::State::WriteCheckpoint(TrainTimeSplit* time) {
   last_checkpoint_episodes = episodes_done;
   // A checkpoint holds a copy of the agent, its replay buffer included.
   const auto path = AllocatingFor("a checkpoint (it holds the agent)", AgentSizes(config.td3, obs_dim),
-                                  [&] { return store->Write(Snapshot()); });
+                                  [&] { return store->Write(SnapshotTraining(Parts(), config_hash, WallTime())); });
   if (time) time->checkpoint += Seconds(t0, Clock::now());
   return path.string();
 }
@@ -448,10 +326,7 @@ Trainer::Trainer(const ExperimentConfig& config, const TrainerOptions& options)
   s.config_hash = s.run->ConfigFileHash();
   s.store = std::make_unique<CheckpointStore>(s.run->checkpoints_dir(), s.config.train.checkpoint.keep);
   s.metrics = std::make_unique<MetricsLog>(s.run->metrics_path(), EpisodeRecord::Columns());
-  s.events = std::make_unique<MetricsLog>(
-      s.run->root() / "fallbacks.csv",
-      std::vector<std::string>{"exploration_index", "env", "k", "status", "qp", "plan_age", "x1", "x2", "u_rl",
-                               "u_safe", "x1_next", "x2_next", "violation", "tube_flag"});
+  s.events = std::make_unique<MetricsLog>(s.run->root() / "fallbacks.csv", FallbackEvent::Columns());
   if (s.config.train.validation.enabled()) {
     const ValidationConfig& vc = s.config.train.validation;
     LeaderPoolPtr pool = s.pool;
@@ -491,8 +366,9 @@ void Trainer::ExportPolicy(const std::filesystem::path& path) const {
   ExportTrainedPolicy(*s_->agent, s_->config, path);
 }
 
-TrainResult Trainer::Run() {
+TrainResult Trainer::Run(const TrainSessionLimits& limits) {
   State& s = *s_;
+  s.limits = limits;
   TrainResult result;
   s.session_start = Clock::now();
   const auto& td3 = s.config.td3;
@@ -534,13 +410,13 @@ TrainResult Trainer::Run() {
   };
 
   while (s.episodes_done < total) {
-    if (s.options.abort_after_steps >= 0 && result.session_steps >= s.options.abort_after_steps) {
+    if (limits.abort_after_steps >= 0 && result.session_steps >= limits.abort_after_steps) {
       return finish_result(TrainResult::Outcome::kAborted);
     }
-    if (s.options.max_steps >= 0 && result.session_steps >= s.options.max_steps) {
+    if (limits.max_steps >= 0 && result.session_steps >= limits.max_steps) {
       return finish_result(TrainResult::Outcome::kStopped);
     }
-    if (StopRequested() || (s.options.stop_after_steps >= 0 && result.session_steps >= s.options.stop_after_steps)) {
+    if (StopRequested() || (limits.stop_after_steps >= 0 && result.session_steps >= limits.stop_after_steps)) {
       result.stop_signal = StopSignalNumber();
       s.JoinUpdate();
       result.last_checkpoint = s.WriteCheckpoint(&result.time);
@@ -588,14 +464,18 @@ TrainResult Trainer::Run() {
       const StepRecord& step = s.loop->record(e);
       const bool violation = step.Violation();
       if (!IsFallback(step.status) && !violation) continue;
-      // fallbacks.csv: every fallback or violating step (status, qp −1: not certified).
-      const CertifiedAction& c = s.loop->certified(e);
-      const bool certified = s.loop->certifies();
-      s.events->Append({static_cast<double>(s.exploration_index[e]), static_cast<double>(e),
-                        static_cast<double>(info.k), certified ? static_cast<double>(c.status) : -1.0,
-                        certified ? static_cast<double>(c.qp) : -1.0, certified ? static_cast<double>(c.plan_age) : 0.0,
-                        info.x_before(0), info.x_before(1), step.u_L, step.u_s, info.x_after(0), info.x_after(1),
-                        violation ? 1.0 : 0.0, step.TubeFlag() ? 1.0 : 0.0});
+      FallbackEvent event;  // fallbacks.csv: every fallback or violating step
+      event.exploration_index = s.exploration_index[e];
+      event.env = e;
+      event.k = info.k;
+      if (s.loop->certifies()) event.certification = s.loop->certified(e);
+      event.x = info.x_before;
+      event.u_rl = step.u_L;
+      event.u_safe = step.u_s;
+      event.x_next = info.x_after;
+      event.violation = violation;
+      event.tube_flag = step.TubeFlag();
+      s.events->Append(event.Values());
     }
     for (std::size_t i = 0; i < batch.next_observation.size(); ++i) {
       s.next_obs_f[i] = static_cast<float>(batch.next_observation[i]);

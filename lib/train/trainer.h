@@ -23,24 +23,28 @@ struct TrainerOptions {
   bool live_progress = false;     ///< redraw in place (a terminal) instead of periodic lines
   double progress_interval_s = 30.0;  ///< seconds between plain progress lines
   bool export_policy = true;      ///< write RUN_DIR/policy.pt at the end
-  /// Test hook: Run returns kAborted after this many vectorised steps of this session,
-  /// writing nothing more (what SIGKILL leaves behind). −1: off.
-  std::int64_t abort_after_steps = -1;
-  /// Test hook: behave as if SIGINT arrived after this many vectorised steps of this session
-  /// (checkpoint, kStopped with stop_signal 0). −1: off.
-  std::int64_t stop_after_steps = -1;
-  /// Benchmark hook: stop (kStopped, no checkpoint) after this many vectorised steps. −1: off.
-  std::int64_t max_steps = -1;
-  /// false: no checkpoint is ever written (benchmarks).
-  bool write_checkpoints = true;
   /// Runs a step's last TD3 update on a second thread during the next step's acting,
   /// certification and world step whenever the loop allows it: the update is critic-only
   /// (the actor that acts next is the same either way) and no episode ends in the step. The
   /// run is bitwise the one without overlap (the paper's loop); only a divergence in that
-  /// update is reported one step later. Off by default: on the quiet 2-core machine it was
-  /// slower (2438 against 3279 certified transitions/s, train_pipeline_benchmark E = 1): the
-  /// handover costs more than the ~30 µs of acting and certifying it hides.
+  /// update is reported one step later. Off by default: measured slower on 2 cores
+  /// (TRAINING.md, "Speed"; train_pipeline_benchmark).
   bool overlap_learning = false;
+};
+
+/// Where one session of Run ends early, for tests (a kill or a stop at a chosen step) and
+/// benchmarks (a fixed number of steps, no checkpoint). The defaults end nothing early.
+struct TrainSessionLimits {
+  /// Run returns kAborted after this many vectorised steps of this session, writing nothing
+  /// more (what SIGKILL leaves behind). −1: off.
+  std::int64_t abort_after_steps = -1;
+  /// Behave as if SIGINT arrived after this many vectorised steps of this session
+  /// (checkpoint, kStopped with stop_signal 0). −1: off.
+  std::int64_t stop_after_steps = -1;
+  /// Stop (kStopped, no checkpoint) after this many vectorised steps of this session. −1: off.
+  std::int64_t max_steps = -1;
+  /// false: no checkpoint is written.
+  bool write_checkpoints = true;
 };
 
 /// Wall time of the phases of the loop, seconds (this session).
@@ -119,9 +123,10 @@ class Trainer {
   Trainer(const Trainer&) = delete;
   Trainer& operator=(const Trainer&) = delete;
 
-  /// Trains until train.episodes are finished (or a stop). Writes the final checkpoint and,
-  /// when finished, policy.pt (the final actor; best_policy.pt is the best validated one).
-  TrainResult Run();
+  /// Trains until train.episodes are finished (or a stop, or one of `limits`). Writes the
+  /// final checkpoint and, when finished, policy.pt (the final actor; best_policy.pt is the
+  /// best validated one).
+  TrainResult Run(const TrainSessionLimits& limits = {});
 
   const ExperimentConfig& config() const;
   /// Episodes finished so far (after construction: those restored from the checkpoint).

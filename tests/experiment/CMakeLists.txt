@@ -6,6 +6,7 @@ ecodrive_add_test(experiment_tests
     run_directory_test.cc
     steady_state_energy_test.cc
     trainer_test.cc
+    training_parts_test.cc
     validation_test.cc
   LIBS ecodrive_sweep ecodrive_train ecodrive_evaluate ecodrive_run)
 # The real `ecodrive train` process killed and resumed (needs the binary).

@@ -55,10 +55,10 @@ RunOutput Uninterrupted(const ExperimentConfig& c, const fs::path& dir) {
 /// Kills (abort: nothing written after the last checkpoint) after `steps`, then resumes.
 RunOutput KilledAndResumed(const ExperimentConfig& c, const fs::path& dir, std::int64_t steps) {
   {
-    TrainerOptions o = Options(dir);
-    o.abort_after_steps = steps;
-    Trainer t(c, o);
-    EXPECT_EQ(t.Run().outcome, TrainResult::Outcome::kAborted);
+    TrainSessionLimits limits;
+    limits.abort_after_steps = steps;
+    Trainer t(c, Options(dir));
+    EXPECT_EQ(t.Run(limits).outcome, TrainResult::Outcome::kAborted);
   }
   Trainer resumed(ExperimentConfig{}, Options(dir, /*resume=*/true));
   EXPECT_EQ(resumed.config().train.episodes, c.train.episodes);  // read from config.yaml
@@ -128,10 +128,10 @@ TEST_F(CertifiedResume, GracefulStopWritesACheckpointAndResumesExactly) {
   const fs::path b = TempRun("stop");
   const RunOutput& ref = ref_;
   {
-    TrainerOptions o = Options(b);
-    o.stop_after_steps = 33;  // mid-episode: the checkpoint holds a running episode
-    Trainer t(c, o);
-    const TrainResult r = t.Run();
+    TrainSessionLimits limits;
+    limits.stop_after_steps = 33;  // mid-episode: the checkpoint holds a running episode
+    Trainer t(c, Options(b));
+    const TrainResult r = t.Run(limits);
     EXPECT_EQ(r.outcome, TrainResult::Outcome::kStopped);
     EXPECT_EQ(r.ExitCode(), 0);  // programmatic stop; a SIGINT gives 130
     EXPECT_FALSE(r.last_checkpoint.empty());
@@ -149,9 +149,9 @@ TEST_F(CertifiedResume, CorruptNewestCheckpointFallsBackAndStillMatches) {
   const fs::path b = TempRun("corrupt");
   const RunOutput& ref = ref_;
   {
-    TrainerOptions o = Options(b);
-    o.abort_after_steps = 45;  // checkpoints at 2 and 4 episodes exist
-    Trainer(c, o).Run();
+    TrainSessionLimits limits;
+    limits.abort_after_steps = 45;  // checkpoints at 2 and 4 episodes exist
+    Trainer(c, Options(b)).Run(limits);
   }
   const fs::path newest = b / "checkpoints" / "ckpt-00000004.bin";
   ASSERT_TRUE(fs::exists(newest));
@@ -333,9 +333,9 @@ TEST(Trainer, ResumeOnChangedLeaderDataIsRefusedUnlessAllowed) {
   c.world.leader.source = "drive_cycle";
   c.world.leader.file = "drive_cycles/cycle.csv";
   {
-    TrainerOptions o = Options(run);
-    o.abort_after_steps = 45;  // checkpoints at 2 and 4 episodes
-    Trainer(c, o).Run();
+    TrainSessionLimits limits;
+    limits.abort_after_steps = 45;  // checkpoints at 2 and 4 episodes
+    Trainer(c, Options(run)).Run(limits);
   }
   ExperimentConfig resume_with;  // only data_dir is taken on resume
   resume_with.data_dir = data.string();
@@ -355,9 +355,9 @@ TEST(Trainer, ResumeOnChangedLeaderDataIsRefusedUnlessAllowed) {
   fs::remove_all(run);
   write_cycle(1.0);
   {
-    TrainerOptions o = Options(run);
-    o.abort_after_steps = 45;
-    Trainer(c, o).Run();
+    TrainSessionLimits limits;
+    limits.abort_after_steps = 45;
+    Trainer(c, Options(run)).Run(limits);
   }
   EXPECT_EQ(Trainer(resume_with, Options(run, true)).Run().outcome, TrainResult::Outcome::kFinished);
   fs::remove_all(run);

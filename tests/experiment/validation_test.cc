@@ -191,9 +191,9 @@ TEST(TrainingValidation, LeavesTrainingUnchangedAndResumesExactly) {
 
   // Killed after the second checkpoint, mid-episode, then resumed: same log, same best.
   {
-    TrainerOptions o = Options(k);
-    o.abort_after_steps = 47;
-    Trainer(with, o).Run();
+    TrainSessionLimits limits;
+    limits.abort_after_steps = 47;
+    Trainer(with, Options(k)).Run(limits);
   }
   {
     Trainer t(ExperimentConfig{}, Options(k, true));
