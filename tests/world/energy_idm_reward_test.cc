@@ -97,6 +97,22 @@ TEST(Reward, EfficiencyBranches) {
   EXPECT_DOUBLE_EQ(EfficiencyReward(c, 5.0, 0.0), -0.2);            // stopped: TG = ∞
 }
 
+TEST(Reward, EfficiencyHingeIsTheGapBeyondTheReferenceGap) {
+  RewardConfig c;
+  c.efficiency = "hinge";
+  c.alpha_t = 1.0 / 50.0;
+  c.time_gap_threshold = 1.2;
+  c.hinge_standstill_gap = 3.0;
+  // Reference gap at 10 m/s: 3 + 1.2 * 10 = 15 m.
+  EXPECT_DOUBLE_EQ(EfficiencyReward(c, 20.0, 10.0), -5.0 / 50.0);  // 5 m beyond it
+  EXPECT_DOUBLE_EQ(EfficiencyReward(c, 15.0, 10.0), 0.0);          // at it
+  EXPECT_DOUBLE_EQ(EfficiencyReward(c, 8.0, 10.0), 0.0);           // closer: no term
+  EXPECT_DOUBLE_EQ(EfficiencyReward(c, 7.0, 0.0), -4.0 / 50.0);    // stopped: 4 m beyond 3 m
+  EXPECT_DOUBLE_EQ(EfficiencyReward(c, 7.0, -0.5), -4.0 / 50.0);   // a negative speed counts as 0
+  // Continuous at the reference gap, unlike the cliff: 1 mm beyond costs α_t · 1 mm.
+  EXPECT_NEAR(EfficiencyReward(c, 15.001, 10.0), -0.001 / 50.0, 1e-15);
+}
+
 TEST(Reward, SafetyBranchesAndTtcNearZero) {
   const RewardConfig c;  // threshold 4 s, floor 0.01 s
   EXPECT_DOUBLE_EQ(SafetyReward(c, 10.0, 10.0, 8.0), 0.0);            // opening
