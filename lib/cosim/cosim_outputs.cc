@@ -81,13 +81,14 @@ void WriteCutInTracesCsv(const std::vector<CosimRunResult>& runs, const std::str
 
 void WriteTrafficCsv(const std::vector<CosimRunResult>& runs, const std::string& path) {
   std::string o = "run,controller,steps,inserted,arrived,cavs,max_vehicles,max_cavs,throughput_veh_h,"
-                  "mean_speed_m_s,collisions,teleports\n";
+                  "mean_speed_m_s,collisions,teleports,fleet_kj_per_km,human_kj_per_km\n";
   for (const auto& r : runs) {
     const TrafficStats& t = r.traffic;
     o += Row<std::string>({r.spec.label, r.spec.factory, std::to_string(t.steps), std::to_string(t.inserted),
                            std::to_string(t.arrived), std::to_string(t.cavs), std::to_string(t.max_vehicles),
                            std::to_string(t.max_cavs), Num(t.throughput_veh_h), Num(t.mean_speed),
-                           std::to_string(t.collisions), std::to_string(t.teleports)});
+                           std::to_string(t.collisions), std::to_string(t.teleports), Num(t.fleet.KjPerKm()),
+                           Num(t.humans.KjPerKm())});
   }
   WriteFileAtomically(path, o);
 }
@@ -114,8 +115,8 @@ std::string SummaryMarkdown(const std::vector<CosimRunResult>& runs, const Exper
     << " s.\n\n";
   o << "| controller | CAVs | completed | collisions | hit from behind | cut-ins | cut-ins -> backup | cut-ins "
        "unsavable | savable lost | min gap m | min TTC s | violations (certified, w in W) | steps outside X | fallbacks | backup brakes | "
-       "interventions | tube flags | CAV kJ/km | follower kJ/km | throughput veh/h | mean speed m/s |\n";
-  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "interventions | tube flags | CAV kJ/km | follower kJ/km | throughput veh/h | mean speed m/s | fleet kJ/km |\n";
+  o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : runs) {
     // Totals of the integer and boolean columns of cases.csv, by column name.
     std::map<std::string, int> total;
@@ -143,7 +144,8 @@ std::string SummaryMarkdown(const std::vector<CosimRunResult>& runs, const Exper
     for (const char* name : {"steps_outside_X", "fallbacks", "backup_brakes", "interventions", "tube_flags"})
       o << " | " << total[name];
     o << " | " << Fixed(Mean(cav_e), 1) << " | " << Fixed(Mean(fol_e), 1) << " | "
-      << Fixed(r.traffic.throughput_veh_h, 0) << " | " << Fixed(r.traffic.mean_speed, 2) << " |\n";
+      << Fixed(r.traffic.throughput_veh_h, 0) << " | " << Fixed(r.traffic.mean_speed, 2) << " | "
+      << Fixed(r.traffic.fleet.KjPerKm(), 1) << " |\n";
   }
   o << "\nTraffic per run (traffic.csv): vehicles inserted, arrived, largest number at once:";
   for (const auto& r : runs)

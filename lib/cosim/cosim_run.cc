@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "lib/config/config_error.h"
+#include "lib/cosim/fleet_energy.h"
 #include "lib/cosim/ring_traffic.h"
 #include "lib/cosim/scenario_files.h"
 #include "lib/cosim/sumo_simulation.h"
@@ -126,6 +127,7 @@ CosimRunResult RunCosimulation(const ExperimentConfig& config, const CosimContro
   bool cut_in_done = false, cutter_released = false;
   double speed_sum = 0.0;
   long vehicle_steps = 0;
+  FleetEnergy fleet(ctx.energy, tau), humans(ctx.energy, tau);
   TrafficStats& tr = result.traffic;
   LeaderRecorder recorder(tau, c.record_leaders_min_s);
 
@@ -221,7 +223,12 @@ CosimRunResult RunCosimulation(const ExperimentConfig& config, const CosimContro
     const auto vehicles = sim.Vehicles();
     tr.max_vehicles = std::max(tr.max_vehicles, static_cast<int>(vehicles.size()));
     tr.max_cavs = std::max(tr.max_cavs, static_cast<int>(agents.size()));
-    for (const auto& id : vehicles) speed_sum += sim.Speed(id);
+    for (const auto& id : vehicles) {
+      const double v = sim.Speed(id), odometer = sim.Odometer(id);
+      speed_sum += v;
+      fleet.Record(id, v, odometer);
+      if (!agents.count(id)) humans.Record(id, v, odometer);
+    }
     vehicle_steps += static_cast<long>(vehicles.size());
     if (ring) ring->Record(t);
   }
@@ -238,6 +245,8 @@ CosimRunResult RunCosimulation(const ExperimentConfig& config, const CosimContro
   tr.throughput_veh_h = tr.arrived / (tr.simulated_s / 3600.0);
   tr.mean_speed = vehicle_steps > 0 ? speed_sum / static_cast<double>(vehicle_steps) : 0.0;
   tr.collisions = static_cast<int>(colliding_pairs.size());
+  tr.fleet = fleet.Total();
+  tr.humans = humans.Total();
 
   int event_index = event_offset;
   for (const auto& id : departure_order) {

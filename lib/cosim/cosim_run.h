@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "lib/config/experiment_config.h"
+#include "lib/world/energy.h"
 #include "lib/control/controller_spec.h"
 #include "lib/cosim/cav_agent.h"
 #include "lib/cosim/leader_recording.h"
@@ -35,6 +36,8 @@ struct TrafficStats {
   double mean_speed = 0.0;             ///< over vehicle-steps, m/s
   int collisions = 0;                  ///< distinct colliding pairs (any vehicles)
   int teleports = 0;                   ///< (teleports are off: jams never teleport)
+  /// Every vehicle through the EV model (FleetEnergy), and the humans alone (issue 24 item 4).
+  EnergyAccount fleet, humans;
 };
 
 /// One row of cut_in_traces.csv: a CAV step within the window around a cut-in.

@@ -139,6 +139,27 @@ TEST(Cosim, CertifiedControllerSafetyCountsInTraffic) {
   for (const auto& e : r.events) EXPECT_FALSE(e.status.empty()) << e.cav << " " << e.kind << " at " << e.t_s;
 }
 
+// Fleet energy: every vehicle through the EV model. The CAVs' part, accounted vehicle by
+// vehicle by FleetEnergy from SUMO's speeds and odometers, equals what each CAV's agent
+// accounted from its own applied inputs: fleet = humans + Σ CAV cases.
+TEST(Cosim, FleetEnergyIsTheHumansPlusEachCavsOwnAccount) {
+  const ExperimentConfig config =
+      LoadExperimentConfig(kConfigs + "sumo_quick.yaml", {"cosim.duration_s=150", "cosim.controllers=[idm]"});
+  const CosimRunResult r = RunOne(config, "idm", FreshDir("fleet"));
+  ASSERT_GE(r.cases.size(), 5u);
+  double cav_J = 0.0, cav_m = 0.0;
+  for (const auto& c : r.cases) {
+    cav_J += c.cav_energy_J;
+    cav_m += c.distance_m;
+  }
+  const EnergyAccount& fleet = r.traffic.fleet;
+  const EnergyAccount& humans = r.traffic.humans;
+  EXPECT_GT(humans.distance_m, cav_m);  // 20 % CAVs: the humans drive most of it
+  EXPECT_NEAR(fleet.distance_m, humans.distance_m + cav_m, 1e-6 * fleet.distance_m);
+  EXPECT_NEAR(fleet.energy_J, humans.energy_J + cav_J, 1e-6 * std::abs(fleet.energy_J));
+  EXPECT_NEAR(fleet.KjPerKm(), fleet.energy_J / fleet.distance_m, 1e-12);
+}
+
 // mpc.brake_savable in SUMO's traffic: behind the same leader a certified CAV never goes
 // from a brake-savable state to one that is not (the agent checks it on SUMO's own gaps and
 // speeds, independently of the certifier), and collides only after a cut-in that left a state
