@@ -180,13 +180,15 @@ struct RewardConfig {
   double energy_clip = 1.0;
   /// Shape of r_t. "cliff" (the paper, SPEC §7): −α_t s_pc once TG = s_pc / v_c reaches
   /// time_gap_threshold, else 0; a policy then rides just under the threshold, where one more
-  /// metre of gap costs α_t s_pc at once (results/eval_pool_s4). "hinge": −α_t times the gap
-  /// beyond a reference gap, max(0, s_pc − (hinge_standstill_gap + time_gap_threshold v_c)):
-  /// continuous, so a smoothing buffer costs in proportion to its size and the reference gap
-  /// can be a human driver's (the IDM equilibrium s0 + T v).
+  /// metre of gap costs α_t s_pc at once (results/eval_pool_s4). "hinge": a penalty on the
+  /// excess e = max(0, s_pc − (hinge_standstill_gap + time_gap_threshold v_c)) over a reference
+  /// gap (e.g. a human driver's IDM equilibrium s0 + T v), r_t = −α_t e − α_t2 e²: continuous,
+  /// small for the few metres a smoothing buffer needs, steep far behind (with γ = 0.9 a
+  /// linear term alone is too weak a reason to catch up: measured, the policy fell back).
   std::string efficiency = "cliff";
   double time_gap_threshold = 2.5;   ///< TG above which r_t applies (hinge: the reference T), s
   double hinge_standstill_gap = 3.0;  ///< the hinge's reference gap at v_c = 0, m
+  double alpha_t2 = 0.0;              ///< the hinge's quadratic weight, 1/m²
   double ttc_threshold = 4.0;        ///< TTC below which r_s applies, s
   double ttc_floor = 0.01;           ///< TTC is clamped to at least this, s
   double collision_penalty = -500.0;  ///< unfiltered RL: reward of a collision step
@@ -200,6 +202,7 @@ struct RewardConfig {
     v.Choice("efficiency", efficiency, {"cliff", "hinge"});
     v.Field("time_gap_threshold", time_gap_threshold, Positive());
     v.Field("hinge_standstill_gap", hinge_standstill_gap, NonNegative());
+    v.Field("alpha_t2", alpha_t2, NonNegative());
     v.Field("ttc_threshold", ttc_threshold, Positive());
     v.Field("ttc_floor", ttc_floor, Positive());
     v.Field("collision_penalty", collision_penalty, AtMost(0.0));

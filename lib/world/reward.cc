@@ -14,7 +14,7 @@ double EnergyReward(double alpha, double power_W, double tau, double clip) {
 double EfficiencyReward(const RewardConfig& c, double gap_pc, double v_c) {
   if (c.efficiency == "hinge") {
     const double beyond = gap_pc - (c.hinge_standstill_gap + c.time_gap_threshold * std::max(v_c, 0.0));
-    return beyond > 0.0 ? -c.alpha_t * beyond : 0.0;
+    return beyond > 0.0 ? -(c.alpha_t + c.alpha_t2 * beyond) * beyond : 0.0;
   }
   const bool large_gap = v_c > 0.0 ? gap_pc / v_c >= c.time_gap_threshold : gap_pc > 0.0;
   return large_gap ? -c.alpha_t * gap_pc : 0.0;

@@ -20,7 +20,7 @@ double EnergyReward(double alpha, double power_W, double tau, double clip = 1.0)
 
 /// Cliff (the paper): r_t = −α_t s_pc if TG = s_pc / v_c ≥ threshold, else 0. A stopped CAV
 /// (v_c ≤ 0) has an infinite time gap, so r_t applies whenever s_pc > 0 there.
-/// Hinge: r_t = −α_t max(0, s_pc − (hinge_standstill_gap + threshold max(v_c, 0))).
+/// Hinge: r_t = −α_t e − α_t2 e², e = max(0, s_pc − (hinge_standstill_gap + threshold max(v_c, 0))).
 double EfficiencyReward(const RewardConfig& config, double gap_pc, double v_c);
 
 /// Time to collision −s_pc / (v_p − v_c) for v_p < v_c (+∞ otherwise), clamped to at

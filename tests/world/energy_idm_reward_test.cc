@@ -111,6 +111,10 @@ TEST(Reward, EfficiencyHingeIsTheGapBeyondTheReferenceGap) {
   EXPECT_DOUBLE_EQ(EfficiencyReward(c, 7.0, -0.5), -4.0 / 50.0);   // a negative speed counts as 0
   // Continuous at the reference gap, unlike the cliff: 1 mm beyond costs α_t · 1 mm.
   EXPECT_NEAR(EfficiencyReward(c, 15.001, 10.0), -0.001 / 50.0, 1e-15);
+  // The quadratic term: 5 m beyond at α_t2 = 0.002 adds 0.002 · 25.
+  c.alpha_t2 = 0.002;
+  EXPECT_DOUBLE_EQ(EfficiencyReward(c, 20.0, 10.0), -5.0 / 50.0 - 0.05);
+  EXPECT_DOUBLE_EQ(EfficiencyReward(c, 14.0, 10.0), 0.0);
 }
 
 TEST(Reward, SafetyBranchesAndTtcNearZero) {

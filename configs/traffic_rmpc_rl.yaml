@@ -1,0 +1,99 @@
+# RMPC-certified TD3 for traffic (issue 24 item 1): the CAV should use less energy than the
+# human it replaces (idm_c single-lane, idm in SUMO) at the human's traffic efficiency, behind
+# leaders it cannot see ahead of.
+# What differs from configs/pool_rmpc_rl.yaml, and why:
+#   - world.reward.efficiency hinge: r_t charges the excess e = max(0, s_pc − (3 m + 1.2 s · v_c)),
+#     the gap beyond a human driver's (the IDM equilibrium s0 + T v of world.idm at T = 1.2 s, with the
+#     certifier's d0 = 3 m as s0). The paper's cliff at TG 2.5 s made the pool policies ride at
+#     TG ≈ 2.1–2.5 s, 0.4–1 s behind idm_c (results/eval_oracle_free), i.e. bought energy with
+#     gap; the hinge charges every metre beyond the human's gap and nothing below it, so a
+#     smoothing buffer is allowed but paid for. r_t = −α_t e − α_t2 e² with α_t = 0.01 per m and
+#     α_t2 = 0.002 per m² and step: 5 m beyond the reference costs 0.1 per step, what 6 kW of
+#     motor power costs (α_c = 1/30000 per J, τ = 0.5 s); 20 m beyond costs 1.0 (60 kW). A linear
+#     hinge alone (α_t = 1/50) was measured too weak a reason to catch up under γ = 0.9: the policy
+#     fell hundreds of metres behind in training (runs of this session, seed 1, killed at 67 %).
+#   - leaders include highway speeds: synthetic leaders up to 30 m/s (the SUMO highway's
+#     humans drive 20–30 m/s; the NGSIM events are congested, 8 m/s on average).
+#   - the certifier and predictor are those a car can run and that the SUMO and drive-cycle
+#     evaluations use: the default safe formulation (brake-savable invariant, speed-limit row),
+#     world.disturbance.predictor constant_speed, mpc.objective min_intervention.
+# Selection on the NGSIM VALIDATION split only (event_id mod 5 == 3); the test events, NYCC,
+# US06, the platoons and the SUMO evaluation seeds 1-3 are never used in training or selection.
+#   ecodrive train configs/traffic_rmpc_rl.yaml --out runs/traffic_rmpc_rl_s1   (--set seed=2 ...)
+name: traffic_rmpc_rl
+seed: 1
+world:
+  scenario: C
+  episode_steps: 300
+  disturbance:
+    predictor: constant_speed
+  reward:
+    energy_clip: 10.0
+    efficiency: hinge
+    alpha_t: 0.01
+    alpha_t2: 0.002
+    time_gap_threshold: 1.2
+    hinge_standstill_gap: 3.0
+  leader:
+    source: pool
+    pool_files:
+      - ngsim_i80_events/events.csv
+      - drive_cycles/udds.csv
+      - drive_cycles/hwfet.csv
+      - drive_cycles/la92.csv
+    split:
+      modulus: 5
+      residues: [0, 1, 2]
+    pool_synthetic: 12
+    synthetic:
+      duration: 300.0
+      initial_speed: 15.0
+      max_speed: 30.0
+    stitch_blend: 5.0
+    window_start: 0.0
+    window_length: 150.0
+mpc:
+  horizon: 50
+  threads: 1
+  r_l: 50.0
+  objective: min_intervention
+  intervention_regularizer: 1.0e-3
+td3:
+  replay_capacity: 20000
+  gamma: 0.9
+  batch_size: 16
+  actor_lr: 1.0e-5
+  critic_lr: 2.0e-5
+  target_rate: 0.005
+  policy_delay: 2
+  exploration_initial: 1.0
+  exploration_decay: 0.9992
+  target_noise: 0.1
+  target_noise_clip: 0.1
+train:
+  algorithm: rmpc_rl
+  episodes: 5000
+  num_envs: 1
+  stored_action: u_s
+  checkpoint:
+    every_episodes: 100
+    keep: 3
+  validation:
+    every_episodes: 50
+    cases: 36
+    metric: holistic_kj_per_km_steady
+    transient_s: 10.0
+    # the hinge's reference gap at the validation leaders' mean speed (8.4 m/s) is 13 m; a
+    # policy more than 5 m behind it on average is not chosen
+    max_mean_gap_pc: 18.0
+    start_episode: 2500
+    keep_policies: true
+    own_leader: true
+    leader:
+      source: pool
+      pool_files: [ngsim_i80_events/events.csv]
+      split:
+        modulus: 5
+        residues: [3]
+      stitch_blend: 5.0
+      window_length: 150.0
