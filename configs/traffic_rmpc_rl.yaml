@@ -7,13 +7,16 @@
 #     certifier's d0 = 3 m as s0). The paper's cliff at TG 2.5 s made the pool policies ride at
 #     TG ≈ 2.1–2.5 s, 0.4–1 s behind idm_c (results/eval_oracle_free), i.e. bought energy with
 #     gap; the hinge charges every metre beyond the human's gap and nothing below it, so a
-#     smoothing buffer is allowed but paid for. r_t = −α_t e − α_t2 e² with α_t = 0.01 per m and
-#     α_t2 = 0.002 per m² and step: 5 m beyond the reference costs 0.1 per step, what 6 kW of
-#     motor power costs (α_c = 1/30000 per J, τ = 0.5 s); 20 m beyond costs 1.0 (60 kW). A linear
-#     hinge alone (α_t = 1/50) was measured too weak a reason to catch up under γ = 0.9: the policy
-#     fell hundreds of metres behind in training (runs of this session, seed 1, killed at 67 %).
-#   - leaders include highway speeds: synthetic leaders up to 30 m/s (the SUMO highway's
-#     humans drive 20–30 m/s; the NGSIM events are congested, 8 m/s on average).
+#     smoothing buffer is allowed but paid for: α_t = 0.05 per m and step, so 5 m beyond the
+#     reference costs 0.25 per step, what 15 kW of motor power costs (α_c = 1/30000 per J,
+#     τ = 0.5 s). Measured in this session's seed-1 trials: α_t = 0.02 was too weak a reason to
+#     catch up under γ = 0.9 (the policy fell hundreds of metres behind); a quadratic term
+#     (α_t e + 0.002 e²) made early-exploration returns of −1e6 (km behind under random
+#     actions), a critic target scale that a linear term avoids.
+#   - leaders include highway speeds: SUMO's Krauss drivers recorded on training seeds (mean
+#     23 m/s) and synthetic leaders up to 30 m/s (the NGSIM events are congested, 8 m/s on
+#     average). Paths starting with ./ are relative to the working directory: run from the
+#     repository's root.
 #   - the certifier and predictor are those a car can run and that the SUMO and drive-cycle
 #     evaluations use: the default safe formulation (brake-savable invariant, speed-limit row),
 #     world.disturbance.predictor constant_speed, mpc.objective min_intervention.
@@ -30,8 +33,7 @@ world:
   reward:
     energy_clip: 10.0
     efficiency: hinge
-    alpha_t: 0.01
-    alpha_t2: 0.002
+    alpha_t: 0.05
     time_gap_threshold: 1.2
     hinge_standstill_gap: 3.0
   leader:
@@ -41,6 +43,11 @@ world:
       - drive_cycles/udds.csv
       - drive_cycles/hwfet.csv
       - drive_cycles/la92.csv
+      # SUMO's human drivers at highway speed (configs/sumo_highway.yaml, idm CAVs, TRAINING
+      # seeds 101 and 102 only; results/traffic/leaders/README.md): 66 leader stretches of
+      # 61–112 s, stitched into 150 s profiles
+      - ./results/traffic/leaders/recorded_leaders_s101.csv
+      - ./results/traffic/leaders/recorded_leaders_s102.csv
     split:
       modulus: 5
       residues: [0, 1, 2]

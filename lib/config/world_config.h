@@ -183,12 +183,12 @@ struct RewardConfig {
   /// metre of gap costs α_t s_pc at once (results/eval_pool_s4). "hinge": a penalty on the
   /// excess e = max(0, s_pc − (hinge_standstill_gap + time_gap_threshold v_c)) over a reference
   /// gap (e.g. a human driver's IDM equilibrium s0 + T v), r_t = −α_t e − α_t2 e²: continuous,
-  /// small for the few metres a smoothing buffer needs, steep far behind (with γ = 0.9 a
-  /// linear term alone is too weak a reason to catch up: measured, the policy fell back).
+  /// so a smoothing buffer costs in proportion to its size. configs/traffic_rmpc_rl.yaml says
+  /// why it uses the linear term alone (α_t2 = 0).
   std::string efficiency = "cliff";
   double time_gap_threshold = 2.5;   ///< TG above which r_t applies (hinge: the reference T), s
   double hinge_standstill_gap = 3.0;  ///< the hinge's reference gap at v_c = 0, m
-  double alpha_t2 = 0.0;              ///< the hinge's quadratic weight, 1/m²
+  double alpha_t2 = 0.0;              ///< the hinge's quadratic weight, 1/(m² step)
   double ttc_threshold = 4.0;        ///< TTC below which r_s applies, s
   double ttc_floor = 0.01;           ///< TTC is clamped to at least this, s
   double collision_penalty = -500.0;  ///< unfiltered RL: reward of a collision step

@@ -280,7 +280,9 @@ std::string LeaderFilePath(const LeaderConfig& c, const std::string& data_dir) {
     else if (c.source == "ngsim_platoons") rel = "ngsim_i80_platoons/platoons.csv";
     else rel = "drive_cycles/udds.csv";
   }
-  if (!rel.empty() && rel.front() == '/') return rel;
+  // Absolute, or relative to the working directory when written so (a file committed with
+  // the project, e.g. ./results/traffic/leaders/…), else relative to the data directory.
+  if (rel.front() == '/' || rel.rfind("./", 0) == 0 || rel.rfind("../", 0) == 0) return rel;
   return data_dir + "/" + rel;
 }
 
@@ -320,7 +322,26 @@ LeaderPool LoadMixedPool(const LeaderConfig& c, const std::string& data_dir, dou
     one.split = c.split;
     LeaderPool loaded = LoadLeaderPool(one, data_dir, tau, seed);
     const std::string name = std::filesystem::path(file).filename().string();
-    if (one.source == "ngsim_events") {
+    if (one.source == "recorded") {
+      // SUMO segments last 60–110 s (one trip of the highway): consecutive ones are stitched
+      // until the group lasts L s, then cut into pieces of L s like a cycle (a segment of at
+      // least L s alone is only cut).
+      std::vector<LeaderProfile> group;
+      double length = 0.0;
+      std::string ids;
+      for (std::size_t j = 0; j < loaded.profiles.size(); ++j) {
+        length += loaded.profiles[j].duration();
+        ids += (ids.empty() ? "" : ",") + std::to_string(loaded.profiles[j].id);
+        group.push_back(std::move(loaded.profiles[j]));
+        if (length + 1e-9 < L) continue;
+        const LeaderProfile joined =
+            group.size() == 1 ? group.front() : StitchProfiles(group, c.stitch_blend, 0, c.stitch_accel_bound);
+        add(Pieces(joined, c.window_start, L), "recorded:" + name + " segments " + ids);
+        group.clear();
+        ids.clear();
+        length = 0.0;
+      }
+    } else if (one.source == "ngsim_events") {
       // Events are 15–50 s: stitch consecutive ones until a group lasts L s.
       std::vector<LeaderProfile> group, stitched;
       double length = 0.0;

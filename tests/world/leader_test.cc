@@ -284,6 +284,37 @@ TEST(RecordedLeaders, HandMadeFileLoadsAsProfilesPairsAndPool) {
   EXPECT_THROW(LeaderFilePath(one, "/data"), std::invalid_argument);
 }
 
+TEST(RecordedLeaders, SegmentsShorterThanTheWindowAreStitchedThenCut) {
+  const std::string path = TempFile("recorded_leaders_stitch.csv", kTwoSegments);
+  LeaderConfig pool;
+  pool.source = "pool";
+  pool.pool_files = {path};
+  pool.window_length = 4.0;  // longer than either segment (3 s, 2 s), shorter than both
+  pool.stitch_blend = 1.0;
+  // By hand: segment 1 (25 m/s) is offset by (22 − 25)(1 − t/1 s) over its first second and
+  // its first sample replaces segment 0's last: 20 … 22, 22, 23.5, 25, 25, 25 (5 s); one
+  // piece of 4 s from 0.
+  const LeaderPool pieces = LoadLeaderPool(pool, "/nonexistent", 0.5, 1);
+  ASSERT_EQ(pieces.size(), 1);
+  const std::vector<double> v = {20.0, 20.5, 21.0, 21.5, 22.0, 22.0, 22.0, 23.5, 25.0};
+  ASSERT_EQ(pieces.profiles[0].speed.size(), v.size());
+  for (std::size_t k = 0; k < v.size(); ++k) EXPECT_NEAR(pieces.profiles[0].speed[k], v[k], 1e-12) << k;
+  EXPECT_NE(pieces.profiles[0].source.find("segments 0,1"), std::string::npos) << pieces.profiles[0].source;
+}
+
+TEST(LeaderFiles, PathsRelativeToTheWorkingDirectoryAreKept) {
+  LeaderConfig c;
+  c.source = "drive_cycle";
+  c.file = "drive_cycles/udds.csv";
+  EXPECT_EQ(LeaderFilePath(c, "/data"), "/data/drive_cycles/udds.csv");
+  c.file = "./results/traffic/leaders/recorded_leaders_s101.csv";
+  EXPECT_EQ(LeaderFilePath(c, "/data"), c.file);
+  c.file = "../elsewhere/udds.csv";
+  EXPECT_EQ(LeaderFilePath(c, "/data"), c.file);
+  c.file = "/abs/udds.csv";
+  EXPECT_EQ(LeaderFilePath(c, "/data"), c.file);
+}
+
 TEST(RecordedLeaders, BrokenFilesNameFileLineColumn) {
   const auto negative = TempFile("recorded_leaders_neg.csv", kRecordedHeader + "0,idm,c,h,0,0,5,1,1\n0,idm,c,h,1,0.5,-1,1,1\n");
   ExpectDataError([&] { LoadRecordedPairs(negative); }, {negative + ":3:7", "gap >= 0"});
