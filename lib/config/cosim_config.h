@@ -140,8 +140,14 @@ struct CosimConfig {
   /// leader's last realised acceleration, held).
   std::string predictor = "constant_speed";
   /// Leaders farther than this count as none (free road: a phantom leader driving at the
-  /// speed limit at the equilibrium gap d0 + h max(v_c, v_limit)); also the follower look-back, m.
+  /// speed limit, see free_road_leader); also the follower look-back, m.
   double lookahead_m = 150.0;
+  /// Where the free road's phantom leader is: "equilibrium", at the certifier's equilibrium
+  /// gap d0 + h max(v_c, v_limit), so that the MPC settles at the speed limit; "lookahead", at
+  /// lookahead_m, what the sensor can say (nothing within its range). A policy trained to keep a
+  /// human's time gap (configs/traffic_rmpc_rl.yaml: 3 m + 1.2 s v_c) reads the equilibrium gap
+  /// of 0.5 s as too close and slows the free road to the speed where that gap is its own.
+  std::string free_road_leader = "equilibrium";
   /// A new leader closer than the old one's gap (or lookahead_m) minus this is a cut-in; a
   /// new leader (or none) farther than the old gap plus this is a cut-out, m.
   double event_margin_m = 1.0;
@@ -172,6 +178,7 @@ struct CosimConfig {
     v.Field("cav_length", cav_length, Positive());
     v.Choice("predictor", predictor, {"constant_speed", "constant_accel"});
     v.Field("lookahead_m", lookahead_m, Between(10.0, 1000.0));
+    v.Choice("free_road_leader", free_road_leader, {"equilibrium", "lookahead"});
     v.Field("event_margin_m", event_margin_m, NonNegative());
     v.Field("trace_before_s", trace_before_s, NonNegative());
     v.Field("trace_after_s", trace_after_s, NonNegative());

@@ -138,12 +138,14 @@ double CavAgent::Step(const CavObservation& now) {
   const ExperimentConfig& cfg = *ctx_->config;
   const CarFollowingModel& m = ctx_->model;
   const double tau = m.tau, lookahead = cfg.cosim.lookahead_m;
-  // Free road: a phantom leader driving at the speed limit at the equilibrium gap
+  // Free road: a phantom leader driving at the speed limit, at the equilibrium gap
   // d0 + h max(v_c, v_lim) (x1 = h (max(v_c, v_lim) − v_c) ≥ 0), so every controller settles
-  // at the speed limit instead of closing a gap that is not there.
+  // at the speed limit instead of closing a gap that is not there, or at the lookahead.
   const bool real_leader = !now.leader.id.empty();
-  const double gap = real_leader ? now.leader.gap
-                                 : m.standstill_distance + m.headway * std::max(now.v_c, now.speed_limit);
+  const double free_gap = cfg.cosim.free_road_leader == "lookahead"
+                              ? lookahead
+                              : m.standstill_distance + m.headway * std::max(now.v_c, now.speed_limit);
+  const double gap = real_leader ? now.leader.gap : free_gap;
   const double v_p = real_leader ? now.v_p : now.speed_limit;
   const double a_p = real_leader ? now.a_p : 0.0;
   const bool real_follower = !now.follower.id.empty();

@@ -157,8 +157,10 @@ std::string SummaryMarkdown(const std::vector<CosimRunResult>& runs, const Exper
        "- Gaps are bumper to bumper: s_pc = getLeader distance + the CAV's minGap, s_ch = getFollower distance + "
        "the follower's minGap. No leader within "
     << c.lookahead_m
-    << " m: a phantom leader driving at the speed limit at the equilibrium gap d0 + h max(v_c, v_limit) "
-       "(the controllers then settle at the speed limit).\n"
+    << " m: a phantom leader driving at the speed limit "
+    << (c.free_road_leader == "lookahead" ? "at the lookahead distance (cosim.free_road_leader: lookahead).\n"
+                                          : "at the equilibrium gap d0 + h max(v_c, v_limit) "
+                                            "(the controllers then settle at the speed limit).\n")
        "- The CAV's acceleration is applied exactly: speed mode 0, setSpeed(max(0, v + u tau)) each step, "
        "ballistic update, so SUMO moves it as the double integrator (max_accel_error in cases.csv).\n"
        "- `violations` counts transitions x in X -> x not in X behind the same leader (the controller's doing); "

@@ -160,6 +160,33 @@ TEST(Cosim, FleetEnergyIsTheHumansPlusEachCavsOwnAccount) {
   EXPECT_NEAR(fleet.KjPerKm(), fleet.energy_J / fleet.distance_m, 1e-12);
 }
 
+// The free road's phantom leader (cosim.free_road_leader): at the certifier's equilibrium gap
+// d0 + h max(v_c, v_limit) by default, at the look-ahead when asked. Low demand, so that CAVs
+// often see no leader; every traced step without a leader is checked.
+TEST(Cosim, FreeRoadPhantomLeaderSitsWhereConfigured) {
+  for (const char* where : {"equilibrium", "lookahead"}) {
+    const ExperimentConfig config = LoadExperimentConfig(
+        kConfigs + "sumo_quick.yaml", {"cosim.duration_s=150", "cosim.controllers=[idm]", "cosim.main_flow=400",
+                                       "cosim.trace_all_events=true", std::string("cosim.free_road_leader=") + where});
+    const CosimRunResult r = RunOne(config, "idm", FreshDir(std::string("free_road_") + where));
+    const auto& dyn = config.world.dynamics;
+    int free_steps = 0;
+    for (const auto& t : r.traces) {
+      if (!t.row.leader.empty()) continue;
+      ++free_steps;
+      if (std::string(where) == "lookahead") {
+        EXPECT_DOUBLE_EQ(t.row.gap, config.cosim.lookahead_m) << t.cav << " at " << t.row.t_s;
+      } else {
+        // At least the CAV's own equilibrium gap (x1 = h (max(v_c, v_lim) − v_c) ≥ 0), and far
+        // inside the look-ahead: d0 + h v_lim is under 25 m at any highway speed limit.
+        EXPECT_GE(t.row.gap, dyn.standstill_distance + dyn.headway * t.row.v_c - 1e-9) << t.cav << " at " << t.row.t_s;
+        EXPECT_LT(t.row.gap, 25.0) << t.cav << " at " << t.row.t_s;
+      }
+    }
+    EXPECT_GT(free_steps, 0) << where;
+  }
+}
+
 // mpc.brake_savable in SUMO's traffic: behind the same leader a certified CAV never goes
 // from a brake-savable state to one that is not (the agent checks it on SUMO's own gaps and
 // speeds, independently of the certifier), and collides only after a cut-in that left a state
