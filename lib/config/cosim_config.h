@@ -148,6 +148,11 @@ struct CosimConfig {
   /// human's time gap (configs/traffic_rmpc_rl.yaml: 3 m + 1.2 s v_c) reads the equilibrium gap
   /// of 0.5 s as too close and slows the free road to the speed where that gap is its own.
   std::string free_road_leader = "equilibrium";
+  /// The CAVs' own top speed, m/s: a CAV takes min(its lane's limit, this) as its speed limit
+  /// (the certifier's speed-limit row, the free-road phantom, cases.csv). 0: the lane's limit.
+  /// The idm CAV slot cruises at world.idm.desired_speed (25 m/s) below the 30 m/s lane limit;
+  /// comparing a CAV at 30 with it compares speeds, not drivers.
+  double cav_speed_limit = 0.0;
   /// A new leader closer than the old one's gap (or lookahead_m) minus this is a cut-in; a
   /// new leader (or none) farther than the old gap plus this is a cut-out, m.
   double event_margin_m = 1.0;
@@ -179,6 +184,7 @@ struct CosimConfig {
     v.Choice("predictor", predictor, {"constant_speed", "constant_accel"});
     v.Field("lookahead_m", lookahead_m, Between(10.0, 1000.0));
     v.Choice("free_road_leader", free_road_leader, {"equilibrium", "lookahead"});
+    v.Field("cav_speed_limit", cav_speed_limit, NonNegative());
     v.Field("event_margin_m", event_margin_m, NonNegative());
     v.Field("trace_before_s", trace_before_s, NonNegative());
     v.Field("trace_after_s", trace_after_s, NonNegative());

@@ -214,7 +214,8 @@ CosimRunResult RunCosimulation(const ExperimentConfig& config, const CosimContro
       }
       o.follower = sim.Follower(id, c.lookahead_m);
       if (!o.follower.id.empty()) o.v_h = sim.Speed(o.follower.id);
-      o.speed_limit = sim.LaneSpeedLimit(id);
+      const double lane_limit = sim.LaneSpeedLimit(id);
+      o.speed_limit = c.cav_speed_limit > 0.0 ? std::min(lane_limit, c.cav_speed_limit) : lane_limit;
       if (c.record_leaders) recorder.Observe(id, t, o.leader.id, o.leader.gap, o.v_c, o.v_p);
       sim.CommandSpeed(id, agent->Step(o));
       ++result.decisions;

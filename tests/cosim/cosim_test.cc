@@ -187,6 +187,19 @@ TEST(Cosim, FreeRoadPhantomLeaderSitsWhereConfigured) {
   }
 }
 
+// cosim.cav_speed_limit: a CAV's speed limit is min(lane, cap); a certified CAV (the
+// certifier's speed-limit row) then never exceeds the cap, and reports it as its limit.
+TEST(Cosim, CavSpeedLimitCapsTheLanesLimit) {
+  const ExperimentConfig config = LoadExperimentConfig(
+      kConfigs + "sumo_quick.yaml", {"cosim.duration_s=150", "cosim.controllers=[rmpc]", "cosim.cav_speed_limit=20"});
+  const CosimRunResult r = RunOne(config, "rmpc", FreshDir("cav_speed_limit"));
+  ASSERT_GE(r.cases.size(), 5u);
+  for (const auto& c : r.cases) {
+    EXPECT_DOUBLE_EQ(c.speed_limit, 20.0) << c.cav;  // the lanes allow more (sumo_quick: 30 m/s)
+    EXPECT_DOUBLE_EQ(c.time_above_speed_limit_s, 0.0) << c.cav;
+  }
+}
+
 // mpc.brake_savable in SUMO's traffic: behind the same leader a certified CAV never goes
 // from a brake-savable state to one that is not (the agent checks it on SUMO's own gaps and
 // speeds, independently of the certifier), and collides only after a cut-in that left a state
