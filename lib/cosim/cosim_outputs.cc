@@ -161,7 +161,10 @@ std::string SummaryMarkdown(const std::vector<CosimRunResult>& runs, const Exper
     << (c.free_road_leader == "lookahead" ? "at the lookahead distance (cosim.free_road_leader: lookahead).\n"
                                           : "at the equilibrium gap d0 + h max(v_c, v_limit) "
                                             "(the controllers then settle at the speed limit).\n")
-       "- The CAV's acceleration is applied exactly: speed mode 0, setSpeed(max(0, v + u tau)) each step, "
+    << (c.cav_speed_limit > 0.0 ? "- A CAV's speed limit is min(its lane's, cosim.cav_speed_limit = " +
+                                      Fixed(c.cav_speed_limit, 1) + " m/s).\n"
+                                : std::string())
+    << "- The CAV's acceleration is applied exactly: speed mode 0, setSpeed(max(0, v + u tau)) each step, "
        "ballistic update, so SUMO moves it as the double integrator (max_accel_error in cases.csv).\n"
        "- `violations` counts transitions x in X -> x not in X behind the same leader (the controller's doing); "
        "In brackets: those from a certified step whose realised w was in W, which the tube guarantee excludes; "

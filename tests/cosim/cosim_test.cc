@@ -187,8 +187,9 @@ TEST(Cosim, FreeRoadPhantomLeaderSitsWhereConfigured) {
   }
 }
 
-// cosim.cav_speed_limit: a CAV's speed limit is min(lane, cap); a certified CAV (the
-// certifier's speed-limit row) then never exceeds the cap, and reports it as its limit.
+// cosim.cav_speed_limit: a CAV's speed limit is min(lane, cap), reported as its limit; a
+// certified CAV (the certifier's speed-limit row) is above the cap only while it brakes down
+// from an insertion speed up to the lane's 30 m/s, at most (30 − 20)/|u_min| + τ.
 TEST(Cosim, CavSpeedLimitCapsTheLanesLimit) {
   const ExperimentConfig config = LoadExperimentConfig(
       kConfigs + "sumo_quick.yaml", {"cosim.duration_s=150", "cosim.controllers=[rmpc]", "cosim.cav_speed_limit=20"});
@@ -196,7 +197,8 @@ TEST(Cosim, CavSpeedLimitCapsTheLanesLimit) {
   ASSERT_GE(r.cases.size(), 5u);
   for (const auto& c : r.cases) {
     EXPECT_DOUBLE_EQ(c.speed_limit, 20.0) << c.cav;  // the lanes allow more (sumo_quick: 30 m/s)
-    EXPECT_DOUBLE_EQ(c.time_above_speed_limit_s, 0.0) << c.cav;
+    EXPECT_LE(c.time_above_speed_limit_s, (30.0 - 20.0) / -config.mpc.u_min + config.world.dynamics.tau) << c.cav;
+    EXPECT_LE(c.max_speed, 30.0 + 1e-9) << c.cav;
   }
 }
 
