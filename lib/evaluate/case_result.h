@@ -61,9 +61,11 @@ struct CaseResult {
   double mean_abs_rl_correction = 0.0, p95_abs_rl_correction = 0.0, frac_rl_correction_above = 0.0;
   double mean_abs_T_error = 0.0;        ///< mean |T̂ − T|, s
   double final_T_hat = 0.0;             ///< s
-  /// per_event: the recorded human follower's own kJ/km over the same steps, whole and
-  /// steady (EvaluationCase; the same for every controller of the case); NaN otherwise
-  double recorded_follower_kj_per_km = 0.0, recorded_follower_kj_per_km_steady = 0.0;
+  /// per_event: the recorded human follower's own kJ/km over the same steps, whole, steady
+  /// and steady kinetic-neutral (EvaluationCase; the same for every controller of the case);
+  /// NaN otherwise
+  double recorded_follower_kj_per_km = 0.0, recorded_follower_kj_per_km_steady = 0.0,
+         recorded_follower_kj_per_km_steady_kinetic_neutral = 0.0;
 
   int constraint_violations() const { return state_violations + input_violations; }
   /// Column names of cases.csv, and one row's values as text (same order): every

@@ -60,6 +60,7 @@ void VisitFields(Row& r, F&& f) {
   f(r.cav_kj_per_km_steady_kinetic_neutral);
   f(r.hdv_kj_per_km_steady_kinetic_neutral);
   f(r.holistic_kj_per_km_steady_kinetic_neutral);
+  f(r.recorded_follower_kj_per_km_steady_kinetic_neutral);
 }
 
 struct Writer {

@@ -145,7 +145,8 @@ std::vector<std::string> CaseResult::Columns() {
           "time_above_speed_limit_s",
           "cav_kj_per_km_steady_kinetic_neutral",
           "hdv_kj_per_km_steady_kinetic_neutral",
-          "holistic_kj_per_km_steady_kinetic_neutral"};
+          "holistic_kj_per_km_steady_kinetic_neutral",
+          "recorded_follower_kj_per_km_steady_kinetic_neutral"};
 }
 
 std::vector<std::string> CaseResult::Values() const {
@@ -195,7 +196,8 @@ std::vector<std::string> CaseResult::Values() const {
           CsvNumber(time_above_speed_limit_s),
           CsvNumber(cav_kj_per_km_steady_kinetic_neutral),
           CsvNumber(hdv_kj_per_km_steady_kinetic_neutral),
-          CsvNumber(holistic_kj_per_km_steady_kinetic_neutral)};
+          CsvNumber(holistic_kj_per_km_steady_kinetic_neutral),
+          CsvNumber(recorded_follower_kj_per_km_steady_kinetic_neutral)};
 }
 
 CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& x_final,
@@ -530,6 +532,7 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
     row.seed = ec.seed;
     row.recorded_follower_kj_per_km = ec.recorded_follower_kj_per_km;
     row.recorded_follower_kj_per_km_steady = ec.recorded_follower_kj_per_km_steady;
+    row.recorded_follower_kj_per_km_steady_kinetic_neutral = ec.recorded_follower_kj_per_km_steady_kinetic_neutral;
     if (record[static_cast<std::size_t>(job.case_pos)]) {
       std::ostringstream name;
       name << SafeName(ec.name) << "__" << SafeName(spec.label);

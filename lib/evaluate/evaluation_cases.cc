@@ -236,6 +236,7 @@ EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std
         const RecordedFollower rf = MeasureRecordedFollower(follower->second, energy, tau, c.steps, e.transient_s);
         c.recorded_follower_kj_per_km = rf.kj_per_km;
         c.recorded_follower_kj_per_km_steady = rf.kj_per_km_steady;
+        c.recorded_follower_kj_per_km_steady_kinetic_neutral = rf.kj_per_km_steady_kinetic_neutral;
         if (e.start == "recorded_follower") {
           c.gap_pc0 = rf.gap0_m;
           c.speed_c0 = rf.speed0;

@@ -36,6 +36,7 @@ struct EvaluationCase {
   /// after eval.transient_s (recorded_follower.h); NaN otherwise
   double recorded_follower_kj_per_km = std::numeric_limits<double>::quiet_NaN();
   double recorded_follower_kj_per_km_steady = std::numeric_limits<double>::quiet_NaN();
+  double recorded_follower_kj_per_km_steady_kinetic_neutral = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// All cases of one evaluation and what they were built from.

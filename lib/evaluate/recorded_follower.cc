@@ -25,6 +25,12 @@ RecordedFollower MeasureRecordedFollower(const CarFollowingPair& pair, const Ene
   }
   r.kj_per_km = n > 0 ? whole.KjPerKm() : nan;
   r.kj_per_km_steady = k0 < n ? steady.KjPerKm() : nan;
+  if (k0 < n && steady.distance_m > 0.0) {
+    const double kinetic_change = energy.KineticEnergy(v[n]) - energy.KineticEnergy(v[k0]);
+    r.kj_per_km_steady_kinetic_neutral = (steady.energy_J - kinetic_change) / steady.distance_m;
+  } else {
+    r.kj_per_km_steady_kinetic_neutral = nan;
+  }
   return r;
 }
 

@@ -13,6 +13,9 @@ struct RecordedFollower {
   double speed0 = 0.0;             ///< recorded follower speed at t = 0, m/s
   double kj_per_km = 0.0;          ///< whole case (NaN: never moved)
   double kj_per_km_steady = 0.0;   ///< without the first transient_s seconds (NaN: none left)
+  /// the steady part minus K(v_end) − K(v(k0)) (EnergyModel::KineticEnergy), as the simulated
+  /// vehicles' *_steady_kinetic_neutral columns (NaN: none left)
+  double kj_per_km_steady_kinetic_neutral = 0.0;
 };
 
 /// The follower's speeds are resampled to τ by the linear interpolation of the leader

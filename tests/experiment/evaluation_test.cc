@@ -405,10 +405,15 @@ TEST(RecordedFollower, EnergyOfTheRecordThroughTheSpecModel) {
   EXPECT_DOUBLE_EQ(r.speed0, 10.0);
   EXPECT_NEAR(r.kj_per_km, e_all / d_all, 1e-9 * e_all / d_all);
   EXPECT_NEAR(r.kj_per_km_steady, e_st / d_st, 1e-9 * e_st / d_st);
+  // Kinetic-neutral: the steady part enters at 10 m/s (k0 = 10) and ends at 15 m/s (k = 40);
+  // K(v) = 1213 v + 2484 v²/2 + 1.374 v³/3 (the a-terms of SPEC §4): K(15) = 299190.75 J,
+  // K(10) = 136788 J.
+  EXPECT_NEAR(r.kj_per_km_steady_kinetic_neutral, (e_st - (299190.75 - 136788.0)) / d_st, 1e-9 * e_st / d_st);
   // Fewer steps than the record: only those; a transient longer than the case: NaN.
   const RecordedFollower first = MeasureRecordedFollower(pair, EnergyModel(), tau, 10, 20.0);
   EXPECT_NEAR(first.kj_per_km, SpecPower(10.0, 0.0) / 10.0, 1e-9);
   EXPECT_TRUE(std::isnan(first.kj_per_km_steady));
+  EXPECT_TRUE(std::isnan(first.kj_per_km_steady_kinetic_neutral));
 }
 
 class EvaluationEndToEnd : public ::testing::Test {
