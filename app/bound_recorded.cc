@@ -12,8 +12,9 @@
 #include "lib/bound/clairvoyant_bound.h"
 #include "lib/bound/recorded_problem.h"
 #include "lib/config/config_loader.h"
-#include "lib/run/atomic_file.h"
+#include "lib/core/number_format.h"
 #include "lib/evaluate/evaluation.h"
+#include "lib/run/atomic_file.h"
 #include "lib/world/leader_loaders.h"
 
 namespace ecodrive::app {
@@ -86,20 +87,24 @@ void RunRecordedBound(const ExperimentConfig& config, const RecordedBoundOptions
       sol.status = "invalid_problem";
       std::cerr << "bound: segment " << seg.event_id << ": " << e.what() << "\n";
     }
-    csv << seg.event_id << "," << problem.steps() << "," << CsvNumber(band.time_gap_max) << ","
-        << CsvNumber(rec.kj_per_km) << "," << CsvNumber(rec.kj_per_km_kinetic_neutral) << ","
-        << CsvNumber(rec.mean_time_gap_s) << "," << CsvNumber(rec.min_gap_m) << "," << rec.steps_outside_bound_set
-        << "," << CsvNumber(rec.max_band_excess_m) << "," << CsvNumber(gap_error) << ",";
-    std::string totals = "," + CsvNumber(rec.energy_J) + "," + CsvNumber(rec.distance_m) + ",";
+    csv << seg.event_id << "," << problem.steps() << "," << FormatNumber(band.time_gap_max, kDataNumber) << ","
+        << FormatNumber(rec.kj_per_km, kDataNumber) << "," << FormatNumber(rec.kj_per_km_kinetic_neutral, kDataNumber)
+        << "," << FormatNumber(rec.mean_time_gap_s, kDataNumber) << "," << FormatNumber(rec.min_gap_m, kDataNumber)
+        << "," << rec.steps_outside_bound_set << "," << FormatNumber(rec.max_band_excess_m, kDataNumber) << ","
+        << FormatNumber(gap_error, kDataNumber) << ",";
+    std::string totals =
+        "," + FormatNumber(rec.energy_J, kDataNumber) + "," + FormatNumber(rec.distance_m, kDataNumber) + ",";
     if (sol.solved) {
       const bound::CavReplay b = bound::ReplayCav(problem, sol.u);
-      totals += CsvNumber(b.energy_J) + "," + CsvNumber(b.distance_m);
+      totals += FormatNumber(b.energy_J, kDataNumber) + "," + FormatNumber(b.distance_m, kDataNumber);
       const std::vector<double> x = bound::BoundNlpFunctions(problem).Simulate(sol.u);
       double min_gap_ch = std::numeric_limits<double>::infinity();
       for (std::size_t k = 0; k + 6 <= x.size(); k += 6) min_gap_ch = std::min(min_gap_ch, x[k + 2] - x[k + 4]);
-      csv << CsvNumber(b.kj_per_km) << "," << CsvNumber(b.kj_per_km_kinetic_neutral) << ","
-          << CsvNumber(sol.objective_kj_per_km) << "," << CsvNumber(b.mean_time_gap_s) << "," << CsvNumber(b.min_gap_m)
-          << "," << b.steps_outside_bound_set << "," << CsvNumber(b.max_band_excess_m) << "," << CsvNumber(min_gap_ch);
+      csv << FormatNumber(b.kj_per_km, kDataNumber) << "," << FormatNumber(b.kj_per_km_kinetic_neutral, kDataNumber)
+          << "," << FormatNumber(sol.objective_kj_per_km, kDataNumber) << ","
+          << FormatNumber(b.mean_time_gap_s, kDataNumber) << "," << FormatNumber(b.min_gap_m, kDataNumber) << ","
+          << b.steps_outside_bound_set << "," << FormatNumber(b.max_band_excess_m, kDataNumber) << ","
+          << FormatNumber(min_gap_ch, kDataNumber);
       recorded_total.Add(rec);
       bound_total.Add(b);
       ++solved;
@@ -107,7 +112,8 @@ void RunRecordedBound(const ExperimentConfig& config, const RecordedBoundOptions
       csv << ",,,,,,,";
       totals += ",";
     }
-    csv << "," << sol.status << "," << sol.iterations << "," << CsvNumber(sol.seconds) << totals << "\n";
+    csv << "," << sol.status << "," << sol.iterations << "," << FormatNumber(sol.seconds, kDataNumber) << totals
+        << "\n";
     std::cerr << "bound: segment " << seg.event_id << " (" << problem.steps() << " steps): " << sol.status << " in "
               << sol.iterations << " iterations, " << sol.seconds << " s; recorded CAV " << rec.kj_per_km << " kJ/km\n";
     WriteFileAtomically(out / "cases.csv", csv.str());

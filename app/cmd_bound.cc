@@ -19,10 +19,11 @@
 #include "lib/bound/clairvoyant_bound.h"
 #include "lib/bound/world_problem.h"
 #include "lib/config/config_loader.h"
-#include "lib/run/atomic_file.h"
+#include "lib/core/number_format.h"
 #include "lib/evaluate/episode_runner.h"
 #include "lib/evaluate/evaluation.h"
 #include "lib/evaluate/evaluation_cases.h"
+#include "lib/run/atomic_file.h"
 
 namespace ecodrive::app {
 namespace {
@@ -118,12 +119,14 @@ void RunBound(const BoundCommandOptions& o) {
                                     : world.State(0);
         tg_excess = std::max(tg_excess, s.s_p - s.s_c - (o.time_gap_max * s.v_c + band.standstill_gap));
       }
-      csv << ec.index << "," << ec.name << "," << ec.leader << "," << CsvNumber(d0) << "," << CsvNumber(ec.time_headway)
-          << "," << r.steps << "," << CsvNumber(r.cav_kj_per_km) << "," << CsvNumber(r.hdv_kj_per_km) << ","
-          << CsvNumber(r.holistic_kj_per_km) << "," << CsvNumber(sol.objective_kj_per_km) << ","
-          << CsvNumber(r.mean_time_gap_s) << "," << CsvNumber(r.min_gap_pc) << "," << CsvNumber(r.min_gap_ch) << ","
-          << r.constraint_violations() << "," << r.collisions << "," << CsvNumber(tg_excess) << "," << sol.status << ","
-          << sol.iterations << "," << CsvNumber(sol.seconds) << "\n";
+      csv << ec.index << "," << ec.name << "," << ec.leader << "," << FormatNumber(d0, kDataNumber) << ","
+          << FormatNumber(ec.time_headway, kDataNumber) << "," << r.steps << ","
+          << FormatNumber(r.cav_kj_per_km, kDataNumber) << "," << FormatNumber(r.hdv_kj_per_km, kDataNumber) << ","
+          << FormatNumber(r.holistic_kj_per_km, kDataNumber) << ","
+          << FormatNumber(sol.objective_kj_per_km, kDataNumber) << "," << FormatNumber(r.mean_time_gap_s, kDataNumber)
+          << "," << FormatNumber(r.min_gap_pc, kDataNumber) << "," << FormatNumber(r.min_gap_ch, kDataNumber) << ","
+          << r.constraint_violations() << "," << r.collisions << "," << FormatNumber(tg_excess, kDataNumber) << ","
+          << sol.status << "," << sol.iterations << "," << FormatNumber(sol.seconds, kDataNumber) << "\n";
       std::cerr << "bound: " << ec.name << " d0 " << d0 << ": " << sol.status << " in " << sol.iterations
                 << " iterations, " << sol.seconds << " s; holistic " << r.holistic_kj_per_km << " kJ/km (NLP "
                 << sol.objective_kj_per_km << "), mean time gap " << r.mean_time_gap_s << " s\n";

@@ -1,10 +1,11 @@
 #pragma once
-/// @file The one way the project's CSV readers cut a line of text into cells, so that every
-/// reader (the data files of lib/world, the states of `ecodrive certify`) accepts the same
-/// files: CRLF line ends, a UTF-8 byte-order mark before the header (spreadsheet exports),
-/// blanks around a cell. Cells are not quoted (every CSV the project reads is numeric or
-/// plain names).
+/// @file The one way the project cuts a CSV line into cells and joins cells into a line, so
+/// that every reader (the data files of lib/world, the states of `ecodrive certify`, the
+/// sweep's tables) accepts the same files: CRLF line ends, a UTF-8 byte-order mark before
+/// the header (spreadsheet exports), blanks around a cell. Cells are not quoted (every CSV
+/// the project reads or writes is numeric or plain names).
 
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,23 @@ inline std::vector<std::string> SplitCsvLine(const std::string& line) {
     start = comma + 1;
   }
   return cells;
+}
+
+/// The line of `cells`: joined by commas, ended by '\n' (SplitCsvLine's inverse for cells
+/// without surrounding blanks). Cells are not quoted, so a cell holding a comma or a line
+/// break would shift every column after it when read back.
+/// @throws std::invalid_argument naming the cell (by its 0-based index) that holds one.
+inline std::string JoinCsvLine(const std::vector<std::string>& cells) {
+  std::string line;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (cells[i].find_first_of(",\r\n") != std::string::npos)
+      throw std::invalid_argument("CSV cell " + std::to_string(i) + " '" + cells[i] +
+                                  "' holds a comma or a line break (cells are not quoted)");
+    if (i) line += ',';
+    line += cells[i];
+  }
+  line += '\n';
+  return line;
 }
 
 }  // namespace ecodrive

@@ -1,4 +1,3 @@
-#include "lib/cosim/number_text.h"
 #include "lib/cosim/cosim_outputs.h"
 
 #include <algorithm>
@@ -10,6 +9,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "lib/core/number_format.h"
 #include "lib/cosim/leader_recording.h"
 #include "lib/cosim/ring_outputs.h"
 #include "lib/run/atomic_file.h"
@@ -26,7 +26,7 @@ std::string Row(std::initializer_list<T> values) {
 
 // One cases.csv cell.
 std::string CaseText(const std::string& v) { return v; }
-std::string CaseText(double v) { return Num(v); }
+std::string CaseText(double v) { return FormatNumber(v, kDataNumber); }
 std::string CaseText(int v) { return std::to_string(v); }
 std::string CaseText(bool v) { return v ? "1" : "0"; }
 
@@ -51,7 +51,8 @@ void WriteCasesCsv(const std::vector<CosimRunResult>& runs, const std::string& p
   for (const auto& r : runs)
     for (const auto& c : r.cases) {
       CavCase::ForEachField(c, [&](const char*, const auto& value) { o += CaseText(value) + ","; });
-      o += Num(r.traffic.throughput_veh_h) + "," + Num(r.traffic.mean_speed) + "\n";
+      o += FormatNumber(r.traffic.throughput_veh_h, kDataNumber) + "," +
+           FormatNumber(r.traffic.mean_speed, kDataNumber) + "\n";
     }
   WriteFileAtomically(path, o);
 }
@@ -62,10 +63,26 @@ void WriteEventsCsv(const std::vector<CosimRunResult>& runs, const std::string& 
   int i = 0;
   for (const auto& r : runs)
     for (const auto& e : r.events)
-      o += Row<std::string>({std::to_string(i++), e.run, e.cav, Num(e.t_s), e.kind, e.old_id, e.new_id,
-                             Num(e.old_gap), Num(e.new_gap), Num(e.v_c), Num(e.v_new), Num(e.x1), Num(e.x2),
-                             e.in_X ? "1" : "0", e.reset, e.status, Num(e.u), e.brake_saves ? "1" : "0",
-                             Num(e.min_gap_after), std::to_string(e.collisions_after)});
+      o += Row<std::string>({std::to_string(i++),
+                             e.run,
+                             e.cav,
+                             FormatNumber(e.t_s, kDataNumber),
+                             e.kind,
+                             e.old_id,
+                             e.new_id,
+                             FormatNumber(e.old_gap, kDataNumber),
+                             FormatNumber(e.new_gap, kDataNumber),
+                             FormatNumber(e.v_c, kDataNumber),
+                             FormatNumber(e.v_new, kDataNumber),
+                             FormatNumber(e.x1, kDataNumber),
+                             FormatNumber(e.x2, kDataNumber),
+                             e.in_X ? "1" : "0",
+                             e.reset,
+                             e.status,
+                             FormatNumber(e.u, kDataNumber),
+                             e.brake_saves ? "1" : "0",
+                             FormatNumber(e.min_gap_after, kDataNumber),
+                             std::to_string(e.collisions_after)});
   WriteFileAtomically(path, o);
 }
 
@@ -73,9 +90,12 @@ void WriteCutInTracesCsv(const std::vector<CosimRunResult>& runs, const std::str
   std::string o = "event,run,cav,t_rel_s,t_s,leader,gap_m,v_c_m_s,v_p_m_s,u_m_s2,u_rl_m_s2,x1_m,x2_m,status,collision\n";
   for (const auto& r : runs)
     for (const auto& t : r.traces)
-      o += Row<std::string>({std::to_string(t.event), t.run, t.cav, Num(t.t_rel), Num(t.row.t_s), t.row.leader,
-                             Num(t.row.gap), Num(t.row.v_c), Num(t.row.v_p), Num(t.row.u), Num(t.row.u_rl),
-                             Num(t.row.x1), Num(t.row.x2), t.row.status, t.row.collision ? "1" : "0"});
+      o += Row<std::string>({std::to_string(t.event), t.run, t.cav, FormatNumber(t.t_rel, kDataNumber),
+                             FormatNumber(t.row.t_s, kDataNumber), t.row.leader, FormatNumber(t.row.gap, kDataNumber),
+                             FormatNumber(t.row.v_c, kDataNumber), FormatNumber(t.row.v_p, kDataNumber),
+                             FormatNumber(t.row.u, kDataNumber), FormatNumber(t.row.u_rl, kDataNumber),
+                             FormatNumber(t.row.x1, kDataNumber), FormatNumber(t.row.x2, kDataNumber), t.row.status,
+                             t.row.collision ? "1" : "0"});
   WriteFileAtomically(path, o);
 }
 
@@ -86,9 +106,10 @@ void WriteTrafficCsv(const std::vector<CosimRunResult>& runs, const std::string&
     const TrafficStats& t = r.traffic;
     o += Row<std::string>({r.spec.label, r.spec.factory, std::to_string(t.steps), std::to_string(t.inserted),
                            std::to_string(t.arrived), std::to_string(t.cavs), std::to_string(t.max_vehicles),
-                           std::to_string(t.max_cavs), Num(t.throughput_veh_h), Num(t.mean_speed),
-                           std::to_string(t.collisions), std::to_string(t.teleports), Num(t.fleet.KjPerKm()),
-                           Num(t.humans.KjPerKm())});
+                           std::to_string(t.max_cavs), FormatNumber(t.throughput_veh_h, kDataNumber),
+                           FormatNumber(t.mean_speed, kDataNumber), std::to_string(t.collisions),
+                           std::to_string(t.teleports), FormatNumber(t.fleet.KjPerKm(), kDataNumber),
+                           FormatNumber(t.humans.KjPerKm(), kDataNumber)});
   }
   WriteFileAtomically(path, o);
 }
@@ -97,8 +118,8 @@ void WriteTimingCsv(const std::vector<CosimRunResult>& runs, const std::string& 
   std::string o = "run,steps,decisions,wall_s,cpu_s,sumo_wall_s,simulated_s\n";
   for (const auto& r : runs)
     o += Row<std::string>({r.spec.label, std::to_string(r.traffic.steps), std::to_string(r.decisions),
-                           Fixed(r.wall_s, 3), Fixed(r.cpu_s, 3), Fixed(r.sumo_s, 3),
-                           Num(r.traffic.simulated_s)});
+                           FormatNumber(r.wall_s, Decimals(3)), FormatNumber(r.cpu_s, Decimals(3)),
+                           FormatNumber(r.sumo_s, Decimals(3)), FormatNumber(r.traffic.simulated_s, kDataNumber)});
   WriteFileAtomically(path, o);
 }
 
@@ -139,13 +160,14 @@ std::string SummaryMarkdown(const std::vector<CosimRunResult>& runs, const Exper
     for (const char* name : {"completed", "collisions", "collisions_hit_from_behind", "cut_ins", "cut_ins_backup",
                              "cut_ins_unsavable", "savable_lost"})
       o << " | " << total[name];
-    o << " | " << Fixed(min_gap, 2) << " | " << Fixed(min_ttc, 2) << " | " << total["violations"] << " ("
-      << total["violations_certified_in_W"] << ")";
+    o << " | " << FormatNumber(min_gap, Decimals(2)) << " | " << FormatNumber(min_ttc, Decimals(2)) << " | "
+      << total["violations"] << " (" << total["violations_certified_in_W"] << ")";
     for (const char* name : {"steps_outside_X", "fallbacks", "backup_brakes", "interventions", "tube_flags"})
       o << " | " << total[name];
-    o << " | " << Fixed(Mean(cav_e), 1) << " | " << Fixed(Mean(fol_e), 1) << " | "
-      << Fixed(r.traffic.throughput_veh_h, 0) << " | " << Fixed(r.traffic.mean_speed, 2) << " | "
-      << Fixed(r.traffic.fleet.KjPerKm(), 1) << " |\n";
+    o << " | " << FormatNumber(Mean(cav_e), Decimals(1)) << " | " << FormatNumber(Mean(fol_e), Decimals(1)) << " | "
+      << FormatNumber(r.traffic.throughput_veh_h, Decimals(0)) << " | "
+      << FormatNumber(r.traffic.mean_speed, Decimals(2)) << " | "
+      << FormatNumber(r.traffic.fleet.KjPerKm(), Decimals(1)) << " |\n";
   }
   o << "\nTraffic per run (traffic.csv): vehicles inserted, arrived, largest number at once:";
   for (const auto& r : runs)
@@ -156,13 +178,12 @@ std::string SummaryMarkdown(const std::vector<CosimRunResult>& runs, const Exper
   o << "How to read it:\n\n"
        "- Gaps are bumper to bumper: s_pc = getLeader distance + the CAV's minGap, s_ch = getFollower distance + "
        "the follower's minGap. No leader within "
-    << c.lookahead_m
-    << " m: a phantom leader driving at the speed limit "
+    << c.lookahead_m << " m: a phantom leader driving at the speed limit "
     << (c.free_road_leader == "lookahead" ? "at the lookahead distance (cosim.free_road_leader: lookahead).\n"
                                           : "at the equilibrium gap d0 + h max(v_c, v_limit) "
                                             "(the controllers then settle at the speed limit).\n")
     << (c.cav_speed_limit > 0.0 ? "- A CAV's speed limit is min(its lane's, cosim.cav_speed_limit = " +
-                                      Fixed(c.cav_speed_limit, 1) + " m/s).\n"
+                                      FormatNumber(c.cav_speed_limit, Decimals(1)) + " m/s).\n"
                                 : std::string())
     << "- The CAV's acceleration is applied exactly: speed mode 0, setSpeed(max(0, v + u tau)) each step, "
        "ballistic update, so SUMO moves it as the double integrator (max_accel_error in cases.csv).\n"

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <tuple>
 
-#include "lib/cosim/number_text.h"
+#include "lib/core/number_format.h"
 #include "lib/world/leader_loaders.h"
 
 namespace ecodrive::cosim {
@@ -54,8 +54,9 @@ std::string RecordedLeadersCsv(const std::string& run, const std::vector<Recorde
     const RecordedSegment& s = segments[i];
     for (std::size_t k = 0; k < s.samples.size(); ++k) {
       const RecordedSample& r = s.samples[k];
-      o += std::to_string(i) + "," + run + "," + s.cav + "," + s.leader + "," + std::to_string(k) + "," + Num(r.t_s) +
-           "," + Num(r.gap_m) + "," + Num(r.v_cav) + "," + Num(r.v_leader) + "\n";
+      o += std::to_string(i) + "," + run + "," + s.cav + "," + s.leader + "," + std::to_string(k) + "," +
+           FormatNumber(r.t_s, kDataNumber) + "," + FormatNumber(r.gap_m, kDataNumber) + "," +
+           FormatNumber(r.v_cav, kDataNumber) + "," + FormatNumber(r.v_leader, kDataNumber) + "\n";
     }
   }
   return o;

@@ -4,7 +4,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "lib/cosim/number_text.h"
+#include "lib/core/number_format.h"
 #include "lib/run/atomic_file.h"
 
 namespace ecodrive::cosim {
@@ -26,14 +26,17 @@ void WriteRingCsv(const std::vector<CosimRunResult>& runs, const ExperimentConfi
       "collisions_warmup\n";
   for (const auto& r : runs) {
     const RingMeasures& m = r.ring;
-    o += r.spec.label + "," + Controller(r, config) + "," + std::to_string(c.seed) + "," + Num(c.ring.length_m) + "," +
-         std::to_string(c.ring.vehicles) + "," + std::to_string(c.ring.cavs) + "," + Num(c.ring.accel_noise) + "," +
-         Num(m.switch_on_s) + "," + Num(m.window_start_s) + "," + std::to_string(m.steps) + "," + Num(m.velocity_std) +
-         "," + Num(m.velocity_std_at_switch_on) + "," + Num(m.mean_speed) + "," + Num(m.throughput_veh_h) + "," +
-         Num(m.fleet_kj_per_km) + "," + Num(m.human_kj_per_km) + "," + Num(m.cav_kj_per_km) + "," +
-         std::to_string(m.braking_events) + "," + std::to_string(m.cav_braking_events) + "," + Num(m.min_gap_m) +
-         "," + Num(m.cav_min_gap_m) + "," + std::to_string(m.collisions) + "," + std::to_string(m.collisions_warmup) +
-         "\n";
+    o += r.spec.label + "," + Controller(r, config) + "," + std::to_string(c.seed) + "," +
+         FormatNumber(c.ring.length_m, kDataNumber) + "," + std::to_string(c.ring.vehicles) + "," +
+         std::to_string(c.ring.cavs) + "," + FormatNumber(c.ring.accel_noise, kDataNumber) + "," +
+         FormatNumber(m.switch_on_s, kDataNumber) + "," + FormatNumber(m.window_start_s, kDataNumber) + "," +
+         std::to_string(m.steps) + "," + FormatNumber(m.velocity_std, kDataNumber) + "," +
+         FormatNumber(m.velocity_std_at_switch_on, kDataNumber) + "," + FormatNumber(m.mean_speed, kDataNumber) + "," +
+         FormatNumber(m.throughput_veh_h, kDataNumber) + "," + FormatNumber(m.fleet_kj_per_km, kDataNumber) + "," +
+         FormatNumber(m.human_kj_per_km, kDataNumber) + "," + FormatNumber(m.cav_kj_per_km, kDataNumber) + "," +
+         std::to_string(m.braking_events) + "," + std::to_string(m.cav_braking_events) + "," +
+         FormatNumber(m.min_gap_m, kDataNumber) + "," + FormatNumber(m.cav_min_gap_m, kDataNumber) + "," +
+         std::to_string(m.collisions) + "," + std::to_string(m.collisions_warmup) + "\n";
   }
   WriteFileAtomically(path, o);
 }
@@ -42,8 +45,9 @@ void WriteRingTrajectoriesCsv(const std::vector<CosimRunResult>& runs, const std
   std::string o = "run,t_s,vehicle,position_m,speed_m_s,controlled\n";
   for (const auto& r : runs)
     for (const auto& p : r.ring_trajectory)
-      o += r.spec.label + "," + Num(p.t_s) + "," + p.vehicle + "," + Fixed(p.position_m, 3) + "," +
-           Fixed(p.speed, 4) + "," + (p.controlled ? "1" : "0") + "\n";
+      o += r.spec.label + "," + FormatNumber(p.t_s, kDataNumber) + "," + p.vehicle + "," +
+           FormatNumber(p.position_m, Decimals(3)) + "," + FormatNumber(p.speed, Decimals(4)) + "," +
+           (p.controlled ? "1" : "0") + "\n";
   WriteFileAtomically(path, o);
 }
 
@@ -63,11 +67,13 @@ std::string RingSummaryMarkdown(const std::vector<CosimRunResult>& runs, const E
   o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : runs) {
     const RingMeasures& m = r.ring;
-    o << "| " << r.spec.label << " | " << Controller(r, config) << " | " << Fixed(m.velocity_std, 3) << " | "
-      << Fixed(m.velocity_std_at_switch_on, 3) << " | " << Fixed(m.mean_speed, 3) << " | "
-      << Fixed(m.throughput_veh_h, 1) << " | " << Fixed(m.fleet_kj_per_km, 1) << " | " << Fixed(m.human_kj_per_km, 1)
-      << " | " << Fixed(m.cav_kj_per_km, 1) << " | " << m.braking_events << " | " << m.cav_braking_events << " | "
-      << Fixed(m.min_gap_m, 2) << " | " << Fixed(m.cav_min_gap_m, 2) << " | " << m.collisions << " |\n";
+    o << "| " << r.spec.label << " | " << Controller(r, config) << " | " << FormatNumber(m.velocity_std, Decimals(3))
+      << " | " << FormatNumber(m.velocity_std_at_switch_on, Decimals(3)) << " | "
+      << FormatNumber(m.mean_speed, Decimals(3)) << " | " << FormatNumber(m.throughput_veh_h, Decimals(1)) << " | "
+      << FormatNumber(m.fleet_kj_per_km, Decimals(1)) << " | " << FormatNumber(m.human_kj_per_km, Decimals(1)) << " | "
+      << FormatNumber(m.cav_kj_per_km, Decimals(1)) << " | " << m.braking_events << " | " << m.cav_braking_events
+      << " | " << FormatNumber(m.min_gap_m, Decimals(2)) << " | " << FormatNumber(m.cav_min_gap_m, Decimals(2)) << " | "
+      << m.collisions << " |\n";
   }
   o << "\nvelocity std: at each step the standard deviation (1/N) of all N speeds, averaged over the window "
        "(`at switch-on`: over the "

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "lib/config/config_error.h"
-#include "lib/cosim/number_text.h"
+#include "lib/core/number_format.h"
 #include "lib/cosim/scenario_files.h"
 
 namespace ecodrive::cosim {
@@ -29,13 +29,15 @@ void CheckRingConfig(const CosimConfig& c) {
   const double spacing = r.length_m / r.vehicles;
   const double needed = std::max(c.human.length, c.cav_length) + c.human.min_gap;
   if (spacing < needed)
-    throw ConfigError("cosim.ring.length_m: " + Num(r.length_m) + " m for " + std::to_string(r.vehicles) +
-                      " vehicles (cosim.ring.vehicles) leaves " + Num(spacing) +
-                      " m per vehicle, below the longest vehicle + cosim.human.min_gap = " + Num(needed) + " m");
+    throw ConfigError(
+        "cosim.ring.length_m: " + FormatNumber(r.length_m, kDataNumber) + " m for " + std::to_string(r.vehicles) +
+        " vehicles (cosim.ring.vehicles) leaves " + FormatNumber(spacing, kDataNumber) +
+        " m per vehicle, below the longest vehicle + cosim.human.min_gap = " + FormatNumber(needed, kDataNumber) +
+        " m");
   if (c.duration_s <= r.warmup_s + r.measure_after_s)
-    throw ConfigError("cosim.duration_s: " + Num(c.duration_s) +
+    throw ConfigError("cosim.duration_s: " + FormatNumber(c.duration_s, kDataNumber) +
                       " s leaves no measuring window after cosim.ring.warmup_s + cosim.ring.measure_after_s = " +
-                      Num(r.warmup_s + r.measure_after_s) + " s");
+                      FormatNumber(r.warmup_s + r.measure_after_s, kDataNumber) + " s");
 }
 
 RingTraffic::RingTraffic(const ExperimentConfig& config, SumoSimulation* sim)

@@ -1,9 +1,4 @@
-#include "lib/cosim/number_text.h"
 #include "lib/cosim/scenario_files.h"
-
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstring>
@@ -13,9 +8,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "lib/core/child_process.h"
+#include "lib/core/number_format.h"
 #include "lib/run/atomic_file.h"
-
-extern char** environ;
 
 namespace ecodrive::cosim {
 namespace {
@@ -23,21 +18,16 @@ namespace {
 // Runs `args` (args[0] looked up in PATH) with stdout and stderr appended to `log`;
 // throws with the log's content when it cannot start or exits non-zero.
 void RunTool(const std::vector<std::string>& args, const std::string& log) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0)
-    throw std::runtime_error(args[0] + ": cannot start (" + std::string(std::strerror(rc)) +
-                             "); is SUMO installed (scripts/setup.sh)?");
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+  ChildCommand command;
+  command.argv = args;
+  command.output_file = log;
+  int status = -1;
+  try {
+    status = RunChild(command);
+  } catch (const ChildStartError& e) {
+    throw std::runtime_error(std::string(e.what()) + "; is SUMO installed (scripts/setup.sh)?");
+  }
+  if (!ExitedCleanly(status)) {
     std::ifstream in(log);
     std::stringstream text;
     text << in.rdbuf();
@@ -49,11 +39,14 @@ void RunTool(const std::vector<std::string>& args, const std::string& log) {
 // backup's bound). `extra`: further attributes (with a leading space).
 std::string HumanVType(const CosimHumanConfig& h, const char* id, double length, const std::string& extra) {
   std::ostringstream o;
-  o << "  <vType id=\"" << id << "\" carFollowModel=\"" << h.car_follow_model << "\" accel=\"" << Num(h.accel)
-    << "\" decel=\"" << Num(h.decel) << "\" emergencyDecel=\"" << Num(h.decel) << "\" sigma=\"" << Num(h.sigma)
-    << "\" tau=\"" << Num(h.tau) << "\" minGap=\"" << Num(h.min_gap) << "\" length=\"" << Num(length)
-    << "\" speedFactor=\"" << Num(h.speed_factor) << "\" speedDev=\"" << Num(h.speed_dev) << "\" lcAssertive=\""
-    << Num(h.lc_assertive) << "\"" << extra << "/>\n";
+  o << "  <vType id=\"" << id << "\" carFollowModel=\"" << h.car_follow_model << "\" accel=\""
+    << FormatNumber(h.accel, kDataNumber) << "\" decel=\"" << FormatNumber(h.decel, kDataNumber)
+    << "\" emergencyDecel=\"" << FormatNumber(h.decel, kDataNumber) << "\" sigma=\""
+    << FormatNumber(h.sigma, kDataNumber) << "\" tau=\"" << FormatNumber(h.tau, kDataNumber) << "\" minGap=\""
+    << FormatNumber(h.min_gap, kDataNumber) << "\" length=\"" << FormatNumber(length, kDataNumber)
+    << "\" speedFactor=\"" << FormatNumber(h.speed_factor, kDataNumber) << "\" speedDev=\""
+    << FormatNumber(h.speed_dev, kDataNumber) << "\" lcAssertive=\"" << FormatNumber(h.lc_assertive, kDataNumber)
+    << "\"" << extra << "/>\n";
   return o.str();
 }
 
@@ -73,9 +66,9 @@ std::string RingDemand(const CosimConfig& c) {
     const double s = RingDepartPosition(c, i);
     const bool on_a = s < half;
     const std::string id = RingVehicleId(r, i);
-    o << "  <vehicle id=\"" << id << "\" type=\"" << (id.rfind("cav.", 0) == 0 ? kCavType : kHumanType)
-      << "\" route=\"" << (on_a ? "from_a" : "from_b") << "\" depart=\"0\" departLane=\"0\" departPos=\""
-      << Num(on_a ? s : s - half) << "\" departSpeed=\"0\"/>\n";
+    o << "  <vehicle id=\"" << id << "\" type=\"" << (id.rfind("cav.", 0) == 0 ? kCavType : kHumanType) << "\" route=\""
+      << (on_a ? "from_a" : "from_b") << "\" depart=\"0\" departLane=\"0\" departPos=\""
+      << FormatNumber(on_a ? s : s - half, kDataNumber) << "\" departSpeed=\"0\"/>\n";
   }
   o << "</routes>\n";
   return o.str();
@@ -102,17 +95,19 @@ std::string WriteRingNetwork(const CosimRingConfig& r, const std::string& dir) {
     std::string shape;
     for (int i = 0; i <= kPointsPerHalf; ++i) {
       const double a = a0 + M_PI * i / kPointsPerHalf;
-      shape += (i ? " " : "") + Num(radius * std::cos(a)) + "," + Num(radius * std::sin(a));
+      shape += (i ? " " : "") + FormatNumber(radius * std::cos(a), kDataNumber) + "," +
+               FormatNumber(radius * std::sin(a), kDataNumber);
     }
     return shape;
   };
   std::ostringstream nodes;
   nodes << "<nodes>\n"
-        << "  <node id=\"n0\" x=\"" << Num(radius) << "\" y=\"0\"/>\n"
-        << "  <node id=\"n1\" x=\"" << Num(-radius) << "\" y=\"0\"/>\n"
+        << "  <node id=\"n0\" x=\"" << FormatNumber(radius, kDataNumber) << "\" y=\"0\"/>\n"
+        << "  <node id=\"n1\" x=\"" << FormatNumber(-radius, kDataNumber) << "\" y=\"0\"/>\n"
         << "</nodes>\n";
   std::ostringstream edges;
-  const std::string common = "numLanes=\"1\" speed=\"" + Num(r.speed_limit) + "\" length=\"" + Num(0.5 * r.length_m) + "\"";
+  const std::string common = "numLanes=\"1\" speed=\"" + FormatNumber(r.speed_limit, kDataNumber) + "\" length=\"" +
+                             FormatNumber(0.5 * r.length_m, kDataNumber) + "\"";
   edges << "<edges>\n"
         << "  <edge id=\"" << kEdgeRingA << "\" from=\"n0\" to=\"n1\" " << common << " shape=\"" << arc(0.0) << "\"/>\n"
         << "  <edge id=\"" << kEdgeRingB << "\" from=\"n1\" to=\"n0\" " << common << " shape=\"" << arc(M_PI) << "\"/>\n"
@@ -133,22 +128,22 @@ std::string WriteHighwayNetwork(const CosimNetworkConfig& n, const std::string& 
   std::ostringstream nodes;
   nodes << "<nodes>\n"
         << "  <node id=\"A\" x=\"0\" y=\"0\"/>\n"
-        << "  <node id=\"R\" x=\"" << Num(x_b - n.ramp_length * std::cos(angle)) << "\" y=\""
-        << Num(-n.ramp_length * std::sin(angle)) << "\"/>\n"
-        << "  <node id=\"B\" x=\"" << Num(x_b) << "\" y=\"0\"/>\n"
-        << "  <node id=\"C\" x=\"" << Num(x_c) << "\" y=\"0\"/>\n"
-        << "  <node id=\"D\" x=\"" << Num(x_d) << "\" y=\"0\"/>\n"
+        << "  <node id=\"R\" x=\"" << FormatNumber(x_b - n.ramp_length * std::cos(angle), kDataNumber) << "\" y=\""
+        << FormatNumber(-n.ramp_length * std::sin(angle), kDataNumber) << "\"/>\n"
+        << "  <node id=\"B\" x=\"" << FormatNumber(x_b, kDataNumber) << "\" y=\"0\"/>\n"
+        << "  <node id=\"C\" x=\"" << FormatNumber(x_c, kDataNumber) << "\" y=\"0\"/>\n"
+        << "  <node id=\"D\" x=\"" << FormatNumber(x_d, kDataNumber) << "\" y=\"0\"/>\n"
         << "</nodes>\n";
   std::ostringstream edges;
   edges << "<edges>\n"
         << "  <edge id=\"" << kEdgeIn << "\" from=\"A\" to=\"B\" numLanes=\"" << n.main_lanes << "\" speed=\""
-        << Num(n.speed_limit) << "\"/>\n"
-        << "  <edge id=\"" << kEdgeRamp << "\" from=\"R\" to=\"B\" numLanes=\"1\" speed=\"" << Num(n.ramp_speed_limit)
-        << "\"/>\n"
+        << FormatNumber(n.speed_limit, kDataNumber) << "\"/>\n"
+        << "  <edge id=\"" << kEdgeRamp << "\" from=\"R\" to=\"B\" numLanes=\"1\" speed=\""
+        << FormatNumber(n.ramp_speed_limit, kDataNumber) << "\"/>\n"
         << "  <edge id=\"" << kEdgeMerge << "\" from=\"B\" to=\"C\" numLanes=\"" << n.main_lanes + 1 << "\" speed=\""
-        << Num(n.speed_limit) << "\"/>\n"
+        << FormatNumber(n.speed_limit, kDataNumber) << "\"/>\n"
         << "  <edge id=\"" << kEdgeOut << "\" from=\"C\" to=\"D\" numLanes=\"" << n.main_lanes << "\" speed=\""
-        << Num(n.speed_limit) << "\"/>\n"
+        << FormatNumber(n.speed_limit, kDataNumber) << "\"/>\n"
         << "</edges>\n";
   std::ostringstream connections;
   connections << "<connections>\n";
@@ -181,18 +176,19 @@ std::string WriteDemand(const CosimConfig& c, const CavLimits& cav, const std::s
   o << "<routes>\n";
   o << HumanVType(h, kHumanType, h.length, "");
   // The CAV's SUMO model only inserts it (speed mode 0 afterwards); its decel/accel are U.
-  o << "  <vType id=\"" << kCavType << "\" accel=\"" << Num(cav.accel) << "\" decel=\"" << Num(cav.decel)
-    << "\" emergencyDecel=\"" << Num(cav.decel) << "\" sigma=\"0\" tau=\"1\" minGap=\"2.5\" length=\""
-    << Num(c.cav_length) << "\" maxSpeed=\"60\" speedFactor=\"1\" speedDev=\"0\" color=\"1,0,0\"/>\n";
+  o << "  <vType id=\"" << kCavType << "\" accel=\"" << FormatNumber(cav.accel, kDataNumber) << "\" decel=\""
+    << FormatNumber(cav.decel, kDataNumber) << "\" emergencyDecel=\"" << FormatNumber(cav.decel, kDataNumber)
+    << "\" sigma=\"0\" tau=\"1\" minGap=\"2.5\" length=\"" << FormatNumber(c.cav_length, kDataNumber)
+    << "\" maxSpeed=\"60\" speedFactor=\"1\" speedDev=\"0\" color=\"1,0,0\"/>\n";
   o << "  <route id=\"main\" edges=\"" << kEdgeIn << " " << kEdgeMerge << " " << kEdgeOut << "\"/>\n";
   o << "  <route id=\"onramp\" edges=\"" << kEdgeRamp << " " << kEdgeMerge << " " << kEdgeOut << "\"/>\n";
-  const std::string end = Num(c.duration_s);
+  const std::string end = FormatNumber(c.duration_s, kDataNumber);
   if (c.scenario == "traffic") {
     const double human_main = c.main_flow * (1.0 - c.cav_penetration), cavs = c.main_flow * c.cav_penetration;
     auto flow = [&](const char* id, const char* type, const char* route, double veh_h, const char* lane) {
       if (veh_h <= 0.0) return;
       o << "  <flow id=\"" << id << "\" type=\"" << type << "\" route=\"" << route << "\" begin=\"0\" end=\"" << end
-        << "\" probability=\"" << Num(std::min(1.0, veh_h / 3600.0)) << "\" departLane=\"" << lane
+        << "\" probability=\"" << FormatNumber(std::min(1.0, veh_h / 3600.0), kDataNumber) << "\" departLane=\"" << lane
         << "\" departSpeed=\"max\" departPos=\"base\"/>\n";
     };
     flow("h", kHumanType, "main", human_main, "random");
@@ -207,13 +203,16 @@ std::string WriteDemand(const CosimConfig& c, const CavLimits& cav, const std::s
     const double s_lead = s_cav + s.leader_gap_m + h.length;
     auto vehicle = [&](const std::string& id, const char* type, int l, double pos) {
       o << "  <vehicle id=\"" << id << "\" type=\"" << type << "\" route=\"main\" depart=\"0\" departLane=\"" << l
-        << "\" departPos=\"" << Num(pos) << "\" departSpeed=\"" << Num(s.speed) << "\"/>\n";
+        << "\" departPos=\"" << FormatNumber(pos, kDataNumber) << "\" departSpeed=\""
+        << FormatNumber(s.speed, kDataNumber) << "\"/>\n";
     };
     // The leader keeps to the scripted speed (its own vType) so that the string stays together.
-    o << "  <vType id=\"lead\" carFollowModel=\"" << h.car_follow_model << "\" accel=\"" << Num(h.accel)
-      << "\" decel=\"" << Num(h.decel) << "\" emergencyDecel=\"" << Num(h.decel) << "\" sigma=\"" << Num(h.sigma)
-      << "\" tau=\"" << Num(h.tau) << "\" minGap=\"" << Num(h.min_gap) << "\" length=\"" << Num(h.length)
-      << "\" maxSpeed=\"" << Num(s.speed) << "\" speedDev=\"0\"/>\n";
+    o << "  <vType id=\"lead\" carFollowModel=\"" << h.car_follow_model << "\" accel=\""
+      << FormatNumber(h.accel, kDataNumber) << "\" decel=\"" << FormatNumber(h.decel, kDataNumber)
+      << "\" emergencyDecel=\"" << FormatNumber(h.decel, kDataNumber) << "\" sigma=\""
+      << FormatNumber(h.sigma, kDataNumber) << "\" tau=\"" << FormatNumber(h.tau, kDataNumber) << "\" minGap=\""
+      << FormatNumber(h.min_gap, kDataNumber) << "\" length=\"" << FormatNumber(h.length, kDataNumber)
+      << "\" maxSpeed=\"" << FormatNumber(s.speed, kDataNumber) << "\" speedDev=\"0\"/>\n";
     vehicle("lead", "lead", lane, s_lead);
     vehicle(kScriptedCav, kCavType, lane, s_cav);
     vehicle(kScriptedCutter, kHumanType, side, s_cav);

@@ -2,9 +2,9 @@
 
 #include <libsumo/libsumo.h>
 
-#include "lib/cosim/number_text.h"
-
 #include <stdexcept>
+
+#include "lib/core/number_format.h"
 
 namespace ecodrive::cosim {
 
@@ -13,20 +13,31 @@ bool SumoSimulation::alive_ = false;
 SumoSimulation::SumoSimulation(const SumoStartOptions& o) {
   if (alive_) throw std::runtime_error("libsumo hosts one simulation per process: close the running one first");
   std::vector<std::string> args = {"sumo",
-                                   "--net-file", o.network,
-                                   "--route-files", o.routes,
-                                   "--step-length", Num(o.step_length),
-                                   "--step-method.ballistic", "true",
-                                   "--seed", std::to_string(o.seed),
-                                   "--time-to-teleport", "-1",        // never teleport jammed vehicles
-                                   "--collision.action", "warn",      // report and keep the vehicles
-                                   "--collision.check-junctions", "true",
-                                   "--collision.mingap-factor", "0",  // a collision is a gap < 0, not < minGap
-                                   "--no-step-log", "true",
-                                   "--duration-log.disable", "true"};
+                                   "--net-file",
+                                   o.network,
+                                   "--route-files",
+                                   o.routes,
+                                   "--step-length",
+                                   FormatNumber(o.step_length, kDataNumber),
+                                   "--step-method.ballistic",
+                                   "true",
+                                   "--seed",
+                                   std::to_string(o.seed),
+                                   "--time-to-teleport",
+                                   "-1",  // never teleport jammed vehicles
+                                   "--collision.action",
+                                   "warn",  // report and keep the vehicles
+                                   "--collision.check-junctions",
+                                   "true",
+                                   "--collision.mingap-factor",
+                                   "0",  // a collision is a gap < 0, not < minGap
+                                   "--no-step-log",
+                                   "true",
+                                   "--duration-log.disable",
+                                   "true"};
   if (o.end_time_s > 0.0) {
     args.push_back("--end");
-    args.push_back(Num(o.end_time_s));
+    args.push_back(FormatNumber(o.end_time_s, kDataNumber));
   }
   if (!o.log_file.empty()) {
     args.push_back("--log");

@@ -13,15 +13,13 @@
 #include <stdexcept>
 #include <thread>
 
+#include "lib/core/child_process.h"
 #include "lib/distributed/file_communicator.h"
-
-extern char** environ;
 
 namespace ecodrive::distributed {
 namespace {
 
-/// This process's environment with OPENBLAS_NUM_THREADS=1 (built before fork: between fork
-/// and exec only async-signal-safe calls are allowed).
+/// This process's environment with OPENBLAS_NUM_THREADS=1 (each worker runs one math thread).
 std::vector<std::string> WorkerEnvironment() {
   std::vector<std::string> env;
   for (char** e = environ; *e != nullptr; ++e)
@@ -30,34 +28,21 @@ std::vector<std::string> WorkerEnvironment() {
   return env;
 }
 
-std::vector<char*> Pointers(std::vector<std::string>& strings) {
-  std::vector<char*> p;
-  for (auto& s : strings) p.push_back(s.data());
-  p.push_back(nullptr);
-  return p;
-}
-
-pid_t Spawn(const std::string& program, std::vector<std::string> args, std::vector<std::string>& env) {
-  args.insert(args.begin(), program);
-  std::vector<char*> argv = Pointers(args), envp = Pointers(env);
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(std::string("local workers: fork failed: ") + std::strerror(errno));
-  if (pid == 0) {
-    ::setpgid(0, 0);
-    ::execve(program.c_str(), argv.data(), envp.data());
-    ::_exit(127);
+// Each worker leads its own process group, so a signal reaches the worker and its children.
+pid_t Spawn(const std::string& program, std::vector<std::string> args, const std::vector<std::string>& env) {
+  ChildCommand command;
+  command.argv = std::move(args);
+  command.argv.insert(command.argv.begin(), program);
+  command.environment = env;
+  command.own_process_group = true;
+  try {
+    return StartChild(command);
+  } catch (const ChildStartError& e) {
+    throw std::runtime_error(std::string("local workers: ") + e.what());
   }
-  ::setpgid(pid, pid);  // also from here, so a signal sent right after the fork finds the group
-  return pid;
 }
 
 bool IsStopCode(int code) { return code > 128 && code < 128 + 65; }
-
-std::string Status(int status) {
-  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return std::string("killed by signal ") + std::to_string(WTERMSIG(status));
-  return "status " + std::to_string(status);
-}
 
 }  // namespace
 
@@ -101,7 +86,9 @@ int RunLocalWorkers(const LocalWorkerOptions& o) {
       stop_code = std::max(stop_code, code);
       continue;
     }
-    if (!failed && o.log) *o.log << ("local workers: worker " + std::to_string(rank) + " failed (" + Status(status) + "); stopping the others\n");
+    if (!failed && o.log)
+      *o.log << ("local workers: worker " + std::to_string(rank) + " failed (" + DescribeWaitStatus(status) +
+                 "); stopping the others\n");
     if (!failed) {
       if (!o.group_dir.empty()) FileCommunicator::Abandon(o.group_dir);
       signal_all(SIGTERM);

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "lib/core/csv_line.h"
+#include "lib/core/number_format.h"
 #include "lib/loop/closed_loop_step.h"
 
 namespace ecodrive {
@@ -78,19 +80,22 @@ std::vector<std::string> TrajectoryColumns() {
 }
 
 void WriteTrajectoryCsv(const EpisodeTrace& trace, std::ostream& out) {
-  const auto cols = TrajectoryColumns();
-  for (std::size_t i = 0; i < cols.size(); ++i) out << (i ? "," : "") << cols[i];
-  for (const auto& c : trace.extra_columns) out << "," << c;
-  out << "\n" << std::setprecision(10);
+  std::vector<std::string> header = TrajectoryColumns();
+  header.insert(header.end(), trace.extra_columns.begin(), trace.extra_columns.end());
+  out << JoinCsvLine(header);
+  auto num = [](double v) { return FormatNumber(v, kDataNumber); };
   for (const auto& r : trace.rows) {
-    out << r.k << "," << r.t_s << "," << r.s_p << "," << r.v_p << "," << r.a_p << "," << r.s_c << "," << r.v_c
-        << "," << r.u_c << "," << r.s_h << "," << r.v_h << "," << r.a_h << "," << r.x1 << "," << r.x2 << ","
-        << r.T_hat << "," << r.P_c_W << "," << r.P_h_W << "," << r.T_true << "," << r.reward << "," << r.r_c
-        << "," << r.r_h << "," << r.r_t << "," << r.r_s << "," << r.gap_pc << "," << r.gap_ch << ","
-        << (r.collision ? 1 : 0) << "," << r.u_cmd << "," << r.u_rl << "," << StatusText(r.status) << "," << r.x_nom1
-        << "," << r.x_nom2 << "," << 1e3 * r.solve_time_s;
-    for (double v : r.extra) out << "," << v;
-    out << "\n";
+    // clang-format off
+    std::vector<std::string> cells = {
+        std::to_string(r.k), num(r.t_s),    num(r.s_p),    num(r.v_p),    num(r.a_p),    num(r.s_c),
+        num(r.v_c),          num(r.u_c),    num(r.s_h),    num(r.v_h),    num(r.a_h),    num(r.x1),
+        num(r.x2),           num(r.T_hat),  num(r.P_c_W),  num(r.P_h_W),  num(r.T_true), num(r.reward),
+        num(r.r_c),          num(r.r_h),    num(r.r_t),    num(r.r_s),    num(r.gap_pc), num(r.gap_ch),
+        r.collision ? "1" : "0", num(r.u_cmd), num(r.u_rl), StatusText(r.status), num(r.x_nom1), num(r.x_nom2),
+        num(1e3 * r.solve_time_s)};
+    // clang-format on
+    for (double v : r.extra) cells.push_back(num(v));
+    out << JoinCsvLine(cells);
   }
 }
 

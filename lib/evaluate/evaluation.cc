@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -15,19 +15,21 @@
 #include <stdexcept>
 
 #include "lib/config/config_loader.h"
-#include "lib/distributed/communicator.h"
-#include "lib/distributed/work_on_demand.h"
-#include "lib/run/atomic_file.h"
-#include "lib/evaluate/case_result_bytes.h"
 #include "lib/control/constraint_check.h"
 #include "lib/control/controller_registry.h"
-#include "lib/run/progress_reporter.h"
+#include "lib/core/csv_line.h"
+#include "lib/core/number_format.h"
+#include "lib/distributed/communicator.h"
+#include "lib/distributed/work_on_demand.h"
+#include "lib/evaluate/case_result_bytes.h"
 #include "lib/evaluate/steady_state_energy.h"
 #include "lib/loop/step_tally.h"
+#include "lib/run/atomic_file.h"
+#include "lib/run/progress_reporter.h"
 #include "lib/safety/tube_monitor.h"
 #include "lib/safety/tube_mpc.h"
-#include "lib/safety/tube_sets_json.h"
 #include "lib/safety/tube_sets.h"
+#include "lib/safety/tube_sets_json.h"
 #include "lib/world/energy.h"
 
 namespace ecodrive {
@@ -82,14 +84,6 @@ std::string SafeName(std::string s) {
 }
 
 }  // namespace
-
-std::string CsvNumber(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream s;
-  s << std::setprecision(10) << v;
-  return s.str();
-}
 
 std::vector<ControllerSpec> ParseControllerSpecs(const ExperimentConfig& config,
                                                  const std::vector<std::string>& policies) {
@@ -155,20 +149,20 @@ std::vector<std::string> CaseResult::Values() const {
           leader,
           controller,
           scenario,
-          CsvNumber(d0),
+          FormatNumber(d0, kDataNumber),
           std::to_string(event_id),
-          CsvNumber(time_headway),
+          FormatNumber(time_headway, kDataNumber),
           std::to_string(steps),
           std::to_string(seed),
-          CsvNumber(cav_kj_per_km),
-          CsvNumber(hdv_kj_per_km),
-          CsvNumber(holistic_kj_per_km),
-          CsvNumber(cav_kj_per_km_steady),
-          CsvNumber(hdv_kj_per_km_steady),
-          CsvNumber(holistic_kj_per_km_steady),
-          CsvNumber(min_gap_pc),
-          CsvNumber(min_gap_ch),
-          CsvNumber(min_ttc),
+          FormatNumber(cav_kj_per_km, kDataNumber),
+          FormatNumber(hdv_kj_per_km, kDataNumber),
+          FormatNumber(holistic_kj_per_km, kDataNumber),
+          FormatNumber(cav_kj_per_km_steady, kDataNumber),
+          FormatNumber(hdv_kj_per_km_steady, kDataNumber),
+          FormatNumber(holistic_kj_per_km_steady, kDataNumber),
+          FormatNumber(min_gap_pc, kDataNumber),
+          FormatNumber(min_gap_ch, kDataNumber),
+          FormatNumber(min_ttc, kDataNumber),
           std::to_string(constraint_violations()),
           std::to_string(state_violations),
           std::to_string(input_violations),
@@ -180,24 +174,24 @@ std::vector<std::string> CaseResult::Values() const {
           std::to_string(fallbacks_linear_feedback),
           std::to_string(fallbacks_invalid_input),
           std::to_string(tube_flags),
-          CsvNumber(max_w_excess),
-          CsvNumber(mean_abs_rl_correction),
-          CsvNumber(p95_abs_rl_correction),
-          CsvNumber(frac_rl_correction_above),
-          CsvNumber(mean_abs_T_error),
-          CsvNumber(final_T_hat),
-          CsvNumber(recorded_follower_kj_per_km),
-          CsvNumber(recorded_follower_kj_per_km_steady),
+          FormatNumber(max_w_excess, kDataNumber),
+          FormatNumber(mean_abs_rl_correction, kDataNumber),
+          FormatNumber(p95_abs_rl_correction, kDataNumber),
+          FormatNumber(frac_rl_correction_above, kDataNumber),
+          FormatNumber(mean_abs_T_error, kDataNumber),
+          FormatNumber(final_T_hat, kDataNumber),
+          FormatNumber(recorded_follower_kj_per_km, kDataNumber),
+          FormatNumber(recorded_follower_kj_per_km_steady, kDataNumber),
           std::to_string(violations_certified_in_W),
           std::to_string(preview_flags),
           std::to_string(prediction_error_flags),
-          CsvNumber(mean_time_gap_s),
-          CsvNumber(max_speed_c),
-          CsvNumber(time_above_speed_limit_s),
-          CsvNumber(cav_kj_per_km_steady_kinetic_neutral),
-          CsvNumber(hdv_kj_per_km_steady_kinetic_neutral),
-          CsvNumber(holistic_kj_per_km_steady_kinetic_neutral),
-          CsvNumber(recorded_follower_kj_per_km_steady_kinetic_neutral)};
+          FormatNumber(mean_time_gap_s, kDataNumber),
+          FormatNumber(max_speed_c, kDataNumber),
+          FormatNumber(time_above_speed_limit_s, kDataNumber),
+          FormatNumber(cav_kj_per_km_steady_kinetic_neutral, kDataNumber),
+          FormatNumber(hdv_kj_per_km_steady_kinetic_neutral, kDataNumber),
+          FormatNumber(holistic_kj_per_km_steady_kinetic_neutral, kDataNumber),
+          FormatNumber(recorded_follower_kj_per_km_steady_kinetic_neutral, kDataNumber)};
 }
 
 CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& x_final,
@@ -337,14 +331,8 @@ CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& 
 
 void WriteCasesCsv(const std::vector<CaseResult>& rows, const std::string& path) {
   std::ostringstream o;
-  const auto cols = CaseResult::Columns();
-  for (std::size_t i = 0; i < cols.size(); ++i) o << (i ? "," : "") << cols[i];
-  o << "\n";
-  for (const auto& r : rows) {
-    const auto v = r.Values();
-    for (std::size_t i = 0; i < v.size(); ++i) o << (i ? "," : "") << v[i];
-    o << "\n";
-  }
+  o << JoinCsvLine(CaseResult::Columns());
+  for (const auto& r : rows) o << JoinCsvLine(r.Values());
   WriteFileAtomically(path, o.str());
 }
 
@@ -353,9 +341,9 @@ void WriteTimingCsv(const EvaluationResult& result, const std::string& path) {
   o << "case,controller,d0_m,rank,cert_ms_mean,cert_ms_max\n";
   for (std::size_t i = 0; i < result.rows.size(); ++i) {
     const CaseResult& r = result.rows[i];
-    o << r.case_index << "," << r.controller << "," << CsvNumber(r.d0) << ","
-      << (i < result.row_ranks.size() ? result.row_ranks[i] : 0) << "," << CsvNumber(r.decision_ms_mean) << ","
-      << CsvNumber(r.decision_ms_max) << "\n";
+    o << r.case_index << "," << r.controller << "," << FormatNumber(r.d0, kDataNumber) << ","
+      << (i < result.row_ranks.size() ? result.row_ranks[i] : 0) << "," << FormatNumber(r.decision_ms_mean, kDataNumber)
+      << "," << FormatNumber(r.decision_ms_max, kDataNumber) << "\n";
   }
   WriteFileAtomically(path, o.str());
 }
@@ -558,8 +546,9 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
   const double cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   comm.Barrier();  // ranks done early wait idle here, not spinning inside the gather
   const std::vector<std::string> shards = comm.AllGather(own_bytes);
-  for (const std::string& t : comm.AllGather(CsvNumber(work_s) + " " + CsvNumber(cpu_s) + " " + CsvNumber(share.busy_s) +
-                                              " " + std::to_string(share.items.size()))) {
+  for (const std::string& t :
+       comm.AllGather(FormatNumber(work_s, kDataNumber) + " " + FormatNumber(cpu_s, kDataNumber) + " " +
+                      FormatNumber(share.busy_s, kDataNumber) + " " + std::to_string(share.items.size()))) {
     std::istringstream in(t);
     double w = 0.0, c = 0.0, b = 0.0;
     std::size_t n = 0;

@@ -74,9 +74,6 @@ struct EvaluationResult {
   std::int64_t steps = 0;    ///< simulated steps in total
 };
 
-/// A number as written in the CSV files: 10 significant digits, "nan", "inf", "-inf".
-std::string CsvNumber(double v);
-
 /// The order in which the jobs are handed out: by episode length (`job_steps`), longest
 /// first, ties in job order (case-major), so the last jobs to finish are short.
 std::vector<std::size_t> LongestJobsFirst(const std::vector<int>& job_steps);

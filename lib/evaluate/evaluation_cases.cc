@@ -14,9 +14,11 @@
 #include <stdexcept>
 
 #include "lib/config/config_loader.h"
-#include "lib/run/atomic_file.h"
 #include "lib/core/checksum.h"
+#include "lib/core/csv_line.h"
+#include "lib/core/number_format.h"
 #include "lib/evaluate/recorded_follower.h"
+#include "lib/run/atomic_file.h"
 #include "lib/world/leader_loaders.h"
 
 namespace ecodrive {
@@ -90,10 +92,11 @@ void WriteCalibrationCsv(const std::vector<IdmCalibrationResult>& results, const
   std::ostringstream o;
   o << "# " << key << "\n";
   o << "event_id,time_headway,fit_rmse,n_samples,in_range,at_search_bound,duration_s,mean_follower_speed\n";
-  o << std::setprecision(17);
+  auto exact = [](double v) { return FormatNumber(v, kExactNumber); };
   for (const auto& r : results)
-    o << r.event_id << "," << r.time_headway << "," << r.fit_rmse << "," << r.n_samples << "," << (r.in_range ? 1 : 0)
-      << "," << (r.at_search_bound ? 1 : 0) << "," << r.duration_s << "," << r.mean_follower_speed << "\n";
+    o << JoinCsvLine({std::to_string(r.event_id), exact(r.time_headway), exact(r.fit_rmse), std::to_string(r.n_samples),
+                      r.in_range ? "1" : "0", r.at_search_bound ? "1" : "0", exact(r.duration_s),
+                      exact(r.mean_follower_speed)});
   const std::string body = o.str();
   WriteFileAtomically(path, body + CalibrationTrailer(body, results.size()));
 }

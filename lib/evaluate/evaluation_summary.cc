@@ -1,4 +1,3 @@
-#include "lib/config/controller_names.h"
 #include "lib/evaluate/evaluation_summary.h"
 
 #include <algorithm>
@@ -7,21 +6,18 @@
 #include <limits>
 #include <sstream>
 
-#include "lib/run/atomic_file.h"
+#include "lib/config/controller_names.h"
+#include "lib/core/number_format.h"
 #include "lib/loop/step_tally.h"
+#include "lib/run/atomic_file.h"
 
 namespace ecodrive {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string Fixed(double v, int digits = 2) {
-  if (std::isnan(v)) return "–";
-  if (std::isinf(v)) return v > 0 ? "∞" : "−∞";
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
-}
+// The tables' numbers: fixed decimals (2 unless said), NaN as "–", ±inf as "∞" / "−∞".
+constexpr NonFiniteSpelling kTable = NonFiniteSpelling::kTable;
 
 const ControllerSummary* Find(const std::vector<ControllerSummary>& rows, const std::string& label, double d0) {
   for (const auto& r : rows)
@@ -117,13 +113,15 @@ void WriteSummaryCsv(const std::vector<ControllerSummary>& rows, const std::stri
        "collision_ch_steps,constraint_violations,violation_cases,fallbacks,tube_flags,min_gap_m,min_ttc_s,"
        "mean_abs_rl_correction,p95_abs_rl_correction,frac_rl_correction_above_0.1\n";
   for (const auto& r : rows)
-    o << r.controller << "," << r.scenario << "," << CsvNumber(r.d0) << "," << r.cases << "," << CsvNumber(r.least) << ","
-      << CsvNumber(r.most) << "," << CsvNumber(r.mean) << "," << CsvNumber(r.std_dev) << "," << CsvNumber(r.mean_steady) << ","
-      << CsvNumber(r.mean_cav) << "," << CsvNumber(r.mean_hdv) << "," << r.collision_steps << "," << r.collision_cases << ","
-      << r.collision_ch_steps << "," << r.constraint_violations << "," << r.violation_cases << "," << r.fallbacks
-      << "," << r.tube_flags << "," << CsvNumber(r.min_gap) << "," << CsvNumber(r.min_ttc) << ","
-      << CsvNumber(r.rl_correction_mean) << "," << CsvNumber(r.rl_correction_p95) << ","
-      << CsvNumber(r.rl_correction_frac_above) << "\n";
+    o << r.controller << "," << r.scenario << "," << FormatNumber(r.d0, kDataNumber) << "," << r.cases << ","
+      << FormatNumber(r.least, kDataNumber) << "," << FormatNumber(r.most, kDataNumber) << ","
+      << FormatNumber(r.mean, kDataNumber) << "," << FormatNumber(r.std_dev, kDataNumber) << ","
+      << FormatNumber(r.mean_steady, kDataNumber) << "," << FormatNumber(r.mean_cav, kDataNumber) << ","
+      << FormatNumber(r.mean_hdv, kDataNumber) << "," << r.collision_steps << "," << r.collision_cases << ","
+      << r.collision_ch_steps << "," << r.constraint_violations << "," << r.violation_cases << "," << r.fallbacks << ","
+      << r.tube_flags << "," << FormatNumber(r.min_gap, kDataNumber) << "," << FormatNumber(r.min_ttc, kDataNumber)
+      << "," << FormatNumber(r.rl_correction_mean, kDataNumber) << "," << FormatNumber(r.rl_correction_p95, kDataNumber)
+      << "," << FormatNumber(r.rl_correction_frac_above, kDataNumber) << "\n";
   WriteFileAtomically(path, o.str());
 }
 
@@ -139,10 +137,11 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
     o << " drivers (IDM T calibrated to " << cs.calibration.size() << " NGSIM pairs of `" << e.calibration_file
       << "`; " << cs.calibrated_in_range << " with T in [" << e.time_headway_min << ", " << e.time_headway_max
       << "] s" << (e.max_cases > 0 ? ", evenly spaced subset" : "") << ")";
-  o << "; " << (e.start == "recorded_follower" ? std::string("CAV starts from the recorded follower's gap and speed")
-                                                 : "s_pc(0) = " + Fixed(e.gap_pc, 1) + " m")
-    << "; HDV and PV noise " << (config.world.disturbance.enabled ? "on" : "off")
-    << "; case i uses seed " << e.seed << " + i for every controller (paired comparison)\n";
+  o << "; "
+    << (e.start == "recorded_follower" ? std::string("CAV starts from the recorded follower's gap and speed")
+                                       : "s_pc(0) = " + FormatNumber(e.gap_pc, Decimals(1, kTable)) + " m")
+    << "; HDV and PV noise " << (config.world.disturbance.enabled ? "on" : "off") << "; case i uses seed " << e.seed
+    << " + i for every controller (paired comparison)\n";
   o << "- Episode length: "
     << (e.episode_steps > 0 ? std::to_string(e.episode_steps) + " steps" : std::string("each leader's length"))
     << (cs.protocol == "paper" ? "" : " (never beyond the recorded leader)") << ", tau = "
@@ -154,18 +153,18 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
       if (!c.policy.empty()) o << " `" << c.label << "` = `" << c.policy << "`";
     o << "\n";
   }
-  o << "- Run: " << result.rows.size() << " episodes, " << result.steps << " steps on " << result.ranks << " rank(s) x " << result.threads
-    << " threads in " << Fixed(result.wall_time_s, 1) << " s (calibration / case construction "
-    << Fixed(result.calibration_time_s, 1) << " s)";
+  o << "- Run: " << result.rows.size() << " episodes, " << result.steps << " steps on " << result.ranks << " rank(s) x "
+    << result.threads << " threads in " << FormatNumber(result.wall_time_s, Decimals(1, kTable))
+    << " s (calibration / case construction " << FormatNumber(result.calibration_time_s, Decimals(1, kTable)) << " s)";
   if (result.rank_work_s.size() > 1) {
     o << "; each rank's share:";
     for (std::size_t n : result.rank_jobs) o << " " << n;
     o << " jobs in";
-    for (double t : result.rank_work_s) o << " " << Fixed(t, 1);
+    for (double t : result.rank_work_s) o << " " << FormatNumber(t, Decimals(1, kTable));
     o << " s (busy";
-    for (double t : result.rank_busy_s) o << " " << Fixed(t, 1);
+    for (double t : result.rank_busy_s) o << " " << FormatNumber(t, Decimals(1, kTable));
     o << " s, CPU";
-    for (double t : result.rank_cpu_s) o << " " << Fixed(t, 1);
+    for (double t : result.rank_cpu_s) o << " " << FormatNumber(t, Decimals(1, kTable));
     o << " s)";
   }
   o << "\n\n";
@@ -177,11 +176,15 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
   for (const auto& r : rows) {
     std::string paper = "";
     for (const auto& p : PaperTableIv())
-      if (p.controller == r.controller) paper = Fixed(p.least) + " / " + Fixed(p.most) + " / " + Fixed(p.mean);
-    o << "| " << r.controller << " | " << r.scenario << " | " << Fixed(r.d0, 1) << " | " << r.cases << " | "
-      << Fixed(r.least) << " | " << Fixed(r.most) << " | " << Fixed(r.mean) << " | " << Fixed(r.std_dev) << " | "
-      << Fixed(r.mean_steady) << " | " << Fixed(r.mean_cav) << " | " << Fixed(r.mean_hdv) << " | " << paper
-      << " |\n";
+      if (p.controller == r.controller)
+        paper = FormatNumber(p.least, Decimals(2, kTable)) + " / " + FormatNumber(p.most, Decimals(2, kTable)) + " / " +
+                FormatNumber(p.mean, Decimals(2, kTable));
+    o << "| " << r.controller << " | " << r.scenario << " | " << FormatNumber(r.d0, Decimals(1, kTable)) << " | "
+      << r.cases << " | " << FormatNumber(r.least, Decimals(2, kTable)) << " | "
+      << FormatNumber(r.most, Decimals(2, kTable)) << " | " << FormatNumber(r.mean, Decimals(2, kTable)) << " | "
+      << FormatNumber(r.std_dev, Decimals(2, kTable)) << " | " << FormatNumber(r.mean_steady, Decimals(2, kTable))
+      << " | " << FormatNumber(r.mean_cav, Decimals(2, kTable)) << " | "
+      << FormatNumber(r.mean_hdv, Decimals(2, kTable)) << " | " << paper << " |\n";
   }
   o << "\n";
 
@@ -202,11 +205,13 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
       }
       auto below = [&](const ControllerSummary* b, bool steady) {
         if (!b || b == &r) return std::string("–");
-        return Fixed(steady ? ImprovementPercent(b->mean_steady, r.mean_steady) : ImprovementPercent(b->mean, r.mean));
+        return FormatNumber(
+            steady ? ImprovementPercent(b->mean_steady, r.mean_steady) : ImprovementPercent(b->mean, r.mean),
+            Decimals(2, kTable));
       };
-      o << "| " << r.controller << " | " << Fixed(d0, 1) << " | " << below(base, false)
-        << (r.controller == controller_names::kRmpcRl && base ? " (paper: 10.88)" : "") << " | " << below(base, true) << " | "
-        << below(human, false) << " | " << below(human, true) << " |\n";
+      o << "| " << r.controller << " | " << FormatNumber(d0, Decimals(1, kTable)) << " | " << below(base, false)
+        << (r.controller == controller_names::kRmpcRl && base ? " (paper: 10.88)" : "") << " | " << below(base, true)
+        << " | " << below(human, false) << " | " << below(human, true) << " |\n";
     }
   }
   if (header) o << "\n";
@@ -238,9 +243,12 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
           }
         }
         if (n == 0) continue;
-        o << "| " << spec.label << " | " << Fixed(d0, 1) << " | " << n << " | " << Fixed(own / n) << " | " << Fixed(rec / n)
-          << " | " << Fixed(ImprovementPercent(rec / n, own / n)) << " | "
-          << (n_s > 0 ? Fixed(own_s / n_s) + " | " + Fixed(rec_s / n_s) + " | " + Fixed(ImprovementPercent(rec_s / n_s, own_s / n_s))
+        o << "| " << spec.label << " | " << FormatNumber(d0, Decimals(1, kTable)) << " | " << n << " | "
+          << FormatNumber(own / n, Decimals(2, kTable)) << " | " << FormatNumber(rec / n, Decimals(2, kTable)) << " | "
+          << FormatNumber(ImprovementPercent(rec / n, own / n), Decimals(2, kTable)) << " | "
+          << (n_s > 0 ? FormatNumber(own_s / n_s, Decimals(2, kTable)) + " | " +
+                            FormatNumber(rec_s / n_s, Decimals(2, kTable)) + " | " +
+                            FormatNumber(ImprovementPercent(rec_s / n_s, own_s / n_s), Decimals(2, kTable))
                       : std::string("– | – | –"))
           << " |\n";
       }
@@ -250,9 +258,9 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
     const ControllerSummary* a = Find(rows, controller_names::kRmpcRl, d0);
     const ControllerSummary* b = Find(rows, controller_names::kRl, d0);
     if (a && b)
-      o << "`rmpc_rl` vs `rl` (d0 = " << Fixed(d0, 1) << " m): mean holistic differs by "
-        << Fixed(100.0 * (a->mean - b->mean) / b->mean) << " % (after " << e.transient_s << " s: "
-        << Fixed(100.0 * (a->mean_steady - b->mean_steady) / b->mean_steady)
+      o << "`rmpc_rl` vs `rl` (d0 = " << FormatNumber(d0, Decimals(1, kTable)) << " m): mean holistic differs by "
+        << FormatNumber(100.0 * (a->mean - b->mean) / b->mean, Decimals(2, kTable)) << " % (after " << e.transient_s
+        << " s: " << FormatNumber(100.0 * (a->mean_steady - b->mean_steady) / b->mean_steady, Decimals(2, kTable))
         << " %; paper: −0.84 %; the issue asks |·| ≤ 2 %)\n\n";
   }
 
@@ -262,8 +270,10 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
       << kInterventionThreshold << " m/s² |\n|---|---|---|---|---|\n";
     for (const auto& r : rows)
       if (std::isfinite(r.rl_correction_mean))
-        o << "| " << r.controller << " | " << Fixed(r.d0, 1) << " | " << Fixed(r.rl_correction_mean, 3) << " | "
-          << Fixed(r.rl_correction_p95, 3) << " | " << Fixed(100.0 * r.rl_correction_frac_above, 1) << " % |\n";
+        o << "| " << r.controller << " | " << FormatNumber(r.d0, Decimals(1, kTable)) << " | "
+          << FormatNumber(r.rl_correction_mean, Decimals(3, kTable)) << " | "
+          << FormatNumber(r.rl_correction_p95, Decimals(3, kTable)) << " | "
+          << FormatNumber(100.0 * r.rl_correction_frac_above, Decimals(1, kTable)) << " % |\n";
     o << "\n";
   }
 
@@ -272,10 +282,12 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
        "fallbacks | tube-monitor flags | min gap (m) | min TTC (s) | decision ms mean / max |\n";
   o << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows)
-    o << "| " << r.controller << " | " << Fixed(r.d0, 1) << " | " << r.collision_steps << " (" << r.collision_cases
-      << ") | " << r.collision_ch_steps << " | " << r.constraint_violations << " (" << r.violation_cases << ") | "
-      << r.fallbacks << " | " << r.tube_flags << " | " << Fixed(r.min_gap) << " | " << Fixed(r.min_ttc) << " | "
-      << Fixed(r.cert_ms_mean, 3) << " / " << Fixed(r.cert_ms_max, 3) << " |\n";
+    o << "| " << r.controller << " | " << FormatNumber(r.d0, Decimals(1, kTable)) << " | " << r.collision_steps << " ("
+      << r.collision_cases << ") | " << r.collision_ch_steps << " | " << r.constraint_violations << " ("
+      << r.violation_cases << ") | " << r.fallbacks << " | " << r.tube_flags << " | "
+      << FormatNumber(r.min_gap, Decimals(2, kTable)) << " | " << FormatNumber(r.min_ttc, Decimals(2, kTable)) << " | "
+      << FormatNumber(r.cert_ms_mean, Decimals(3, kTable)) << " / " << FormatNumber(r.cert_ms_max, Decimals(3, kTable))
+      << " |\n";
   o << "\n";
   if (std::any_of(rows.begin(), rows.end(), [](const ControllerSummary& r) { return r.scenario == "A"; }))
     o << "Scenario A has no CAV: its gaps, collisions and \"violations\" are those of the human HDV behind the PV "
@@ -286,7 +298,7 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
       << " m; d0 = 0 is the paper's spacing policy, whose constraint x1 ≥ " << config.mpc.x1_min
       << " allows a negative gap below " << -config.mpc.x1_min / std::max(1e-9, config.world.dynamics.headway)
       << " m/s):\n\n| controller |";
-    for (double d0 : result.standstill_distances) o << " d0 = " << Fixed(d0, 1) << " m |";
+    for (double d0 : result.standstill_distances) o << " d0 = " << FormatNumber(d0, Decimals(1, kTable)) << " m |";
     o << "\n|---|";
     for (std::size_t i = 0; i < result.standstill_distances.size(); ++i) o << "---|";
     o << "\n";
@@ -310,9 +322,9 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
       if (std::find(leaders.begin(), leaders.end(), r.leader) == leaders.end()) leaders.push_back(r.leader);
     o << "Per leader: collision steps / constraint violations / min gap (m) over its cases, each d0:\n\n"
       << "| leader | controller |";
-    for (double d0 : result.standstill_distances) o << " d0 = " << Fixed(d0, 1) << " m |";
-    o << " mean holistic kJ/km (d0 = " << Fixed(result.standstill_distances.back(), 1) << " m) | after " << e.transient_s
-      << " s |\n|---|---|";
+    for (double d0 : result.standstill_distances) o << " d0 = " << FormatNumber(d0, Decimals(1, kTable)) << " m |";
+    o << " mean holistic kJ/km (d0 = " << FormatNumber(result.standstill_distances.back(), Decimals(1, kTable))
+      << " m) | after " << e.transient_s << " s |\n|---|---|";
     for (std::size_t i = 0; i <= result.standstill_distances.size() + 1; ++i) o << "---|";
     o << "\n";
     for (const auto& leader : leaders) {
@@ -336,9 +348,10 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
           }
           mean = n > 0 ? sum / n : kNaN;
           mean_steady = n_steady > 0 ? sum_steady / n_steady : kNaN;
-          o << " " << coll << " / " << viol << " / " << Fixed(gap) << " |";
+          o << " " << coll << " / " << viol << " / " << FormatNumber(gap, Decimals(2, kTable)) << " |";
         }
-        o << " " << Fixed(mean) << " | " << Fixed(mean_steady) << " |\n";
+        o << " " << FormatNumber(mean, Decimals(2, kTable)) << " | " << FormatNumber(mean_steady, Decimals(2, kTable))
+          << " |\n";
       }
     }
     o << "\n";

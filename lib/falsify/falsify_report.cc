@@ -6,18 +6,10 @@
 #include <map>
 #include <sstream>
 
+#include "lib/core/number_format.h"
+
 namespace ecodrive {
 namespace {
-
-std::string Num(double v, int digits = 6) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  if (std::isnan(v)) return "nan";
-  std::ostringstream o;
-  o << std::setprecision(digits) << v;
-  return o.str();
-}
-
-std::string Exact(double v) { return Num(v, 17); }
 
 int CountOrigin(const FalsifyOutcome& o, const std::string& origin) {
   int n = 0;
@@ -29,10 +21,12 @@ std::string CandidateLine(const FalsifyOutcome& o, const FalsifyCandidate& c) {
   const CaseRobustness& r = c.result;
   std::ostringstream m;
   m << "candidate " << c.index << " (" << c.origin << "), arm " << o.arms[static_cast<std::size_t>(c.arm)].Label()
-    << ", family " << c.family << ": start gap " << Num(c.start.gap, 5) << " m, v_c " << Num(c.start.v_c, 4)
-    << " m/s, v_p " << Num(c.start.v_p, 4) << " m/s; min gap " << Num(r.min_gap, 6) << " m at k = " << r.min_gap_step
-    << ", gap robustness " << Num(r.gap_robustness, 6) << " m" << (r.collision ? " (COLLISION)" : "")
-    << ", X excursion " << Num(r.x_excursion, 6) << " on " << r.certified_in_W << " certified steps with w in W";
+    << ", family " << c.family << ": start gap " << FormatNumber(c.start.gap, Significant(5)) << " m, v_c "
+    << FormatNumber(c.start.v_c, Significant(4)) << " m/s, v_p " << FormatNumber(c.start.v_p, Significant(4))
+    << " m/s; min gap " << FormatNumber(r.min_gap, Significant(6)) << " m at k = " << r.min_gap_step
+    << ", gap robustness " << FormatNumber(r.gap_robustness, Significant(6)) << " m"
+    << (r.collision ? " (COLLISION)" : "") << ", X excursion " << FormatNumber(r.x_excursion, Significant(6)) << " on "
+    << r.certified_in_W << " certified steps with w in W";
   return m.str();
 }
 
@@ -45,13 +39,15 @@ std::string CandidatesCsv(const FalsifyOutcome& o) {
   for (const auto& c : o.candidates) {
     const FalsifyArm& a = o.arms[static_cast<std::size_t>(c.arm)];
     std::string theta;
-    for (double t : c.theta) theta += (theta.empty() ? "" : ";") + Exact(t);
+    for (double t : c.theta) theta += (theta.empty() ? "" : ";") + FormatNumber(t, kExactNumber);
     const CaseRobustness& r = c.result;
-    s << c.index << "," << c.origin << "," << Num(c.elapsed_s, 6) << "," << a.controller << "," << a.predictor << "," << a.noise << "," << a.d0
-      << "," << c.family << "," << theta << "," << c.seed << "," << Exact(c.start.gap) << "," << Exact(c.start.v_c)
-      << "," << Exact(c.start.v_p) << "," << Exact(r.min_gap) << "," << r.min_gap_step << ","
-      << Exact(r.gap_robustness) << "," << (r.collision ? 1 : 0) << "," << Exact(r.x_excursion) << "," << r.steps
-      << "," << r.certified_steps << "," << r.certified_in_W << "," << r.w_outside_W << "\n";
+    s << c.index << "," << c.origin << "," << FormatNumber(c.elapsed_s, Significant(6)) << "," << a.controller << ","
+      << a.predictor << "," << a.noise << "," << a.d0 << "," << c.family << "," << theta << "," << c.seed << ","
+      << FormatNumber(c.start.gap, kExactNumber) << "," << FormatNumber(c.start.v_c, kExactNumber) << ","
+      << FormatNumber(c.start.v_p, kExactNumber) << "," << FormatNumber(r.min_gap, kExactNumber) << ","
+      << r.min_gap_step << "," << FormatNumber(r.gap_robustness, kExactNumber) << "," << (r.collision ? 1 : 0) << ","
+      << FormatNumber(r.x_excursion, kExactNumber) << "," << r.steps << "," << r.certified_steps << ","
+      << r.certified_in_W << "," << r.w_outside_W << "\n";
   }
   return s.str();
 }
@@ -59,7 +55,9 @@ std::string CandidatesCsv(const FalsifyOutcome& o) {
 std::string LeaderProfileCsv(const LeaderProfile& p) {
   std::ostringstream s;
   s << "time_s,speed_mps\n";
-  for (int k = 0; k < p.size(); ++k) s << Exact(p.tau * k) << "," << Exact(p.speed[static_cast<std::size_t>(k)]) << "\n";
+  for (int k = 0; k < p.size(); ++k)
+    s << FormatNumber(p.tau * k, kExactNumber) << ","
+      << FormatNumber(p.speed[static_cast<std::size_t>(k)], kExactNumber) << "\n";
   return s.str();
 }
 
@@ -67,8 +65,9 @@ std::string ReplayOverrides(const Falsifier& f, const FalsifyCandidate& c, const
   const FalsifyArm& a = f.arms().at(static_cast<std::size_t>(c.arm));
   std::ostringstream s;
   s << "--set eval.protocol=leaders --set 'eval.leader_files=[" << leader_file << "]' --set eval.episode_steps=0"
-    << " --set eval.gap_pc=" << Exact(c.start.gap) << " --set world.initial.derive_from_leader=true"
-    << " --set world.initial.speed_diff_pc=" << Exact(c.start.v_p - c.start.v_c)
+    << " --set eval.gap_pc=" << FormatNumber(c.start.gap, kExactNumber)
+    << " --set world.initial.derive_from_leader=true"
+    << " --set world.initial.speed_diff_pc=" << FormatNumber(c.start.v_p - c.start.v_c, kExactNumber)
     << " --set world.disturbance.predictor=" << a.predictor << " --set world.disturbance.pv_noise=" << a.noise
     << " --set 'eval.standstill_distances=[" << a.d0 << "]'";
   return s.str();
@@ -89,11 +88,13 @@ std::string SummaryMarkdown(const Falsifier& f, const FalsifyOutcome& o, const s
     << "- (b) a certified step keeps x in X while the realised w (tube monitor, measured states) is in W; "
        "robustness = −(largest signed distance of x(k+1) outside X over those steps).\n\n";
   s << "## Bounds (the leader's TRUE motion)\n"
-    << "- acceleration in [−" << b.decel_max << ", " << b.accel_max << "] m/s² (mpc.leader_decel_max = "
-    << base.mpc.leader_decel_max << " + falsify.leader_decel_extra = " << fc.leader_decel_extra
+    << "- acceleration in [−" << b.decel_max << ", " << b.accel_max
+    << "] m/s² (mpc.leader_decel_max = " << base.mpc.leader_decel_max
+    << " + falsify.leader_decel_extra = " << fc.leader_decel_extra
     << "; falsify.leader_accel_max = " << fc.leader_accel_max << "), speed in [0, " << b.speed_max
     << "] m/s, hard stops from [" << b.hard_stop_speed_min << ", " << b.speed_max << "] m/s\n"
-    << "- " << fc.duration << " s per case (" << Num(fc.duration / b.tau) << " steps of τ = " << b.tau << " s)\n"
+    << "- " << fc.duration << " s per case (" << FormatNumber(fc.duration / b.tau, Significant(6))
+    << " steps of τ = " << b.tau << " s)\n"
     << "- start states brake-savable for every measurement within the bounds (gap = smallest such gap + "
     << fc.start_gap_range << " m · θ²), CAV start speed in [0, " << fc.speed_max << "] m/s\n"
     << "- measurement error of the PV (world.disturbance.pv_noise, measurement modes): |Δs| <= "
@@ -111,14 +112,14 @@ std::string SummaryMarkdown(const Falsifier& f, const FalsifyOutcome& o, const s
   s << "\n- " << o.candidates.size() << " candidates: " << CountOrigin(o, "random") << " random, "
     << CountOrigin(o, "improve_gap") << " improving the worst gap (" << o.improvements_gap << " accepted), "
     << CountOrigin(o, "improve_x") << " improving the worst X excursion (" << o.improvements_x << " accepted)\n"
-    << "- " << Num(o.seconds, 4) << " s wall time, one thread\n\n";
+    << "- " << FormatNumber(o.seconds, Significant(4)) << " s wall time, one thread\n\n";
   int collisions = 0;
   for (const auto& c : o.candidates) collisions += c.result.collision ? 1 : 0;
   s << "## Found\n- candidates with a collision: " << collisions;
   if (o.first_collision() >= 0) {
     const FalsifyCandidate& first = o.candidates[static_cast<std::size_t>(o.first_collision())];
-    s << "; the first is candidate " << first.index << " (" << first.origin << "), found after " << Num(first.elapsed_s, 4)
-      << " s";
+    s << "; the first is candidate " << first.index << " (" << first.origin << "), found after "
+      << FormatNumber(first.elapsed_s, Significant(4)) << " s";
   }
   s << "\n";
   if (o.worst_gap >= 0)
@@ -143,8 +144,9 @@ std::string SummaryMarkdown(const Falsifier& f, const FalsifyOutcome& o, const s
       }
       if (c.result.certified_in_W > 0) x = std::max(x, c.result.x_excursion);
     }
-    s << "| " << o.arms[a].Label() << " | " << n << " | " << Num(worst) << " | " << Num(gap) << " | " << col << " | "
-      << (std::isfinite(x) ? Num(x) : std::string("none")) << " |\n";
+    s << "| " << o.arms[a].Label() << " | " << n << " | " << FormatNumber(worst, Significant(6)) << " | "
+      << FormatNumber(gap, Significant(6)) << " | " << col << " | "
+      << (std::isfinite(x) ? FormatNumber(x, Significant(6)) : std::string("none")) << " |\n";
   }
   return s.str();
 }

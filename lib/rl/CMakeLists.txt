@@ -1,6 +1,6 @@
 # ecodrive_rl: the TD3 agent (LibTorch + config only; knows nothing of MPC or the world).
 add_library(ecodrive_rl
-  binary_io.cc
+  tensor_io.cc
   observation_normalizer.cc
   small_gemm.cc
   transpose.cc

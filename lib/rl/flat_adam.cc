@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "lib/rl/binary_io.h"
+#include "lib/rl/tensor_io.h"
 
 namespace ecodrive {
 namespace {
@@ -92,15 +92,15 @@ void FlatAdam::ApplyAndSoftUpdate(const StepConstants& c, const torch::Tensor& p
 void FlatAdam::Save(std::ostream& os) const {
   binary_io::WriteTag(os, "adam");
   binary_io::Write<std::uint64_t>(os, static_cast<std::uint64_t>(step_));
-  binary_io::WriteTensor(os, exp_avg_);
-  binary_io::WriteTensor(os, exp_avg_sq_);
+  tensor_io::WriteTensor(os, exp_avg_);
+  tensor_io::WriteTensor(os, exp_avg_sq_);
 }
 
 void FlatAdam::Load(std::istream& is) {
   binary_io::ExpectTag(is, "adam");
   const auto step = static_cast<int64_t>(binary_io::Read<std::uint64_t>(is, "adam step"));
-  binary_io::ReadTensorInto(is, exp_avg_, "adam exp_avg");
-  binary_io::ReadTensorInto(is, exp_avg_sq_, "adam exp_avg_sq");
+  tensor_io::ReadTensorInto(is, exp_avg_, "adam exp_avg");
+  tensor_io::ReadTensorInto(is, exp_avg_sq_, "adam exp_avg_sq");
   step_ = step;
 }
 

@@ -4,7 +4,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "lib/rl/binary_io.h"
+#include "lib/core/binary_io.h"
+#include "lib/rl/tensor_io.h"
 
 namespace ecodrive {
 

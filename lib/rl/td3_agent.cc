@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "lib/rl/binary_io.h"
+#include "lib/rl/tensor_io.h"
 
 namespace ecodrive {
 namespace {
@@ -303,10 +303,10 @@ void Td3Agent::Save(std::ostream& os) const {
   io::Write<std::uint64_t>(os, config_.hidden.size());
   for (int h : config_.hidden) io::Write<std::uint64_t>(os, static_cast<std::uint64_t>(h));
   io::Write<std::uint64_t>(os, static_cast<std::uint64_t>(update_count_));
-  io::WriteTensor(os, actor_flat_->flat());
-  io::WriteTensor(os, critic_flat_->flat());
-  io::WriteTensor(os, actor_target_flat_->flat());
-  io::WriteTensor(os, critic_target_flat_->flat());
+  tensor_io::WriteTensor(os, actor_flat_->flat());
+  tensor_io::WriteTensor(os, critic_flat_->flat());
+  tensor_io::WriteTensor(os, actor_target_flat_->flat());
+  tensor_io::WriteTensor(os, critic_target_flat_->flat());
   actor_adam_.Save(os);
   critic_adam_.Save(os);
   io::WriteEngine(os, exploration_rng_);
@@ -335,10 +335,10 @@ void Td3Agent::Load(std::istream& is) {
   const auto count = static_cast<int64_t>(io::Read<std::uint64_t>(is, "update count"));
   torch::Tensor af = actor_flat_->flat(), cf = critic_flat_->flat();
   torch::Tensor atf = actor_target_flat_->flat(), ctf = critic_target_flat_->flat();
-  io::ReadTensorInto(is, af, "actor");
-  io::ReadTensorInto(is, cf, "critic");
-  io::ReadTensorInto(is, atf, "actor target");
-  io::ReadTensorInto(is, ctf, "critic target");
+  tensor_io::ReadTensorInto(is, af, "actor");
+  tensor_io::ReadTensorInto(is, cf, "critic");
+  tensor_io::ReadTensorInto(is, atf, "actor target");
+  tensor_io::ReadTensorInto(is, ctf, "critic target");
   actor_adam_.Load(is);
   critic_adam_.Load(is);
   io::ReadEngine(is, &exploration_rng_, "exploration");

@@ -5,25 +5,16 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "lib/core/csv_line.h"
+#include "lib/core/number_format.h"
 #include "lib/run/atomic_file.h"
 
 namespace ecodrive {
 
-std::string FormatMetric(double value) {
-  if (std::isnan(value)) return "nan";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.12g", value);
-  return buf;
-}
-
 MetricsLog::MetricsLog(std::filesystem::path path, std::vector<std::string> columns)
     : path_(std::move(path)), columns_(std::move(columns)) {}
 
-std::string MetricsLog::Header() const {
-  std::string h;
-  for (std::size_t i = 0; i < columns_.size(); ++i) h += (i ? "," : "") + columns_[i];
-  return h + "\n";
-}
+std::string MetricsLog::Header() const { return JoinCsvLine(columns_); }
 
 void MetricsLog::Start() {
   text_ = Header();
@@ -47,9 +38,10 @@ void MetricsLog::Append(const std::vector<double>& values) {
     throw std::invalid_argument("MetricsLog::Append: " + std::to_string(values.size()) + " values for " +
                                 std::to_string(columns_.size()) + " columns");
   }
-  std::string row;
-  for (std::size_t i = 0; i < values.size(); ++i) row += (i ? "," : "") + FormatMetric(values[i]);
-  row += "\n";
+  std::vector<std::string> cells;
+  cells.reserve(values.size());
+  for (double v : values) cells.push_back(FormatNumber(v, kLogNumber));
+  const std::string row = JoinCsvLine(cells);
   text_ += row;
   ++rows_;
   std::ofstream out(path_, std::ios::app | std::ios::binary);

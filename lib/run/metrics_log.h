@@ -41,7 +41,4 @@ class MetricsLog {
   std::int64_t rows_ = 0;
 };
 
-/// One CSV cell: "%.12g", "nan" for NaN.
-std::string FormatMetric(double value);
-
 }  // namespace ecodrive

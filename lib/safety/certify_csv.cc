@@ -1,15 +1,16 @@
 #include "lib/safety/certify_csv.h"
 
 #include <cmath>
-#include <optional>
 #include <iomanip>
 #include <istream>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
 #include "lib/core/csv_line.h"
+#include "lib/core/number_format.h"
 #include "lib/core/number_text.h"
 
 namespace ecodrive {
@@ -38,17 +39,7 @@ double ParseCell(const std::string& cell, const std::string& name, const std::st
 
 // Finite values with 12 digits; a non-finite input as nan / inf / -inf (never empty, which
 // would read as "pure RMPC" in the u_rl column).
-std::string Cell(double v) {
-  std::ostringstream s;
-  if (std::isnan(v)) {
-    s << "nan";
-  } else if (std::isinf(v)) {
-    s << (v > 0 ? "inf" : "-inf");
-  } else {
-    s << std::setprecision(12) << v;
-  }
-  return s.str();
-}
+std::string Cell(double v) { return FormatNumber(v, kLogNumber); }
 
 // Outputs that do not exist for this row (no plan, pure RMPC's u_rl) are empty.
 std::string OptionalCell(double v) { return std::isfinite(v) ? Cell(v) : std::string(); }

@@ -6,23 +6,22 @@
 #include <sstream>
 #include <string>
 
+#include "lib/core/number_format.h"
+
 namespace ecodrive {
 namespace {
 
-std::string Num(double v) {
-  if (!std::isfinite(v)) return v > 0 ? "\"inf\"" : (v < 0 ? "\"-inf\"" : "null");
-  std::ostringstream s;
-  s << std::setprecision(17) << v;
-  return s.str();
-}
+// Round-trip exact; JSON has no literal for NaN / ±inf.
+constexpr NumberFormat kJsonNumber = Significant(17, NonFiniteSpelling::kJson);
 
 std::string HRep(const Polyhedron2d& P) {
   std::ostringstream s;
   s << "{\"A\": [";
   for (int i = 0; i < P.NumConstraints(); ++i)
-    s << (i ? ", " : "") << "[" << Num(P.A()(i, 0)) << ", " << Num(P.A()(i, 1)) << "]";
+    s << (i ? ", " : "") << "[" << FormatNumber(P.A()(i, 0), kJsonNumber) << ", "
+      << FormatNumber(P.A()(i, 1), kJsonNumber) << "]";
   s << "], \"b\": [";
-  for (int i = 0; i < P.NumConstraints(); ++i) s << (i ? ", " : "") << Num(P.b()(i));
+  for (int i = 0; i < P.NumConstraints(); ++i) s << (i ? ", " : "") << FormatNumber(P.b()(i), kJsonNumber);
   s << "]}";
   return s.str();
 }
@@ -33,13 +32,16 @@ std::string Vertices(const Polyhedron2d& P) {
   std::ostringstream s;
   s << "[";
   const auto v = P.Vertices();
-  for (std::size_t i = 0; i < v.size(); ++i) s << (i ? ", " : "") << "[" << Num(v[i].x()) << ", " << Num(v[i].y()) << "]";
+  for (std::size_t i = 0; i < v.size(); ++i)
+    s << (i ? ", " : "") << "[" << FormatNumber(v[i].x(), kJsonNumber) << ", " << FormatNumber(v[i].y(), kJsonNumber)
+      << "]";
   s << "]";
   return s.str();
 }
 
 std::string Mat(const Eigen::Matrix2d& M) {
-  return "[[" + Num(M(0, 0)) + ", " + Num(M(0, 1)) + "], [" + Num(M(1, 0)) + ", " + Num(M(1, 1)) + "]]";
+  return "[[" + FormatNumber(M(0, 0), kJsonNumber) + ", " + FormatNumber(M(0, 1), kJsonNumber) + "], [" +
+         FormatNumber(M(1, 0), kJsonNumber) + ", " + FormatNumber(M(1, 1), kJsonNumber) + "]]";
 }
 
 }  // namespace
@@ -48,34 +50,44 @@ void WriteTubeSetsJson(const TubeSets& s, double mrpi_epsilon, std::ostream& os)
   const Polyhedron2d& Z = s.Z;
   const Eigen::Vector2d Kt = s.lqr.K.transpose();
   os << "{\n";
-  os << "  \"dynamics\": {\"A\": " << Mat(s.dynamics.A) << ", \"B\": [" << Num(s.dynamics.B(0)) << ", "
-     << Num(s.dynamics.B(1)) << "], \"B_c\": [" << Num(s.dynamics.Bc(0)) << ", " << Num(s.dynamics.Bc(1))
-     << "], \"tau\": " << Num(s.dynamics.tau) << ", \"headway\": " << Num(s.dynamics.headway) << "},\n";
-  os << "  \"K\": [" << Num(s.lqr.K(0)) << ", " << Num(s.lqr.K(1)) << "],\n";
+  os << "  \"dynamics\": {\"A\": " << Mat(s.dynamics.A) << ", \"B\": [" << FormatNumber(s.dynamics.B(0), kJsonNumber)
+     << ", " << FormatNumber(s.dynamics.B(1), kJsonNumber) << "], \"B_c\": ["
+     << FormatNumber(s.dynamics.Bc(0), kJsonNumber) << ", " << FormatNumber(s.dynamics.Bc(1), kJsonNumber)
+     << "], \"tau\": " << FormatNumber(s.dynamics.tau, kJsonNumber)
+     << ", \"headway\": " << FormatNumber(s.dynamics.headway, kJsonNumber) << "},\n";
+  os << "  \"K\": [" << FormatNumber(s.lqr.K(0), kJsonNumber) << ", " << FormatNumber(s.lqr.K(1), kJsonNumber)
+     << "],\n";
   os << "  \"P\": " << Mat(s.lqr.P) << ",\n";
   os << "  \"A_K\": " << Mat(s.lqr.AK) << ",\n";
-  os << "  \"spectral_radius_A_K\": " << Num(s.lqr.spectral_radius) << ",\n";
-  os << "  \"Z\": {\"s\": " << s.z_terms << ", \"alpha\": " << Num(s.z_alpha) << ", \"epsilon\": "
-     << Num(mrpi_epsilon) << ",\n        \"extent\": {\"x1\": [" << Num(-Z.Support({-1, 0})) << ", "
-     << Num(Z.Support({1, 0})) << "], \"x2\": [" << Num(-Z.Support({0, -1})) << ", " << Num(Z.Support({0, 1}))
-     << "], \"Kx\": [" << Num(-Z.Support(-Kt)) << ", " << Num(Z.Support(Kt)) << "]},\n        \"vertices\": "
-     << Vertices(Z) << ",\n        \"hrep\": " << HRep(Z) << "},\n";
+  os << "  \"spectral_radius_A_K\": " << FormatNumber(s.lqr.spectral_radius, kJsonNumber) << ",\n";
+  os << "  \"Z\": {\"s\": " << s.z_terms << ", \"alpha\": " << FormatNumber(s.z_alpha, kJsonNumber)
+     << ", \"epsilon\": " << FormatNumber(mrpi_epsilon, kJsonNumber) << ",\n        \"extent\": {\"x1\": ["
+     << FormatNumber(-Z.Support({-1, 0}), kJsonNumber) << ", " << FormatNumber(Z.Support({1, 0}), kJsonNumber)
+     << "], \"x2\": [" << FormatNumber(-Z.Support({0, -1}), kJsonNumber) << ", "
+     << FormatNumber(Z.Support({0, 1}), kJsonNumber) << "], \"Kx\": [" << FormatNumber(-Z.Support(-Kt), kJsonNumber)
+     << ", " << FormatNumber(Z.Support(Kt), kJsonNumber) << "]},\n        \"vertices\": " << Vertices(Z)
+     << ",\n        \"hrep\": " << HRep(Z) << "},\n";
   os << "  \"W\": {\"hrep\": " << HRep(s.W) << "},\n";
-  os << "  \"X\": {\"x1_min\": " << Num(-s.X.Support({-1, 0})) << ", \"x2_min\": " << Num(-s.X.Support({0, -1}))
-     << ", \"x2_max\": " << Num(s.X.Support({0, 1})) << "},\n";
-  os << "  \"X_bar\": {\"x1_min\": " << Num(-s.Xbar.Support({-1, 0})) << ", \"x2_min\": "
-     << Num(-s.Xbar.Support({0, -1})) << ", \"x2_max\": " << Num(s.Xbar.Support({0, 1})) << ", \"hrep\": "
-     << HRep(s.Xbar) << "},\n";
-  os << "  \"U\": [" << Num(s.U(0)) << ", " << Num(s.U(1)) << "],\n";
-  os << "  \"U_bar\": [" << Num(s.Ubar(0)) << ", " << Num(s.Ubar(1)) << "],\n";
-  os << "  \"X_f\": {\"kind\": \"" << (s.terminal_system.b.isZero() ? "nominal" : "robust") << "\", \"leader_accel_min\": "
-     << Num(s.terminal_system.b.isZero() ? 0.0 : s.terminal_system.a_lo) << ", \"bounded\": "
-     << (s.Xf.IsBounded() ? "true" : "false") << ", \"iterations\": " << s.xf_iterations << ", \"hrep\": "
-     << HRep(s.Xf) << ", \"vertices\": " << Vertices(s.Xf) << "},\n";
-  os << "  \"verification\": {\"dare_residual\": " << Num(s.lqr.dare_residual)
-     << ", \"Z_rpi_violation\": " << Num(s.rpi_violation) << ", \"Z_is_rpi\": "
-     << (s.rpi_violation <= 1e-9 ? "true" : "false") << ", \"X_f_invariance_violation\": "
-     << Num(s.xf_invariance_violation) << ", \"X_f_constraint_violation\": " << Num(s.xf_constraint_violation)
+  os << "  \"X\": {\"x1_min\": " << FormatNumber(-s.X.Support({-1, 0}), kJsonNumber)
+     << ", \"x2_min\": " << FormatNumber(-s.X.Support({0, -1}), kJsonNumber)
+     << ", \"x2_max\": " << FormatNumber(s.X.Support({0, 1}), kJsonNumber) << "},\n";
+  os << "  \"X_bar\": {\"x1_min\": " << FormatNumber(-s.Xbar.Support({-1, 0}), kJsonNumber)
+     << ", \"x2_min\": " << FormatNumber(-s.Xbar.Support({0, -1}), kJsonNumber)
+     << ", \"x2_max\": " << FormatNumber(s.Xbar.Support({0, 1}), kJsonNumber) << ", \"hrep\": " << HRep(s.Xbar)
+     << "},\n";
+  os << "  \"U\": [" << FormatNumber(s.U(0), kJsonNumber) << ", " << FormatNumber(s.U(1), kJsonNumber) << "],\n";
+  os << "  \"U_bar\": [" << FormatNumber(s.Ubar(0), kJsonNumber) << ", " << FormatNumber(s.Ubar(1), kJsonNumber)
+     << "],\n";
+  os << "  \"X_f\": {\"kind\": \"" << (s.terminal_system.b.isZero() ? "nominal" : "robust")
+     << "\", \"leader_accel_min\": "
+     << FormatNumber(s.terminal_system.b.isZero() ? 0.0 : s.terminal_system.a_lo, kJsonNumber)
+     << ", \"bounded\": " << (s.Xf.IsBounded() ? "true" : "false") << ", \"iterations\": " << s.xf_iterations
+     << ", \"hrep\": " << HRep(s.Xf) << ", \"vertices\": " << Vertices(s.Xf) << "},\n";
+  os << "  \"verification\": {\"dare_residual\": " << FormatNumber(s.lqr.dare_residual, kJsonNumber)
+     << ", \"Z_rpi_violation\": " << FormatNumber(s.rpi_violation, kJsonNumber)
+     << ", \"Z_is_rpi\": " << (s.rpi_violation <= 1e-9 ? "true" : "false")
+     << ", \"X_f_invariance_violation\": " << FormatNumber(s.xf_invariance_violation, kJsonNumber)
+     << ", \"X_f_constraint_violation\": " << FormatNumber(s.xf_constraint_violation, kJsonNumber)
      << ", \"X_f_is_invariant\": " << (s.xf_invariance_violation <= 1e-9 ? "true" : "false") << "}\n";
   os << "}\n";
 }

@@ -1,4 +1,3 @@
-#include "lib/config/controller_names.h"
 #include "lib/sweep/sweep_aggregate.h"
 
 #include <algorithm>
@@ -9,9 +8,12 @@
 #include <map>
 #include <sstream>
 
-#include "lib/run/atomic_file.h"
+#include "lib/config/controller_names.h"
+#include "lib/core/csv_line.h"
+#include "lib/core/number_format.h"
 #include "lib/evaluate/evaluation.h"
 #include "lib/evaluate/evaluation_summary.h"
+#include "lib/run/atomic_file.h"
 #include "lib/world/csv_table.h"
 
 namespace ecodrive {
@@ -46,19 +48,15 @@ TextTable ReadTextTable(const fs::path& path) {
   if (!in) throw DataError(path.string() + ": cannot open");
   TextTable t;
   t.file = path.string();
-  auto split = [](const std::string& line) {
-    std::vector<std::string> cells;
-    std::istringstream s(line);
-    for (std::string c; std::getline(s, c, ',');) cells.push_back(c);
-    if (!line.empty() && line.back() == ',') cells.emplace_back();
-    return cells;
-  };
   std::string line;
   if (!std::getline(in, line)) throw DataError(t.file + ": empty");
-  t.header = split(line);
+  StripByteOrderMark(line);
+  StripCarriageReturn(line);
+  t.header = SplitCsvLine(line);
   for (int n = 2; std::getline(in, line); ++n) {
-    if (line.empty()) continue;
-    t.rows.push_back(split(line));
+    StripCarriageReturn(line);
+    if (IsBlankLine(line)) continue;
+    t.rows.push_back(SplitCsvLine(line));
     if (t.rows.back().size() != t.header.size())
       throw DataError(t.file + ":" + std::to_string(n) + ": " + std::to_string(t.rows.back().size()) +
                       " fields, the header has " + std::to_string(t.header.size()));
@@ -153,9 +151,10 @@ void WriteSweepAggregate(const SweepSpec& spec, const fs::path& out_dir) {
       }
       const Stats m = Summarise(means), b = Summarise(below);
       csv_e << entry << "," << controller << "," << scenario << "," << d0 << "," << tables.size() << ","
-            << CsvNumber(m.mean) << "," << CsvNumber(m.std_dev) << "," << CsvNumber(m.min) << "," << CsvNumber(m.max)
-            << "," << CsvNumber(b.mean) << "," << CsvNumber(b.std_dev) << "," << collisions << "," << violations << ","
-            << fallbacks << "\n";
+            << FormatNumber(m.mean, kDataNumber) << "," << FormatNumber(m.std_dev, kDataNumber) << ","
+            << FormatNumber(m.min, kDataNumber) << "," << FormatNumber(m.max, kDataNumber) << ","
+            << FormatNumber(b.mean, kDataNumber) << "," << FormatNumber(b.std_dev, kDataNumber) << "," << collisions
+            << "," << violations << "," << fallbacks << "\n";
       md << "| " << entry << " | " << controller << " | " << d0 << " | " << tables.size() << " | " << PlusMinus(m, 2)
          << " | " << PlusMinus(b, 2) << " | " << collisions << " | " << violations << " | " << fallbacks << " |\n";
     }
@@ -188,8 +187,9 @@ void WriteSweepAggregate(const SweepSpec& spec, const fs::path& out_dir) {
       energies.push_back(Summarise(kj).mean);
     }
     const Stats r = Summarise(returns), e = Summarise(energies);
-    csv_t << entry << "," << jobs.size() << "," << episodes << "," << CsvNumber(r.mean) << "," << CsvNumber(r.std_dev)
-          << "," << CsvNumber(e.mean) << "," << CsvNumber(e.std_dev) << "," << collisions << "," << violations << "\n";
+    csv_t << entry << "," << jobs.size() << "," << episodes << "," << FormatNumber(r.mean, kDataNumber) << ","
+          << FormatNumber(r.std_dev, kDataNumber) << "," << FormatNumber(e.mean, kDataNumber) << ","
+          << FormatNumber(e.std_dev, kDataNumber) << "," << collisions << "," << violations << "\n";
     md << "| " << entry << " | " << jobs.size() << " | " << episodes << " | " << PlusMinus(r, 1) << " | "
        << PlusMinus(e, 2) << " | " << collisions << " | " << violations << " |\n";
   }

@@ -9,10 +9,11 @@
 #include <stdexcept>
 
 #include "lib/config/config_loader.h"
+#include "lib/core/child_process.h"
 #include "lib/distributed/communicator.h"
-#include "lib/run/atomic_file.h"
 #include "lib/evaluate/evaluation.h"
 #include "lib/evaluate/evaluation_summary.h"
+#include "lib/run/atomic_file.h"
 #include "lib/run/stop_signal.h"
 #include "lib/sweep/sweep_aggregate.h"
 #include "lib/sweep/sweep_ledger.h"
@@ -21,12 +22,6 @@
 namespace ecodrive {
 namespace {
 namespace fs = std::filesystem;
-
-std::string Quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
 
 bool HasCheckpoint(const fs::path& run_dir) {
   const fs::path dir = run_dir / "checkpoints";
@@ -77,11 +72,18 @@ class JobRunner {
   }
 
   void Report(const SweepJob& job, const fs::path& log_path) const {
-    std::string cmd = Quote(o_.python) + " " + Quote(o_.report_script);
-    for (const auto& a : job.report_args) cmd += " " + Quote(a.rfind("--", 0) == 0 ? a : (o_.out_dir / a).string());
-    cmd += " >> " + Quote(log_path.string()) + " 2>&1";
-    const int status = std::system(cmd.c_str());
-    if (status != 0) throw std::runtime_error("report failed (see " + log_path.string() + ")");
+    ChildCommand command;
+    command.argv = {o_.python, o_.report_script};
+    for (const auto& a : job.report_args) command.argv.push_back(a.rfind("--", 0) == 0 ? a : (o_.out_dir / a).string());
+    command.output_file = log_path.string();
+    command.append_output = true;  // the log holds the sweep's other lines too
+    int status = -1;
+    try {
+      status = RunChild(command);
+    } catch (const ChildStartError& e) {
+      throw std::runtime_error(std::string("report failed: ") + e.what() + " (see " + log_path.string() + ")");
+    }
+    if (!ExitedCleanly(status)) throw std::runtime_error("report failed (see " + log_path.string() + ")");
   }
 
  private:

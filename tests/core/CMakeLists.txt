@@ -1,2 +1,2 @@
 # Tests of lib/core (ecodrive_add_test).
-ecodrive_add_test(core_tests SOURCES binary_io_test.cc csv_line_test.cc LIBS ecodrive_core)
+ecodrive_add_test(core_tests SOURCES binary_io_test.cc csv_line_test.cc number_format_test.cc child_process_test.cc LIBS ecodrive_core)

@@ -37,6 +37,27 @@ TEST(CsvLine, StripsTheLineEndAndTheByteOrderMarkOnly) {
   EXPECT_EQ(inner, "x1,\xEF\xBB\xBFx2");
 }
 
+TEST(CsvLine, JoinWritesWhatSplitReadsBack) {
+  EXPECT_EQ(JoinCsvLine({"x1", "x2", "u_rl"}), "x1,x2,u_rl\n");
+  EXPECT_EQ(JoinCsvLine({"1", "", "3", ""}), "1,,3,\n");
+  EXPECT_EQ(JoinCsvLine({}), "\n");
+  const Cells cells = {"case", "idm_c:idm:C", "", "-0.5", "nan"};
+  std::string line = JoinCsvLine(cells);
+  line.pop_back();  // the '\n' a reader's getline removes
+  EXPECT_EQ(SplitCsvLine(line), cells);
+}
+
+TEST(CsvLine, JoinRefusesACellThatWouldShiftTheColumns) {
+  for (const std::string bad : {"a,b", "a\nb", "a\r"}) {
+    try {
+      JoinCsvLine({"ok", bad});
+      FAIL() << "accepted '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("CSV cell 1 "), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(CsvLine, BlankLinesHoldOnlyBlanksAndTabs) {
   EXPECT_TRUE(IsBlankLine(""));
   EXPECT_TRUE(IsBlankLine(" \t "));

@@ -145,11 +145,18 @@ TEST(MetricsLog, RestoreDropsRowsWrittenAfterTheCheckpoint) {
   fs::remove_all(dir);
 }
 
-TEST(MetricsLog, Formatting) {
-  EXPECT_EQ(FormatMetric(300), "300");
-  EXPECT_EQ(FormatMetric(-0.1), "-0.1");
-  EXPECT_EQ(FormatMetric(1.0 / 3.0), "0.333333333333");
-  EXPECT_EQ(FormatMetric(std::nan("")), "nan");
+// Rows carry 12 significant digits (the precision of every committed metrics.csv) and NaN
+// as "nan"; expected texts written by hand.
+TEST(MetricsLog, RowsHoldTwelveDigitsAndNanAsAWord) {
+  const fs::path dir = TempPath("metrics_format");
+  fs::create_directories(dir);
+  MetricsLog log(dir / "metrics.csv", {"a", "b", "c", "d"});
+  log.Start();
+  log.Append({300, -0.1, 1.0 / 3.0, std::nan("")});
+  EXPECT_EQ(ReadFileBytes(dir / "metrics.csv"), "a,b,c,d\n300,-0.1,0.333333333333,nan\n");
+  MetricsLog bad(dir / "bad.csv", {"a,b"});  // a comma in a column name would shift the columns
+  EXPECT_THROW(bad.Start(), std::invalid_argument);
+  fs::remove_all(dir);
 }
 
 TEST(ProgressReporter, DurationsAndPlainLines) {

@@ -9,11 +9,11 @@
 #include <sstream>
 
 #include "lib/rl/actor.h"
-#include "lib/rl/binary_io.h"
 #include "lib/rl/flat_adam.h"
 #include "lib/rl/flat_parameters.h"
 #include "lib/rl/observation_normalizer.h"
 #include "lib/rl/replay_buffer.h"
+#include "lib/rl/tensor_io.h"
 #include "lib/rl/twin_critic.h"
 #include "tests/rl/test_util.h"
 

@@ -2,6 +2,8 @@
 // autograd with torch::optim::Adam, delayed policy update,
 // soft target rate, exploration schedule, reproducibility, exact save/load, a small task.
 
+#include "lib/rl/td3_agent.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,8 +11,7 @@
 #include <random>
 #include <sstream>
 
-#include "lib/rl/binary_io.h"
-#include "lib/rl/td3_agent.h"
+#include "lib/rl/tensor_io.h"
 #include "tests/rl/test_util.h"
 
 namespace ecodrive {

@@ -1,11 +1,16 @@
-#include "lib/rl/binary_io.h"
+#include "lib/rl/tensor_io.h"
 
 #include <istream>
 #include <ostream>
 #include <string>
 
 namespace ecodrive {
-namespace binary_io {
+namespace tensor_io {
+
+using binary_io::Read;
+using binary_io::ReadArray;
+using binary_io::Write;
+using binary_io::WriteArray;
 
 void WriteTensor(std::ostream& os, const torch::Tensor& t) {
   TORCH_CHECK(t.scalar_type() == torch::kFloat32, "WriteTensor: float32 only");
@@ -35,5 +40,5 @@ void ReadTensorInto(std::istream& is, torch::Tensor& dst, const char* what) {
   }
 }
 
-}  // namespace binary_io
+}  // namespace tensor_io
 }  // namespace ecodrive

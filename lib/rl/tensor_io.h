@@ -1,10 +1,12 @@
 #pragma once
-/// @file Tensor (de)serialisation for the agent's checkpoints, on top of the project's one
-/// binary helper (lib/core/binary_io.h: values, vectors, strings, engines, tags).
-
-#include <iosfwd>
+/// @file Tensor (de)serialisation for the agent's checkpoints (the flat parameter and Adam
+/// buffers), on top of the project's one binary helper (lib/core/binary_io.h: values,
+/// vectors, strings, engines, tags). Its own namespace, tensor_io, so that a reader never
+/// guesses which binary_io is meant.
 
 #include <torch/torch.h>
+
+#include <iosfwd>
 
 #include "lib/core/binary_io.h"
 
@@ -14,7 +16,7 @@ namespace ecodrive {
 /// Thrown by every `Load`; the caller may fall back to an older checkpoint.
 using CheckpointError = binary_io::SerializationError;
 
-namespace binary_io {
+namespace tensor_io {
 
 /// A contiguous float32 tensor: rank (u64), sizes (u64 each), then the values as
 /// WriteArray<float> writes them.
@@ -24,5 +26,5 @@ void WriteTensor(std::ostream& os, const torch::Tensor& t);
 /// @throws CheckpointError on truncation or a rank / shape mismatch.
 void ReadTensorInto(std::istream& is, torch::Tensor& dst, const char* what);
 
-}  // namespace binary_io
+}  // namespace tensor_io
 }  // namespace ecodrive
