@@ -22,7 +22,8 @@ std::shared_ptr<const TubeMpc> TubeMpcOf(const ExperimentConfig& config, const C
 }
 
 std::unique_ptr<Controller> Policy(const ExperimentConfig& config, const ControllerOptions& options) {
-  return std::make_unique<PolicyController>(options.policy_path, ObservationDim(config.world.scenario));
+  return std::make_unique<PolicyController>(options.policy_path, ObservationDim(config.world.scenario),
+                                            KeepUpGuard(config.controllers.policy_keep_up, config.mpc.u_max));
 }
 
 /// The worst RL agent's proposal (adversarial_proposal.h), its random stream seeded by `seed`.

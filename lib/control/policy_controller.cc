@@ -8,8 +8,8 @@
 
 namespace ecodrive {
 
-PolicyController::PolicyController(const std::string& policy_path, int observation_dim)
-    : policy_(policy_path), obs_(static_cast<std::size_t>(observation_dim)) {
+PolicyController::PolicyController(const std::string& policy_path, int observation_dim, const KeepUpGuard& guard)
+    : policy_(policy_path), guard_(guard), obs_(static_cast<std::size_t>(observation_dim)) {
   if (policy_.obs_dim() != observation_dim) {
     throw std::runtime_error("policy " + policy_path + " takes " + std::to_string(policy_.obs_dim()) +
                              "-dimensional states but the world's scenario gives " +
@@ -25,8 +25,8 @@ ControllerOutput PolicyController::Act(const ControllerInput& in) {
   float u_rl = 0.0f;
   policy_.Act(obs_.data(), 1, &u_rl);
   ControllerOutput out;
-  out.u_rl = u_rl;
-  out.u = u_rl;
+  out.u_rl = guard_.Apply(u_rl, in.state.s_p - in.state.s_c, in.state.v_c, in.state.v_p);
+  out.u = out.u_rl;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   out.extra.assign(CertifiedController::Columns().size(), nan);
   out.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

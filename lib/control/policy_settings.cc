@@ -40,6 +40,7 @@ bool SameValue(const std::string& a, const std::string& b) {
 PolicySettings PolicySettingsOf(const ExperimentConfig& c, const std::string& predictor) {
   const MpcConfig& m = c.mpc;
   const DynamicsConfig& d = c.world.dynamics;
+  const KeepUpGuardConfig& g = c.controllers.policy_keep_up;
   return {
       {"train.algorithm", Text(c.train.algorithm), Scope::kRecorded},
       {"mpc.objective", Text(m.objective), Scope::kCertified},
@@ -60,6 +61,13 @@ PolicySettings PolicySettingsOf(const ExperimentConfig& c, const std::string& pr
       {"world.scenario", Text(c.world.scenario), Scope::kAlways},
       {"world.dynamics.tau", Text(d.tau), Scope::kAlways},
       {"world.dynamics.headway", Text(d.headway), Scope::kAlways},
+      // The keep-up guard shapes what the policy's actions do, with or without the certifier.
+      {"controllers.policy_keep_up.enabled", Text(g.enabled), Scope::kAlways},
+      {"controllers.policy_keep_up.time_gap_max", Text(g.time_gap_max), Scope::kAlways},
+      {"controllers.policy_keep_up.standstill_gap", Text(g.standstill_gap), Scope::kAlways},
+      {"controllers.policy_keep_up.catch_up_speed", Text(g.catch_up_speed), Scope::kAlways},
+      {"controllers.policy_keep_up.catch_up_distance", Text(g.catch_up_distance), Scope::kAlways},
+      {"controllers.policy_keep_up.response_time", Text(g.response_time), Scope::kAlways},
   };
 }
 

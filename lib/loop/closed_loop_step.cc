@@ -43,11 +43,14 @@ StepRecord DecisionOf(const ControllerOutput& out) {
 
 ClosedLoopStep::ClosedLoopStep(const ExperimentConfig& config, int lanes, bool certify)
     : ClosedLoopStep(config.mpc, lanes) {
+  guard_ = KeepUpGuard(config.controllers.policy_keep_up, config.mpc.u_max);
   if (certify) certification_ = std::make_unique<CertificationStage>(config, lanes);
 }
 
 ClosedLoopStep::ClosedLoopStep(const MpcConfig& constraints, int lanes)
     : mpc_(constraints),
+      guard_(KeepUpGuardConfig(), constraints.u_max),
+      guarded_(static_cast<std::size_t>(lanes), 0.0),
       certified_(static_cast<std::size_t>(lanes)),
       u_s_(static_cast<std::size_t>(lanes), 0.0),
       records_(static_cast<std::size_t>(lanes)),
@@ -65,6 +68,16 @@ ClosedLoopStep::~ClosedLoopStep() = default;
 void ClosedLoopStep::Step(StepWorld& world, const double* u_L, const std::uint8_t* active, InactiveLanes inactive,
                           StepTally* tallies) {
   const int E = static_cast<int>(u_s_.size());
+  if (guard_.enabled()) {
+    for (int e = 0; e < E; ++e) {
+      const auto i = static_cast<std::size_t>(e);
+      guarded_[i] = u_L[e];
+      if (!active[e]) continue;
+      const PhysicalState p = world.State(e);
+      guarded_[i] = guard_.Apply(u_L[e], p.s_p - p.s_c, p.v_c, p.v_p);
+    }
+    u_L = guarded_.data();
+  }
   const auto t0 = std::chrono::steady_clock::now();
   if (certification_) certification_->Certify(world, u_L, active, certified_.data());
   for (int e = 0; e < E; ++e) {

@@ -13,6 +13,7 @@
 
 #include "lib/config/experiment_config.h"
 #include "lib/control/controller.h"
+#include "lib/control/keep_up_guard.h"
 #include "lib/loop/certification_stage.h"
 #include "lib/loop/step_tally.h"
 #include "lib/world/step_world.h"
@@ -38,8 +39,9 @@ StepRecord DecisionOf(const ControllerOutput& out);
 /// (per-lane plans and warm starts) when it certifies the callers' actions.
 class ClosedLoopStep {
  public:
-  /// Lanes acting by the caller's u_L. @param certify certify every action with the tube MPC
-  /// of config.mpc (else u_s = u_L); X and U are config.mpc's.
+  /// Lanes acting by the caller's u_L (a learned policy's: config.controllers.policy_keep_up
+  /// guards it first). @param certify certify every action with the tube MPC of config.mpc
+  /// (else u_s = u_L); X and U are config.mpc's.
   ClosedLoopStep(const ExperimentConfig& config, int lanes, bool certify);
   /// Lanes acting by controllers (no certification stage here); X and U are `constraints`'.
   ClosedLoopStep(const MpcConfig& constraints, int lanes);
@@ -49,7 +51,8 @@ class ClosedLoopStep {
 
   bool certifies() const { return certification_ != nullptr; }
 
-  /// One step: for each lane e with active[e] != 0, u_s[e] = certify(u_L[e]) (or u_L[e]); the
+  /// One step: for each lane e with active[e] != 0, u_s[e] = certify(guard(u_L[e])) (or
+  /// guard(u_L[e]); the record's u_L is the guarded one); the
   /// world steps (inactive lanes as `inactive` says); each active lane's StepRecord is filled
   /// from its decision and transition (X, U, the tube monitor) and added to tallies[e]
   /// (tallies may be nullptr).
@@ -85,6 +88,8 @@ class ClosedLoopStep {
   void Advance(StepWorld& world, const std::uint8_t* active, InactiveLanes inactive, StepTally* tallies);
 
   MpcConfig mpc_;
+  KeepUpGuard guard_;
+  std::vector<double> guarded_;  ///< the u_L path's guarded proposals, [lanes]
   std::unique_ptr<CertificationStage> certification_;
   std::vector<CertifiedAction> certified_;
   std::vector<double> u_s_;

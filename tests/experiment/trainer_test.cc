@@ -453,7 +453,7 @@ TEST(Trainer, ExportedPolicyActsLikeTheCheckpointedActor) {
   EXPECT_GE(b.u, c.mpc.u_min);
   EXPECT_LE(b.u, c.mpc.u_max);
   EXPECT_EQ(b.status, CertificationStatus::kCertified);
-  EXPECT_THROW(PolicyController(from_run.string(), 3), std::runtime_error);
+  EXPECT_THROW(PolicyController(from_run.string(), 3, KeepUpGuard(KeepUpGuardConfig(), 2.0)), std::runtime_error);
 
   // A damaged checkpoint is refused with its status.
   std::string bytes = ReadFileBytes(ckpt);
