@@ -443,17 +443,18 @@ TEST(Trainer, ExportedPolicyActsLikeTheCheckpointedActor) {
   input.x = world.CarFollowingState(0);
   input.a_p_prediction = ap.data();
   input.horizon = c.mpc.horizon;
-  PolicyController rl(from_run.string(), 5);
+  const KeepUpGuard no_guard(KeepUpGuardConfig(), c.mpc.u_max);
+  PolicyController rl(from_run.string(), 5, no_guard);
   const ControllerOutput a = rl.Act(input);
   EXPECT_EQ(a.u, a.u_rl);
-  CertifiedController certified("certified_policy", std::make_unique<PolicyController>(from_run.string(), 5),
+  CertifiedController certified("certified_policy", std::make_unique<PolicyController>(from_run.string(), 5, no_guard),
                                 std::make_shared<const TubeMpc>(c.mpc, c.world.dynamics));
   const ControllerOutput b = certified.Act(input);
   EXPECT_EQ(b.u_rl, a.u_rl);
   EXPECT_GE(b.u, c.mpc.u_min);
   EXPECT_LE(b.u, c.mpc.u_max);
   EXPECT_EQ(b.status, CertificationStatus::kCertified);
-  EXPECT_THROW(PolicyController(from_run.string(), 3, KeepUpGuard(KeepUpGuardConfig(), 2.0)), std::runtime_error);
+  EXPECT_THROW(PolicyController(from_run.string(), 3, no_guard), std::runtime_error);
 
   // A damaged checkpoint is refused with its status.
   std::string bytes = ReadFileBytes(ckpt);
