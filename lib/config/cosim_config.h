@@ -156,6 +156,11 @@ struct CosimConfig {
   /// A new leader closer than the old one's gap (or lookahead_m) minus this is a cut-in; a
   /// new leader (or none) farther than the old gap plus this is a cut-out, m.
   double event_margin_m = 1.0;
+  /// A leader on a junction-internal lane closer than the CAV's minGap: libsumo's getLeader
+  /// clamps its distance at 0, so the CAV reads a gap of minGap (2.5 m) while it closes in
+  /// (results/traffic/collisions/README.md). true: that gap is measured
+  /// along the lanes instead. false (default, the behaviour of every run before): libsumo's.
+  bool exact_junction_gaps = false;
   /// Seconds before / after each cut-in written to cut_in_traces.csv.
   double trace_before_s = 5.0;
   double trace_after_s = 20.0;
@@ -186,6 +191,7 @@ struct CosimConfig {
     v.Choice("free_road_leader", free_road_leader, {"equilibrium", "lookahead"});
     v.Field("cav_speed_limit", cav_speed_limit, NonNegative());
     v.Field("event_margin_m", event_margin_m, NonNegative());
+    v.Field("exact_junction_gaps", exact_junction_gaps);
     v.Field("trace_before_s", trace_before_s, NonNegative());
     v.Field("trace_after_s", trace_after_s, NonNegative());
     v.Field("trace_all_events", trace_all_events);

@@ -182,6 +182,11 @@ std::string SummaryMarkdown(const std::vector<CosimRunResult>& runs, const Exper
     << (c.free_road_leader == "lookahead" ? "at the lookahead distance (cosim.free_road_leader: lookahead).\n"
                                           : "at the equilibrium gap d0 + h max(v_c, v_limit) "
                                             "(the controllers then settle at the speed limit).\n")
+    << (c.exact_junction_gaps ? "- A leader on a junction's internal lane that getLeader reports at distance 0 "
+                                "(libsumo clamps it there) is measured along the lanes instead "
+                                "(cosim.exact_junction_gaps).\n"
+                              : "- libsumo's getLeader reports a leader on a junction's internal lane at a distance of at "
+                                "least 0: a gap below minGap there reads as minGap (cosim.exact_junction_gaps: false).\n")
     << (c.cav_speed_limit > 0.0 ? "- A CAV's speed limit is min(its lane's, cosim.cav_speed_limit = " +
                                       FormatNumber(c.cav_speed_limit, Decimals(1)) + " m/s).\n"
                                 : std::string())

@@ -112,6 +112,7 @@ CosimRunResult RunCosimulation(const ExperimentConfig& config, const CosimContro
   so.step_length = tau;
   so.seed = c.seed;
   so.log_file = inputs.log_dir + "/sumo_" + spec.label + ".log";
+  so.exact_junction_gaps = c.exact_junction_gaps;
   SumoSimulation sim(so);
   // Scenario ring: the humans' noise, the CAVs' switch-on after the warm-up, the wave measures.
   std::unique_ptr<RingTraffic> ring;

@@ -2,7 +2,10 @@
 
 #include <libsumo/libsumo.h>
 
+#include <map>
+#include <set>
 #include <stdexcept>
+#include <utility>
 
 #include "lib/core/number_format.h"
 
@@ -10,7 +13,7 @@ namespace ecodrive::cosim {
 
 bool SumoSimulation::alive_ = false;
 
-SumoSimulation::SumoSimulation(const SumoStartOptions& o) {
+SumoSimulation::SumoSimulation(const SumoStartOptions& o) : exact_junction_gaps_(o.exact_junction_gaps) {
   if (alive_) throw std::runtime_error("libsumo hosts one simulation per process: close the running one first");
   std::vector<std::string> args = {"sumo",
                                    "--net-file",
@@ -86,10 +89,47 @@ double SumoSimulation::LaneSpeedLimit(const std::string& id) const {
 }
 double SumoSimulation::LaneLength(const std::string& lane) const { return libsumo::Lane::getLength(lane); }
 
+namespace {
+
+// Shortest distance from `pos` on `lane` to the start of `target` along the lanes' links (a
+// link goes through its junction-internal lane if it has one), at most `max_dist`; < 0: none.
+double DistanceToLaneStart(const std::string& lane, double pos, const std::string& target, double max_dist) {
+  std::multimap<double, std::string> open = {{libsumo::Lane::getLength(lane) - pos, lane}};  // by distance to its end
+  std::set<std::string> done;
+  while (!open.empty()) {
+    const auto [to_end, from] = *open.begin();
+    open.erase(open.begin());
+    if (!done.insert(from).second) continue;
+    for (const auto& link : libsumo::Lane::getLinks(from)) {
+      const std::string& next = link.approachedInternal.empty() ? link.approachedLane : link.approachedInternal;
+      if (next == target) return to_end;  // the nearest lane end first, so the first hit is the shortest
+      const double next_end = to_end + libsumo::Lane::getLength(next);
+      if (next_end <= max_dist) open.emplace(next_end, next);
+    }
+  }
+  return -1.0;
+}
+
+}  // namespace
+
 Neighbour SumoSimulation::Leader(const std::string& id, double lookahead) const {
   const auto r = libsumo::Vehicle::getLeader(id, lookahead);
   if (r.first.empty() || r.second > lookahead) return {};
-  return {r.first, r.second + libsumo::Vehicle::getMinGap(id)};
+  const double min_gap = libsumo::Vehicle::getMinGap(id);
+  if (!exact_junction_gaps_ || r.second > 0.0) return {r.first, r.second + min_gap};
+  // libsumo's getLeader returns max(0, distance) for a leader on a junction-internal lane
+  // while the ego is not on that lane (libsumo Vehicle::getLeader: "avoid internal gap values
+  // which may be negative"): a bumper gap below the ego's minGap reads as minGap while the
+  // CAV closes in. Then the gap is measured along the lanes from the two lane positions.
+  const std::string leader_lane = libsumo::Vehicle::getLaneID(r.first), own_lane = libsumo::Vehicle::getLaneID(id);
+  if (leader_lane.empty() || leader_lane[0] != ':' || leader_lane == own_lane) return {r.first, r.second + min_gap};
+  const double to_lane = DistanceToLaneStart(own_lane, libsumo::Vehicle::getLanePosition(id), leader_lane,
+                                             lookahead + min_gap);
+  if (to_lane < 0.0)
+    throw std::runtime_error("SUMO: the leader '" + r.first + "' of '" + id + "' is on the internal lane '" +
+                             leader_lane + "', which the links from '" + own_lane +
+                             "' do not reach: its gap is unknown (libsumo reports it clamped at 0)");
+  return {r.first, to_lane + libsumo::Vehicle::getLanePosition(r.first) - libsumo::Vehicle::getLength(r.first)};
 }
 
 Neighbour SumoSimulation::Follower(const std::string& id, double lookback) const {

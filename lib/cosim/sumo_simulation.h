@@ -21,6 +21,9 @@ struct SumoStartOptions {
   std::int64_t seed = 1;
   double end_time_s = 0.0;  ///< 0: no end (the caller stops stepping)
   std::string log_file;     ///< SUMO's messages, warnings and errors
+  /// Leader(): measure the gap to a leader on a junction-internal lane along the lanes when
+  /// libsumo clamps it (cosim.exact_junction_gaps); false: libsumo's clamped value.
+  bool exact_junction_gaps = false;
 };
 
 /// A leader or follower as seen from a vehicle: id "" = none within the look-ahead.
@@ -67,7 +70,10 @@ class SumoSimulation {
   double LanePosition(const std::string& id) const;  ///< front bumper along the lane, m
   double LaneSpeedLimit(const std::string& id) const;
 
-  /// Nearest leader on the vehicle's lane and its continuation within `lookahead` m.
+  /// Nearest leader on the vehicle's lane and its continuation within `lookahead` m. libsumo
+  /// reports a leader on a junction-internal lane (the ego not on it) at a distance of at
+  /// least 0, a gap of at least minGap; with exact_junction_gaps such a leader's gap is
+  /// measured along the lanes' links instead (std::runtime_error if they do not reach its lane).
   Neighbour Leader(const std::string& id, double lookahead) const;
   /// Nearest follower within `lookback` m (on merging lanes: the one that would reach it first).
   Neighbour Follower(const std::string& id, double lookback) const;
@@ -88,6 +94,7 @@ class SumoSimulation {
 
  private:
   static bool alive_;
+  bool exact_junction_gaps_ = false;
 };
 
 }  // namespace ecodrive::cosim

@@ -327,6 +327,66 @@ TEST(Cosim, OneLibsumoSimulationAtATime) {
   EXPECT_NEAR(again.Time(), o.step_length, 1e-12);
 }
 
+// A leader crossing a junction (its front on the junction's internal lane, the ego still on
+// the lane before it): libsumo's getLeader clamps that distance at 0, so a bumper gap below
+// minGap reads as minGap (2.5 m) while the ego closes in. The reference gap is the two
+// vehicles' lane positions while both are on one lane, then each one's odometer (distance
+// driven), independent of any leader query. Returns, per step with the leader on the internal
+// lane, the ego not, and the true gap below minGap: {Leader().gap, true gap}.
+std::vector<std::pair<double, double>> LeaderGapsAcrossAJunction(bool exact_junction_gaps, double min_gap) {
+  const ExperimentConfig config = LoadExperimentConfig(kConfigs + "sumo_quick.yaml");
+  const std::string dir = FreshDir("junction_gap");
+  SumoStartOptions o;
+  o.network = WriteHighwayNetwork(config.cosim.network, dir);
+  o.routes = dir + "/two.rou.xml";
+  o.exact_junction_gaps = exact_junction_gaps;
+  const double length = 5.0;
+  {
+    std::ofstream r(o.routes);
+    r << "<routes>\n  <vType id=\"t\" length=\"" << length << "\" minGap=\"" << min_gap
+      << "\" accel=\"3\" decel=\"3\" sigma=\"0\"/>\n  <route id=\"m\" edges=\"" << kEdgeMerge << " " << kEdgeOut
+      << "\"/>\n  <vehicle id=\"lead\" type=\"t\" route=\"m\" depart=\"0\" departLane=\"1\" departPos=\"20\" departSpeed=\"0\"/>"
+         "\n  <vehicle id=\"ego\" type=\"t\" route=\"m\" depart=\"0\" departLane=\"1\" departPos=\"10\" departSpeed=\"0\"/>"
+         "\n</routes>\n";
+  }
+  SumoSimulation sim(o);
+  sim.Step();
+  EXPECT_EQ(sim.Vehicles().size(), 2u);
+  const std::string lane = std::string(kEdgeMerge) + "_1";
+  const double end = sim.LaneLength(lane), gap0 = 2.9;  // the leader's front 0.5 m before the junction
+  sim.TakeControl("lead");
+  sim.TakeControl("ego");
+  sim.MoveTo("lead", lane, end - 0.5);
+  sim.MoveTo("ego", lane, end - 0.5 - length - gap0);
+  EXPECT_NEAR(sim.LanePosition("lead") - length - sim.LanePosition("ego"), gap0, 1e-9);
+  const double odo_lead0 = sim.Odometer("lead"), odo_ego0 = sim.Odometer("ego");
+  std::vector<std::pair<double, double>> clamped_case;
+  for (int k = 0; k < 11; ++k) {  // closing at 0.4 m/s, the ego reaches the junction after ~12 steps, gap > 0
+    sim.CommandSpeed("lead", 1.0);
+    sim.CommandSpeed("ego", 1.4);
+    sim.Step();
+    const double gap = gap0 + (sim.Odometer("lead") - odo_lead0) - (sim.Odometer("ego") - odo_ego0);
+    const Neighbour leader = sim.Leader("ego", 150.0);
+    EXPECT_EQ(leader.id, "lead") << "step " << k;
+    if (sim.Lane("lead")[0] == ':' && sim.Lane("ego") == lane && gap < min_gap)
+      clamped_case.push_back({leader.gap, gap});
+    else  // elsewhere libsumo's own distance is the true one
+      EXPECT_NEAR(leader.gap, gap, 1e-6) << "step " << k << ": lead on " << sim.Lane("lead") << ", ego on " << sim.Lane("ego");
+  }
+  return clamped_case;
+}
+
+TEST(Cosim, ExactJunctionGapsMeasureALeaderOnTheJunctionAlongTheLanes) {
+  const double min_gap = 2.5;
+  const auto exact = LeaderGapsAcrossAJunction(true, min_gap);
+  EXPECT_GE(exact.size(), 5u);
+  for (const auto& [reported, truth] : exact) EXPECT_NEAR(reported, truth, 1e-6);
+  // Off (the default, as every run before): libsumo's clamped distance, the gap reads as minGap.
+  const auto clamped = LeaderGapsAcrossAJunction(false, min_gap);
+  EXPECT_EQ(clamped.size(), exact.size());
+  for (const auto& [reported, truth] : clamped) EXPECT_NEAR(reported, min_gap, 1e-9) << "true gap " << truth;
+}
+
 TEST(Cosim, BadControllersAreConfigErrors) {
   ExperimentConfig config = LoadExperimentConfig(kConfigs + "sumo_cut_in.yaml");
   config.cosim.controllers = {"rmpc_rl"};
