@@ -17,9 +17,25 @@
 #     23 m/s) and synthetic leaders up to 30 m/s (the NGSIM events are congested, 8 m/s on
 #     average). Paths starting with ./ are relative to the working directory: run from the
 #     repository's root.
+#   - controllers.policy_keep_up: the policy may not fall behind a 2.5 s time gap (3 m + 2.5 s · v_c,
+#     the paper's efficiency band and the clairvoyant bound's): beyond it its proposal is raised to
+#     at least the acceleration that reaches the leader's speed + up to 1 m/s in 2 s. The hinge
+#     alone did not stop the policies falling back (session 8's policies: mean time gaps of 5–389 s
+#     behind the long cycles, rolling bottlenecks in SUMO; results/traffic/README.md): under
+#     γ = 0.9 the critic sees ~10 steps, in which catching up costs energy now and the hinge's
+#     saving is small. The guard applies in training, validation, evaluation and SUMO alike (the
+#     policy's settings file carries it).
+#   - train.stored_action u_L (the actor's own noisy action; the pool configs store u_s): with the
+#     guard raising most of a lagging policy's proposals, storing u_s left the critic no sample
+#     of the actions the actor proposed, and in a first run with u_s (seed 1) its Q estimate
+#     grew to +4000 on negative rewards while the actor saturated; with u_L the guard and the
+#     certifier are part of the environment the critic learns, and Q stayed at −6 to −8.
 #   - the certifier and predictor are those a car can run and that the SUMO and drive-cycle
 #     evaluations use: the default safe formulation (brake-savable invariant, speed-limit row),
 #     world.disturbance.predictor constant_speed, mpc.objective min_intervention.
+# Policies: results/policies/traffic_rmpc_rl_keepup_s{1,2,3}.best.pt are this version's;
+# traffic_rmpc_rl_s{1,2,3}.best.pt came from the version before the guard (its resolved configs:
+# results/traffic/training/). results/traffic/README.md has both.
 # Selection on the NGSIM VALIDATION split only (event_id mod 5 == 3); the test events, NYCC,
 # US06, the platoons and the SUMO evaluation seeds 1-3 are never used in training or selection.
 #   ecodrive train configs/traffic_rmpc_rl.yaml --out runs/traffic_rmpc_rl_s1   (--set seed=2 ...)
@@ -65,6 +81,9 @@ mpc:
   r_l: 50.0
   objective: min_intervention
   intervention_regularizer: 1.0e-3
+controllers:
+  policy_keep_up:
+    enabled: true
 td3:
   replay_capacity: 20000
   gamma: 0.9
@@ -81,7 +100,7 @@ train:
   algorithm: rmpc_rl
   episodes: 5000
   num_envs: 1
-  stored_action: u_s
+  stored_action: u_L
   checkpoint:
     every_episodes: 100
     keep: 3
