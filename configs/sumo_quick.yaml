@@ -12,6 +12,10 @@ mpc:
   horizon: 20
   threads: 1
 cosim:
+  # libsumo clamps the gap to a leader on a junction's internal lane at minGap (2.5 m):
+  # measured along the lanes instead (results/traffic/collisions/README.md; runs before
+  # this line, whose config.yaml lacks the key, keep libsumo's reading)
+  exact_junction_gaps: true
   scenario: traffic
   controllers: [idm, rmpc]
   duration_s: 240

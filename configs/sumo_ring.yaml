@@ -16,6 +16,10 @@ controllers:
   follower_stopper:
     command_speed: 4.0
 cosim:
+  # libsumo clamps the gap to a leader on a junction's internal lane at minGap (2.5 m):
+  # measured along the lanes instead (results/traffic/collisions/README.md; runs before
+  # this line, whose config.yaml lacks the key, keep libsumo's reading)
+  exact_junction_gaps: true
   scenario: ring
   controllers: [follower_stopper, pi_saturation, rmpc, rmpc_rl]
   duration_s: 900
