@@ -57,7 +57,7 @@ class InputReplay : public Controller {
 
 void RunBound(const BoundCommandOptions& o) {
   const ExperimentConfig config = o.config.Load();
-  if (config.world.scenario == "A")
+  if (config.world.scenario == WorldScenario::kA)
     throw std::runtime_error(o.config.path + ": world.scenario is A (no CAV); the bound needs B or C");
   const fs::path out(o.out);
   if (fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out)))

@@ -15,7 +15,7 @@ void RegisterControllersCommand(CLI::App& app) {
     std::cout << "name,certified,needs_policy,default_scenario\n";
     for (const ControllerDescriptor& d : ControllerTable())
       std::cout << d.name << "," << (d.certified ? 1 : 0) << "," << (d.needs_policy ? 1 : 0) << ","
-                << d.default_scenario << "\n";
+                << (d.default_scenario ? ChoiceText(*d.default_scenario) : "") << "\n";
   });
 }
 

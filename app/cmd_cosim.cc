@@ -32,7 +32,7 @@ void RunCosim(const CosimOptions& o) {
   // Bad controllers or policies fail before anything is written.
   const auto specs = cosim::ParseCosimControllers(config, o.policies);
   CheckPolicyFiles(specs);
-  CheckPolicySettings(specs, config, config.cosim.predictor, o.allow_policy_mismatch, std::cerr);
+  CheckPolicySettings(specs, config, ChoiceText(config.cosim.predictor), o.allow_policy_mismatch, std::cerr);
   LimitMathThreads(1);
   const std::string sumo_dir = o.out + "/sumo";
   std::filesystem::create_directories(sumo_dir);

@@ -43,7 +43,7 @@ void RunEvaluate(const EvaluateOptions& o) {
   // Under mpirun/srun the cases are sharded over the ranks; rank 0 writes every file.
   eo.communicator = &distributed::ProcessCommunicator();
   std::ostringstream ignored;  // the other ranks' warnings would repeat rank 0's
-  CheckPolicySettings(ParseControllerSpecs(config, o.policies), config, config.world.disturbance.predictor,
+  CheckPolicySettings(ParseControllerSpecs(config, o.policies), config, ChoiceText(config.world.disturbance.predictor),
                       o.allow_policy_mismatch, eo.communicator->is_root() ? std::cerr : ignored);
   const EvaluationResult result = RunEvaluation(config, eo);
   if (!eo.communicator->is_root()) return;

@@ -30,8 +30,8 @@ struct SimulateOptions {
 void RunSimulate(const SimulateOptions& o) {
   const ExperimentConfig config = o.config.Load();
   if (!o.policy.empty())
-    CheckPolicySettings({{o.controller, o.controller, "", o.policy}}, config, config.world.disturbance.predictor,
-                        o.allow_policy_mismatch, std::cerr);
+    CheckPolicySettings({{o.controller, o.controller, std::nullopt, o.policy}}, config,
+                        ChoiceText(config.world.disturbance.predictor), o.allow_policy_mismatch, std::cerr);
   const WorldConfig& wc = config.world;
   const auto seed = static_cast<std::uint64_t>(config.seed);
   auto pool = std::make_shared<LeaderPool>(LoadLeaderPool(wc.leader, ResolveDataDir(config), wc.dynamics.tau, seed));

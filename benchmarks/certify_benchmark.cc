@@ -69,7 +69,7 @@ const TubeMpc& Mpc(bool fast) {
   static const TubeMpc fast_mpc(MpcConfig{}, DynamicsConfig{});
   static const TubeMpc ipopt_mpc = [] {
     MpcConfig c;
-    c.solver = "ipopt";
+    c.solver = MpcSolver::kIpopt;
     return TubeMpc(c, DynamicsConfig{});
   }();
   return fast ? fast_mpc : ipopt_mpc;

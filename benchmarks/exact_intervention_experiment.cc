@@ -41,10 +41,11 @@ int main(int argc, char** argv) {
   const int horizon = ArgOr(argc, argv, 4, 50);
   const MpcConfig config = exact_reference::MinInterventionConfig(horizon);
   const TubeMpc mpc(config, DynamicsConfig{});
-  std::printf("MpcConfig: the default (brake_savable %d, respect_speed_limit %d, stop_aware %d, backup %s) with "
-              "objective min_intervention, N = %d, seed %u\n",
-              config.brake_savable, config.respect_speed_limit, config.stop_aware, config.backup.c_str(), horizon,
-              seed);
+  std::printf(
+      "MpcConfig: the default (brake_savable %d, respect_speed_limit %d, stop_aware %d, backup %s) with "
+      "objective min_intervention, N = %d, seed %u\n",
+      config.brake_savable, config.respect_speed_limit, config.stop_aware, ChoiceText(config.backup).c_str(), horizon,
+      seed);
   const exact_reference::ExactCheckCounts c = exact_reference::RunExactCheck(mpc, states, outside, seed);
   std::printf("states with u_L inside the LP's range: %d (asked %d)\n", c.states, states);
   std::printf("  with a row on u0 active in the weighted QP: %d (the upper row: %d; speed limit binding: %d)\n",

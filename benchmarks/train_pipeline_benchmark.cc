@@ -40,7 +40,7 @@ void BM_TrainPipeline(benchmark::State& state) {
   const std::string algorithm = state.range(2) ? "rmpc_rl" : "rl";
   ExperimentConfig config = LoadExperimentConfig("", {});  // the paper's defaults (SPEC)
   config.data_dir = ECODRIVE_SHARED_DATA;
-  config.train.algorithm = algorithm;
+  config.train.algorithm = ParseChoice<TrainAlgorithm>(algorithm).value();
   config.train.num_envs = E;
   config.mpc.threads = threads;
   config.td3.update_threads = static_cast<int>(state.range(3));

@@ -9,7 +9,8 @@ namespace ecodrive::bound {
 WorldRun RunInputsInWorld(WorldConfig world, LeaderPoolPtr pool, const EnvResetOptions& reset, std::uint64_t seed,
                           const std::vector<double>& u) {
   if (std::isnan(reset.time_headway)) throw std::invalid_argument("bound: the case needs the HDV's time headway T");
-  if (world.scenario == "A") throw std::invalid_argument("bound: world.scenario A has no CAV (use B or C)");
+  if (world.scenario == WorldScenario::kA)
+    throw std::invalid_argument("bound: world.scenario A has no CAV (use B or C)");
   world.disturbance.enabled = false;
   world.episode_steps = static_cast<int>(u.size());
   WorldOptions wo;

@@ -38,13 +38,10 @@ class ConfigChecker {
     }
   }
 
-  void Choice(const char* key, std::string& value, std::initializer_list<const char*> allowed) {
-    std::string expected = "one of";
-    for (const char* a : allowed) {
-      if (value == a) return;
-      expected += std::string(" '") + a + "'";
-    }
-    Fail(Join(key), expected, "'" + value + "'");
+  /// An enum set in code can only be outside its table through a cast.
+  template <class E>
+  void Choice(const char* key, E& value) {
+    if (ChoiceWordOrNull(value) == nullptr) Fail(Join(key), DescribeChoice<E>(), ChoiceText(value));
   }
 
   void Removed(const char*, const char*) {}  // an in-memory config has no removed keys

@@ -1,14 +1,42 @@
 #pragma once
 /// @file Config of `ecodrive cosim`: ecodrive CAVs driven among SUMO's own traffic (issue 12).
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "lib/config/bounds.h"
+#include "lib/config/config_choice.h"
 #include "lib/config/controller_names.h"
 
 namespace ecodrive {
+
+/// cosim.human.car_follow_model: SUMO's carFollowModel of the humans (YAML words in ChoiceWords).
+enum class CarFollowModel { kKrauss, kIdm, kEidm };
+constexpr std::array<ChoiceWord<CarFollowModel>, 3> ChoiceWords(CarFollowModel) {
+  return {{{CarFollowModel::kKrauss, "Krauss"}, {CarFollowModel::kIdm, "IDM"}, {CarFollowModel::kEidm, "EIDM"}}};
+}
+
+/// cosim.scenario: which road and traffic SUMO runs (YAML words in ChoiceWords).
+enum class CosimScenario { kTraffic, kScriptedCutIn, kRing };
+constexpr std::array<ChoiceWord<CosimScenario>, 3> ChoiceWords(CosimScenario) {
+  return {{{CosimScenario::kTraffic, "traffic"},
+           {CosimScenario::kScriptedCutIn, "scripted_cut_in"},
+           {CosimScenario::kRing, "ring"}}};
+}
+
+/// cosim.predictor: the leader's acceleration over the horizon in SUMO (YAML words in ChoiceWords).
+enum class CosimPredictor { kConstantSpeed, kConstantAccel };
+constexpr std::array<ChoiceWord<CosimPredictor>, 2> ChoiceWords(CosimPredictor) {
+  return {{{CosimPredictor::kConstantSpeed, "constant_speed"}, {CosimPredictor::kConstantAccel, "constant_accel"}}};
+}
+
+/// cosim.free_road_leader: the virtual leader of a CAV with none in sight (YAML words in ChoiceWords).
+enum class FreeRoadLeader { kEquilibrium, kLookahead };
+constexpr std::array<ChoiceWord<FreeRoadLeader>, 2> ChoiceWords(FreeRoadLeader) {
+  return {{{FreeRoadLeader::kEquilibrium, "equilibrium"}, {FreeRoadLeader::kLookahead, "lookahead"}}};
+}
 
 /// The highway stretch the project generates (plain nodes/edges → netconvert): `main_lanes`
 /// lanes in, an on-ramp joining an acceleration lane of `merge_length` that ends (a lane
@@ -38,7 +66,7 @@ struct CosimNetworkConfig {
 /// human leader never brakes harder than `decel`: the brake backup's guarantee needs
 /// decel <= mpc.leader_decel_max (checked when the run starts).
 struct CosimHumanConfig {
-  std::string car_follow_model = "Krauss";  ///< SUMO carFollowModel
+  CarFollowModel car_follow_model = CarFollowModel::kKrauss;  ///< SUMO carFollowModel
   double accel = 2.6;      ///< m/s²
   double decel = 4.5;      ///< m/s² (= emergencyDecel)
   double sigma = 0.5;      ///< driver imperfection (Krauss dawdling)
@@ -51,7 +79,7 @@ struct CosimHumanConfig {
 
   template <class V>
   void Visit(V& v) {
-    v.Choice("car_follow_model", car_follow_model, {"Krauss", "IDM", "EIDM"});
+    v.Choice("car_follow_model", car_follow_model);
     v.Field("accel", accel, Positive());
     v.Field("decel", decel, Positive());
     v.Field("sigma", sigma, Between(0.0, 1.0));
@@ -124,7 +152,7 @@ struct CosimRingConfig {
 struct CosimConfig {
   /// `traffic`: flows on the generated highway; `scripted_cut_in`: CosimScriptedCutInConfig;
   /// `ring`: CosimRingConfig.
-  std::string scenario = "traffic";
+  CosimScenario scenario = CosimScenario::kTraffic;
   /// Controllers of the CAVs, one SUMO run each, "LABEL" or "LABEL:FACTORY" (as eval.controllers).
   std::vector<std::string> controllers = {controller_names::kIdm, controller_names::kRmpc};
   std::vector<std::string> policies;  ///< "LABEL=path/policy.pt" (`--policy` adds to these)
@@ -138,7 +166,7 @@ struct CosimConfig {
   double cav_length = 5.0;            ///< m
   /// ā_p over the horizon without preview: "constant_speed" (0) or "constant_accel" (the
   /// leader's last realised acceleration, held).
-  std::string predictor = "constant_speed";
+  CosimPredictor predictor = CosimPredictor::kConstantSpeed;
   /// Leaders farther than this count as none (free road: a phantom leader driving at the
   /// speed limit, see free_road_leader); also the follower look-back, m.
   double lookahead_m = 150.0;
@@ -147,7 +175,7 @@ struct CosimConfig {
   /// lookahead_m, what the sensor can say (nothing within its range). A policy trained to keep a
   /// human's time gap (configs/traffic_rmpc_rl.yaml: 3 m + 1.2 s v_c) reads the equilibrium gap
   /// of 0.5 s as too close and slows the free road to the speed where that gap is its own.
-  std::string free_road_leader = "equilibrium";
+  FreeRoadLeader free_road_leader = FreeRoadLeader::kEquilibrium;
   /// The CAVs' own top speed, m/s: a CAV takes min(its lane's limit, this) as its speed limit
   /// (the certifier's speed-limit row, the free-road phantom, cases.csv). 0: the lane's limit.
   /// The idm CAV slot cruises at world.idm.desired_speed (25 m/s) below the 30 m/s lane limit;
@@ -175,7 +203,7 @@ struct CosimConfig {
 
   template <class V>
   void Visit(V& v) {
-    v.Choice("scenario", scenario, {"traffic", "scripted_cut_in", "ring"});
+    v.Choice("scenario", scenario);
     v.Field("controllers", controllers);
     v.Field("policies", policies);
     v.Field("duration_s", duration_s, Positive());
@@ -186,9 +214,9 @@ struct CosimConfig {
     v.Field("cav_penetration", cav_penetration, Between(0.0, 1.0));
     v.Field("human", human);
     v.Field("cav_length", cav_length, Positive());
-    v.Choice("predictor", predictor, {"constant_speed", "constant_accel"});
+    v.Choice("predictor", predictor);
     v.Field("lookahead_m", lookahead_m, Between(10.0, 1000.0));
-    v.Choice("free_road_leader", free_road_leader, {"equilibrium", "lookahead"});
+    v.Choice("free_road_leader", free_road_leader);
     v.Field("cav_speed_limit", cav_speed_limit, NonNegative());
     v.Field("event_margin_m", event_margin_m, NonNegative());
     v.Field("exact_junction_gaps", exact_junction_gaps);

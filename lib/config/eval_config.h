@@ -2,15 +2,30 @@
 /// @file Config of `ecodrive evaluate`: which cases (protocol), which controllers, what is
 /// recorded (issue 5, SPEC §10).
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "lib/config/bounds.h"
+#include "lib/config/config_choice.h"
 #include "lib/config/controller_names.h"
 #include "lib/config/world_config.h"
 
 namespace ecodrive {
+
+/// eval.protocol: which cases an evaluation runs (YAML words in ChoiceWords).
+enum class EvalProtocol { kPaper, kPerEvent, kLeaders };
+constexpr std::array<ChoiceWord<EvalProtocol>, 3> ChoiceWords(EvalProtocol) {
+  return {
+      {{EvalProtocol::kPaper, "paper"}, {EvalProtocol::kPerEvent, "per_event"}, {EvalProtocol::kLeaders, "leaders"}}};
+}
+
+/// eval.start: where the CAV starts (YAML words in ChoiceWords).
+enum class EvalStart { kGapPc, kRecordedFollower };
+constexpr std::array<ChoiceWord<EvalStart>, 2> ChoiceWords(EvalStart) {
+  return {{{EvalStart::kGapPc, "gap_pc"}, {EvalStart::kRecordedFollower, "recorded_follower"}}};
+}
 
 /// How the evaluation cases are built.
 ///
@@ -25,7 +40,7 @@ namespace ecodrive {
 struct EvalConfig {
   static LeaderConfig DefaultPaperLeader() {
     LeaderConfig c;
-    c.source = "ngsim_events";
+    c.source = LeaderSource::kNgsimEvents;
     c.ids = {156, 370, 66, 293};
     c.window_start = 0.0;
     c.window_length = 150.0;
@@ -34,7 +49,7 @@ struct EvalConfig {
     return c;
   }
 
-  std::string protocol = "paper";
+  EvalProtocol protocol = EvalProtocol::kPaper;
   /// Controllers to run, each "LABEL" or "LABEL:FACTORY" or "LABEL:FACTORY:SCENARIO".
   /// The factory name defaults to the label; the scenario defaults to "A" for `idm`
   /// (no CAV, the HDV follows the PV) and to world.scenario otherwise. Labels are unique.
@@ -69,7 +84,7 @@ struct EvalConfig {
   double gap_pc = 15.0;  ///< s_pc(0), m (SPEC §7: evaluation starts at 15 m)
   /// Initial CAV state: "gap_pc" (s_pc(0) = gap_pc, v_c(0) from world.initial) or, per_event
   /// only, "recorded_follower" (the recorded follower's gap and speed at the event's start).
-  std::string start = "gap_pc";
+  EvalStart start = EvalStart::kGapPc;
   /// Run every case at each of these standstill distances d0 (m); empty: world's d0.
   /// E.g. [0, 3]: the paper's formulation beside the safe one (SPEC §2).
   std::vector<double> standstill_distances;
@@ -83,7 +98,7 @@ struct EvalConfig {
 
   template <class V>
   void Visit(V& v) {
-    v.Choice("protocol", protocol, {"paper", "per_event", "leaders"});
+    v.Choice("protocol", protocol);
     v.Field("controllers", controllers);
     v.Field("policies", policies);
     v.Field("calibration_file", calibration_file);
@@ -99,8 +114,9 @@ struct EvalConfig {
     v.Field("leader_window_length", leader_window_length, NonNegative());
     v.Field("episode_steps", episode_steps, NonNegative());
     v.Field("gap_pc", gap_pc, Positive());
-    v.Choice("start", start, {"gap_pc", "recorded_follower"});
-    v.Check(start != "recorded_follower" || protocol == "per_event", "start", "protocol per_event for start 'recorded_follower'");
+    v.Choice("start", start);
+    v.Check(start != EvalStart::kRecordedFollower || protocol == EvalProtocol::kPerEvent, "start",
+            "protocol per_event for start 'recorded_follower'");
     v.Field("standstill_distances", standstill_distances, NonNegative());
     v.Field("transient_s", transient_s, NonNegative());
     v.Field("seed", seed, NonNegative());
@@ -108,7 +124,7 @@ struct EvalConfig {
     v.Field("trajectory_time_headways", trajectory_time_headways, Positive());
     v.Check(time_headway_min <= time_headway_max, "time_headway_max", "time_headway_max >= time_headway_min");
     v.Check(!controllers.empty(), "controllers", "at least one controller");
-    v.Check(protocol != "leaders" || !leader_files.empty(), "leader_files",
+    v.Check(protocol != EvalProtocol::kLeaders || !leader_files.empty(), "leader_files",
             "at least one file for protocol 'leaders'");
   }
 };

@@ -1,11 +1,37 @@
 #pragma once
 /// @file Config of the tube-based robust MPC certification layer (SPEC §9).
 
+#include <array>
 #include <string>
 
 #include "lib/config/bounds.h"
+#include "lib/config/config_choice.h"
 
 namespace ecodrive {
+
+/// mpc.objective: the certification QP's cost (YAML words in ChoiceWords).
+enum class MpcObjective { kPaper, kMinIntervention };
+constexpr std::array<ChoiceWord<MpcObjective>, 2> ChoiceWords(MpcObjective) {
+  return {{{MpcObjective::kPaper, "paper"}, {MpcObjective::kMinIntervention, "min_intervention"}}};
+}
+
+/// mpc.solver: the QP solver of each certification (YAML words in ChoiceWords).
+enum class MpcSolver { kActiveSet, kIpopt };
+constexpr std::array<ChoiceWord<MpcSolver>, 2> ChoiceWords(MpcSolver) {
+  return {{{MpcSolver::kActiveSet, "active_set"}, {MpcSolver::kIpopt, "ipopt"}}};
+}
+
+/// mpc.terminal_set: which terminal set X_f (YAML words in ChoiceWords).
+enum class TerminalSetKind { kRobust, kNominal };
+constexpr std::array<ChoiceWord<TerminalSetKind>, 2> ChoiceWords(TerminalSetKind) {
+  return {{{TerminalSetKind::kRobust, "robust"}, {TerminalSetKind::kNominal, "nominal"}}};
+}
+
+/// mpc.backup: the last resort when no plan is certified (YAML words in ChoiceWords).
+enum class BackupPolicy { kBrake, kLinearFeedback };
+constexpr std::array<ChoiceWord<BackupPolicy>, 2> ChoiceWords(BackupPolicy) {
+  return {{{BackupPolicy::kBrake, "brake"}, {BackupPolicy::kLinearFeedback, "linear_feedback"}}};
+}
 
 /// Ipopt options of the certification QP.
 struct IpoptConfig {
@@ -39,7 +65,7 @@ struct MpcConfig {
   /// times the tracking cost of the plan whose applied input is u_L, lib/safety/tube_qp.h,
   /// then a second solve where that QP misses u_L, lib/safety/exact_intervention.h). The pure
   /// RMPC always uses the paper's cost.
-  std::string objective = "paper";
+  MpcObjective objective = MpcObjective::kPaper;
   /// ρ of the min_intervention regulariser (> 0; small: it only shapes the plan).
   double intervention_regularizer = 1e-3;
   double disturbance_bound = 0.3;  ///< c_w of W = {‖w‖∞ ≤ c_w}
@@ -54,7 +80,7 @@ struct MpcConfig {
   /// bounded time; a step it cannot decide within active_set_max_iterations falls back) or
   /// "ipopt" (the reference: Ipopt under ipopt.max_cpu_time, its point polished by the active
   /// set; Ipopt's point itself only if it satisfies the constraints exactly).
-  std::string solver = "active_set";
+  MpcSolver solver = MpcSolver::kActiveSet;
   /// Cap on the active-set changes per certification (0: 6·(N + 2)); bounds the decision time.
   int active_set_max_iterations = 0;
   /// Warm start of the active set: false = the last step's active rows as they are; true = those
@@ -76,7 +102,7 @@ struct MpcConfig {
   /// beyond the horizon; bounds x1, so large gaps are infeasible) or "robust" (maximal robust
   /// control invariant set inside X̄ for every leader acceleration ≥ −terminal_leader_decel
   /// beyond the horizon; unbounded above in x1).
-  std::string terminal_set = "robust";
+  TerminalSetKind terminal_set = TerminalSetKind::kRobust;
   /// Leader deceleration (m/s², > 0) the robust terminal set absorbs at each new preview
   /// stage; must be below −Ū_min (the nominal braking the tube leaves the CAV).
   double terminal_leader_decel = 1.5;
@@ -91,7 +117,7 @@ struct MpcConfig {
   /// Last resort when no QP solution and no valid shifted plan exist, or the leader leaves
   /// the stated bounds: "brake" (u = max(u_min, −v_c/τ), status backup_brake, guarantee in
   /// lib/safety/README.md) or "linear_feedback" (paper: K x clipped to U, no guarantee).
-  std::string backup = "brake";
+  BackupPolicy backup = BackupPolicy::kBrake;
   /// Stated bound on the leader's deceleration (m/s², > 0) behind which the brake backup's
   /// guarantee holds; a previewed leader acceleration ā_p(0|k) below −leader_decel_max
   /// switches to the backup and is labelled. 4.5 covers every EPA cycle (LA92: −3.93 m/s² at
@@ -119,10 +145,10 @@ struct MpcConfig {
   static MpcConfig PaperFormulation() {
     MpcConfig c;
     c.x2_max_hard = true;
-    c.terminal_set = "nominal";
+    c.terminal_set = TerminalSetKind::kNominal;
     c.stop_aware = false;
     c.preview_memory = false;
-    c.backup = "linear_feedback";
+    c.backup = BackupPolicy::kLinearFeedback;
     c.brake_savable = false;
     c.respect_speed_limit = false;
     c.shift_warm_start = true;
@@ -136,7 +162,7 @@ struct MpcConfig {
     v.Field("q2", q2, Positive());
     v.Field("r", r, Positive());
     v.Field("r_l", r_l, NonNegative());
-    v.Choice("objective", objective, {"paper", "min_intervention"});
+    v.Choice("objective", objective);
     v.Field("intervention_regularizer", intervention_regularizer, Positive());
     v.Field("disturbance_bound", disturbance_bound, NonNegative());
     v.Field("x1_min", x1_min, Any());
@@ -146,7 +172,7 @@ struct MpcConfig {
     v.Field("u_max", u_max, Any());
     v.Field("mrpi_epsilon", mrpi_epsilon, Positive());
     v.Field("terminal_max_iterations", terminal_max_iterations, AtLeast(1));
-    v.Choice("solver", solver, {"active_set", "ipopt"});
+    v.Choice("solver", solver);
     v.Field("active_set_max_iterations", active_set_max_iterations, NonNegative());
     v.Field("shift_warm_start", shift_warm_start);
     v.Removed("fast_path",
@@ -154,11 +180,11 @@ struct MpcConfig {
               "false solved with Ipopt only; today mpc.solver: active_set (the verified fast path, "
               "no Ipopt; the default) or ipopt (Ipopt, its point polished by the active set)");
     v.Field("x2_max_hard", x2_max_hard);
-    v.Choice("terminal_set", terminal_set, {"robust", "nominal"});
+    v.Choice("terminal_set", terminal_set);
     v.Field("terminal_leader_decel", terminal_leader_decel, Positive());
     v.Field("stop_aware", stop_aware);
     v.Field("preview_memory", preview_memory);
-    v.Choice("backup", backup, {"brake", "linear_feedback"});
+    v.Choice("backup", backup);
     v.Field("leader_decel_max", leader_decel_max, Positive());
     v.Field("brake_savable", brake_savable);
     v.Field("brake_savable_margin", brake_savable_margin, NonNegative());
@@ -168,7 +194,7 @@ struct MpcConfig {
     v.Field("ipopt", ipopt);
     v.Check(x2_min < x2_max, "x2_max", "x2_max > x2_min");
     v.Check(u_min < u_max, "u_max", "u_max > u_min");
-    v.Check(!brake_savable || backup == "brake", "brake_savable",
+    v.Check(!brake_savable || backup == BackupPolicy::kBrake, "brake_savable",
             "backup: brake with brake_savable: true (the paper's backup: linear_feedback needs brake_savable: false)");
   }
 };

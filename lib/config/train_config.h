@@ -1,14 +1,36 @@
 #pragma once
 /// @file Config of a training run: algorithm, length, vectorisation, checkpoints.
 
+#include <array>
 #include <cstdint>
 #include <string>
 
 #include "lib/config/bounds.h"
+#include "lib/config/config_choice.h"
 #include "lib/config/controller_names.h"
 #include "lib/config/world_config.h"
 
 namespace ecodrive {
+
+/// train.validation.metric: what chooses the best policy (YAML words in ChoiceWords).
+enum class ValidationMetric { kReturn, kHolisticKjPerKm, kHolisticKjPerKmSteady };
+constexpr std::array<ChoiceWord<ValidationMetric>, 3> ChoiceWords(ValidationMetric) {
+  return {{{ValidationMetric::kReturn, "return"},
+           {ValidationMetric::kHolisticKjPerKm, "holistic_kj_per_km"},
+           {ValidationMetric::kHolisticKjPerKmSteady, "holistic_kj_per_km_steady"}}};
+}
+
+/// train.algorithm: the policy trained certified (rmpc_rl) or unfiltered (rl) (YAML words in ChoiceWords).
+enum class TrainAlgorithm { kRmpcRl, kRl };
+constexpr std::array<ChoiceWord<TrainAlgorithm>, 2> ChoiceWords(TrainAlgorithm) {
+  return {{{TrainAlgorithm::kRmpcRl, controller_names::kRmpcRl}, {TrainAlgorithm::kRl, controller_names::kRl}}};
+}
+
+/// train.stored_action: the action stored in the replay buffer (YAML words in ChoiceWords).
+enum class StoredAction { kUL, kUs };
+constexpr std::array<ChoiceWord<StoredAction>, 2> ChoiceWords(StoredAction) {
+  return {{{StoredAction::kUL, "u_L"}, {StoredAction::kUs, "u_s"}}};
+}
 
 struct CheckpointConfig {
   int every_episodes = 100;  ///< a checkpoint each time this many episodes completed
@@ -36,7 +58,7 @@ struct ValidationConfig {
   /// state, i.e. without the first `transient_s` seconds (the evaluation's
   /// holistic_kj_per_km_steady; the whole-episode figure rewards the start transient from
   /// s_pc(0)). A validation with a collision or a constraint violation is never the best.
-  std::string metric = "return";
+  ValidationMetric metric = ValidationMetric::kReturn;
   /// Seconds at the start of each validation episode left out of the steady-state metric
   /// and of the gap bound below (the evaluation's eval.transient_s).
   double transient_s = 10.0;
@@ -63,7 +85,7 @@ struct ValidationConfig {
   void Visit(V& v) {
     v.Field("every_episodes", every_episodes, AtLeast(0));
     v.Field("cases", cases, AtLeast(0));
-    v.Choice("metric", metric, {"return", "holistic_kj_per_km", "holistic_kj_per_km_steady"});
+    v.Choice("metric", metric);
     v.Field("transient_s", transient_s, NonNegative());
     v.Field("max_mean_gap_pc", max_mean_gap_pc, NonNegative());
     v.Field("start_episode", start_episode, AtLeast(0));
@@ -77,21 +99,21 @@ struct ValidationConfig {
 struct TrainConfig {
   /// rmpc_rl: every action certified by the tube MPC; rl: the unfiltered baseline
   /// (collision: reward_collision and episode end).
-  std::string algorithm = controller_names::kRmpcRl;
+  TrainAlgorithm algorithm = TrainAlgorithm::kRmpcRl;
   int episodes = 5000;
   int num_envs = 8;          ///< E episodes stepped together
   /// Which action the replay buffer stores: "u_L" (agent's action, the certifier is
   /// part of the environment) or "u_s" (the applied, certified action).
-  std::string stored_action = "u_L";
+  StoredAction stored_action = StoredAction::kUL;
   CheckpointConfig checkpoint;
   ValidationConfig validation;
 
   template <class V>
   void Visit(V& v) {
-    v.Choice("algorithm", algorithm, {controller_names::kRmpcRl, controller_names::kRl});
+    v.Choice("algorithm", algorithm);
     v.Field("episodes", episodes, AtLeast(1));
     v.Field("num_envs", num_envs, Between(1, 4096));  // each env holds a world and a certifier
-    v.Choice("stored_action", stored_action, {"u_L", "u_s"});
+    v.Choice("stored_action", stored_action);
     v.Field("checkpoint", checkpoint);
     v.Field("validation", validation);
   }

@@ -2,13 +2,56 @@
 /// @file Config structs of the simulated PV → CAV → HDV world (SPEC §1–§7).
 /// Defaults are the paper's, except the standstill distance d0 (see SPEC §2).
 
+#include <array>
 #include <string>
 #include <vector>
 
 #include "lib/config/bounds.h"
+#include "lib/config/config_choice.h"
 #include "lib/config/id_split.h"
 
 namespace ecodrive {
+
+/// world.disturbance.predictor: the PV acceleration preview (YAML words in ChoiceWords).
+enum class PvPredictor { kNoisyTruth, kTruth, kConstantSpeed, kConstantAccel };
+constexpr std::array<ChoiceWord<PvPredictor>, 4> ChoiceWords(PvPredictor) {
+  return {{{PvPredictor::kNoisyTruth, "noisy_truth"},
+           {PvPredictor::kTruth, "truth"},
+           {PvPredictor::kConstantSpeed, "constant_speed"},
+           {PvPredictor::kConstantAccel, "constant_accel"}}};
+}
+
+/// world.disturbance.pv_noise: where the PV noise enters (YAML words in ChoiceWords).
+enum class PvNoiseMode { kTransition, kMeasurement, kMeasurementVertices, kMeasurementOptimistic };
+constexpr std::array<ChoiceWord<PvNoiseMode>, 4> ChoiceWords(PvNoiseMode) {
+  return {{{PvNoiseMode::kTransition, "transition"},
+           {PvNoiseMode::kMeasurement, "measurement"},
+           {PvNoiseMode::kMeasurementVertices, "measurement_vertices"},
+           {PvNoiseMode::kMeasurementOptimistic, "measurement_optimistic"}}};
+}
+
+/// world.reward.efficiency: the shape of the efficiency reward (YAML words in ChoiceWords).
+enum class EfficiencyTerm { kCliff, kHinge };
+constexpr std::array<ChoiceWord<EfficiencyTerm>, 2> ChoiceWords(EfficiencyTerm) {
+  return {{{EfficiencyTerm::kCliff, "cliff"}, {EfficiencyTerm::kHinge, "hinge"}}};
+}
+
+/// world.leader.source: where the leader profiles come from (YAML words in ChoiceWords).
+enum class LeaderSource { kSynthetic, kNgsimEvents, kNgsimPlatoons, kDriveCycle, kRecorded, kPool };
+constexpr std::array<ChoiceWord<LeaderSource>, 6> ChoiceWords(LeaderSource) {
+  return {{{LeaderSource::kSynthetic, "synthetic"},
+           {LeaderSource::kNgsimEvents, "ngsim_events"},
+           {LeaderSource::kNgsimPlatoons, "ngsim_platoons"},
+           {LeaderSource::kDriveCycle, "drive_cycle"},
+           {LeaderSource::kRecorded, "recorded"},
+           {LeaderSource::kPool, "pool"}}};
+}
+
+/// world.scenario: A (PV, HDV), B (PV, CAV), C (PV, CAV, HDV) (YAML words in ChoiceWords).
+enum class WorldScenario { kA, kB, kC };
+constexpr std::array<ChoiceWord<WorldScenario>, 3> ChoiceWords(WorldScenario) {
+  return {{{WorldScenario::kA, "A"}, {WorldScenario::kB, "B"}, {WorldScenario::kC, "C"}}};
+}
 
 /// Double-integrator vehicles and the constant-time-headway spacing policy (SPEC §2).
 struct DynamicsConfig {
@@ -56,7 +99,7 @@ struct DisturbanceConfig {
   /// "noisy_truth" (the paper's preview: a_p(k+i) + Δa_p, the recorded leader's own future,
   /// which no sensor gives; the configs/paper_*.yaml pin it) or "truth". Safety does not rest
   /// on it (mpc.brake_savable); it is the tube MPC's nominal.
-  std::string predictor = "constant_speed";
+  PvPredictor predictor = PvPredictor::kConstantSpeed;
   double prediction_sigma = 0.1;   ///< σ of Δa_p, m/s²
   double prediction_bound = 0.2;   ///< truncation n_p of Δa_p, m/s²
   double measurement_bound_s = 0.1;  ///< b_s of Δs ~ U[−b_s, b_s], m
@@ -68,7 +111,7 @@ struct DisturbanceConfig {
   /// "measurement" (Δ_p drawn as for transition), "measurement_vertices" (each component at
   /// ±its bound, the sign of that draw), "measurement_optimistic" (+b_s, +b_v at every step:
   /// the CAV sees a larger gap and a faster leader than the truth; the falsifier's worst sign).
-  std::string pv_noise = "transition";
+  PvNoiseMode pv_noise = PvNoiseMode::kTransition;
   double hdv_sigma = 0.1;          ///< σ of the HDV multiplicative noise Δa_h
   double hdv_bound = 0.05;         ///< truncation of Δa_h
   /// true: the noise above may exceed the MPC's W (mpc.disturbance_bound) on purpose, a
@@ -78,13 +121,12 @@ struct DisturbanceConfig {
   template <class V>
   void Visit(V& v) {
     v.Field("enabled", enabled);
-    v.Choice("predictor", predictor, {"noisy_truth", "truth", "constant_speed", "constant_accel"});
+    v.Choice("predictor", predictor);
     v.Field("prediction_sigma", prediction_sigma, NonNegative());
     v.Field("prediction_bound", prediction_bound, NonNegative());
     v.Field("measurement_bound_s", measurement_bound_s, NonNegative());
     v.Field("measurement_bound_v", measurement_bound_v, NonNegative());
-    v.Choice("pv_noise", pv_noise,
-             {"transition", "measurement", "measurement_vertices", "measurement_optimistic"});
+    v.Choice("pv_noise", pv_noise);
     v.Field("hdv_sigma", hdv_sigma, NonNegative());
     v.Field("hdv_bound", hdv_bound, NonNegative());
     v.Field("beyond_mpc_bound", beyond_mpc_bound);
@@ -185,7 +227,7 @@ struct RewardConfig {
   /// gap (e.g. a human driver's IDM equilibrium s0 + T v), r_t = −α_t e − α_t2 e²: continuous,
   /// so a smoothing buffer costs in proportion to its size. configs/traffic_rmpc_rl.yaml says
   /// why it uses the linear term alone (α_t2 = 0).
-  std::string efficiency = "cliff";
+  EfficiencyTerm efficiency = EfficiencyTerm::kCliff;
   double time_gap_threshold = 2.5;   ///< TG above which r_t applies (hinge: the reference T), s
   double hinge_standstill_gap = 3.0;  ///< the hinge's reference gap at v_c = 0, m
   double alpha_t2 = 0.0;              ///< the hinge's quadratic weight, 1/(m² step)
@@ -199,7 +241,7 @@ struct RewardConfig {
     v.Field("alpha_h", alpha_h, NonNegative());
     v.Field("alpha_t", alpha_t, NonNegative());
     v.Field("energy_clip", energy_clip, Positive());
-    v.Choice("efficiency", efficiency, {"cliff", "hinge"});
+    v.Choice("efficiency", efficiency);
     v.Field("time_gap_threshold", time_gap_threshold, Positive());
     v.Field("hinge_standstill_gap", hinge_standstill_gap, NonNegative());
     v.Field("alpha_t2", alpha_t2, NonNegative());
@@ -237,7 +279,7 @@ struct LeaderConfig {
   /// "recorded" (`file`: a recorded_leaders_LABEL.csv of `ecodrive cosim`), or
   /// "pool": the profiles of every file in `pool_files` plus `pool_synthetic` synthetic
   /// ones, each cut into consecutive pieces of `window_length` s (see LoadLeaderPool).
-  std::string source = "synthetic";
+  LeaderSource source = LeaderSource::kSynthetic;
   /// File, relative to the data directory (empty: the source's standard file).
   /// For drive_cycle, e.g. "drive_cycles/udds.csv".
   std::string file;
@@ -269,7 +311,7 @@ struct LeaderConfig {
 
   template <class V>
   void Visit(V& v) {
-    v.Choice("source", source, {"synthetic", "ngsim_events", "ngsim_platoons", "drive_cycle", "recorded", "pool"});
+    v.Choice("source", source);
     v.Field("file", file);
     v.Field("ids", ids, AtLeast(0));
     v.Field("window_start", window_start, NonNegative());
@@ -283,9 +325,11 @@ struct LeaderConfig {
     v.Field("split", split);
     v.Field("pool_files", pool_files);
     v.Field("pool_synthetic", pool_synthetic, NonNegative());
-    v.Check(source != "recorded" || !file.empty(), "file", "a recorded_leaders*.csv file for source 'recorded'");
-    v.Check(source != "pool" || window_length > 0.0, "window_length", "window_length > 0 for source 'pool'");
-    v.Check(source != "pool" || !pool_files.empty() || pool_synthetic > 0, "pool_files",
+    v.Check(source != LeaderSource::kRecorded || !file.empty(), "file",
+            "a recorded_leaders*.csv file for source 'recorded'");
+    v.Check(source != LeaderSource::kPool || window_length > 0.0, "window_length",
+            "window_length > 0 for source 'pool'");
+    v.Check(source != LeaderSource::kPool || !pool_files.empty() || pool_synthetic > 0, "pool_files",
             "at least one file or pool_synthetic > 0 for source 'pool'");
   }
 };
@@ -293,7 +337,7 @@ struct LeaderConfig {
 /// The whole world.
 struct WorldConfig {
   /// A: PV → HDV (no CAV); B: CAV optimises its own energy; C: CAV + HDV (full MDP).
-  std::string scenario = "C";
+  WorldScenario scenario = WorldScenario::kC;
   int episode_steps = 300;
   DynamicsConfig dynamics;
   InitialStateConfig initial;
@@ -307,7 +351,7 @@ struct WorldConfig {
 
   template <class V>
   void Visit(V& v) {
-    v.Choice("scenario", scenario, {"A", "B", "C"});
+    v.Choice("scenario", scenario);
     v.Field("episode_steps", episode_steps, AtLeast(1));
     v.Field("dynamics", dynamics);
     v.Field("initial", initial);

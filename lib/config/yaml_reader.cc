@@ -79,22 +79,6 @@ void YamlReader::Fail(const char* key, const std::string& expected, const YAML::
   throw ConfigError(msg.str());
 }
 
-void YamlReader::Choice(const char* key, std::string& value,
-                        std::initializer_list<const char*> allowed) {
-  YAML::Node child;
-  if (!Take(key, child)) return;
-  std::string expected = "one of";
-  for (const char* a : allowed) expected += std::string(" '") + a + "'";
-  const std::string v = Scalar<std::string>(key, child, expected.c_str());
-  for (const char* a : allowed) {
-    if (v == a) {
-      value = v;
-      return;
-    }
-  }
-  Fail(key, expected, child);
-}
-
 void YamlReader::Check(bool ok, const char* key, const std::string& expected) {
   if (ok) return;
   const std::string full = Join(key);

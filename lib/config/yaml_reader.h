@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "lib/config/bounds.h"
+#include "lib/config/config_choice.h"
 #include "lib/config/config_error.h"
 #include "lib/core/number_text.h"
 
@@ -86,8 +87,17 @@ class YamlReader {
     }
   }
 
-  /// A string field restricted to a fixed set of words.
-  void Choice(const char* key, std::string& value, std::initializer_list<const char*> allowed);
+  /// A choice field (lib/config/config_choice.h): one of its enum's words, parsed into the enum.
+  template <class E>
+  void Choice(const char* key, E& value) {
+    static_assert(IsChoice<E>::value, "a choice field is an enum with a ChoiceWords table");
+    YAML::Node child;
+    if (!Take(key, child)) return;
+    const std::string expected = DescribeChoice<E>();
+    const auto parsed = ParseChoice<E>(Scalar<std::string>(key, child, expected.c_str()));
+    if (!parsed) Fail(key, expected, child);
+    value = *parsed;
+  }
 
   /// A key that an older version wrote and this one no longer has: accepted (so that old
   /// resolved configs, e.g. committed results/, still load) and recorded with `meaning`, what
@@ -160,8 +170,9 @@ class YamlWriter {
       out_[key] = value;
     }
   }
-  void Choice(const char* key, const std::string& value, std::initializer_list<const char*>) {
-    out_[key] = value;
+  template <class E>
+  void Choice(const char* key, const E& value) {
+    out_[key] = ChoiceText(value);  // the YAML word: config.yaml reads as before the enums
   }
   void Removed(const char*, const char*) {}  // never written again
   void Check(bool, const char*, const std::string&) {}

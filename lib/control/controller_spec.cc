@@ -40,9 +40,9 @@ std::vector<ControllerSpec> ParseControllerSpecs(const std::vector<std::string>&
       throw ConfigError(source.key + ": '" + entry + "': " + e.what());
     }
     if (source.with_scenario) {
-      s.scenario = parts.size() > 2 ? parts[2] : (d->default_scenario.empty() ? config.world.scenario : d->default_scenario);
-      if (s.scenario != "A" && s.scenario != "B" && s.scenario != "C")
-        throw ConfigError(source.key + ": '" + entry + "': scenario must be A, B or C");
+      s.scenario =
+          parts.size() > 2 ? ParseChoice<WorldScenario>(parts[2]) : d->default_scenario.value_or(config.world.scenario);
+      if (!s.scenario) throw ConfigError(source.key + ": '" + entry + "': scenario must be A, B or C");
     }
     for (const auto& o : specs)
       if (o.label == s.label) throw ConfigError(source.key + ": duplicate label '" + s.label + "'");

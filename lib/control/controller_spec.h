@@ -3,6 +3,7 @@
 /// "LABEL=path"), for the evaluation, sweeps and the SUMO co-simulation: every spec is checked
 /// against the controller registry before anything is run or written.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,7 +15,7 @@ namespace ecodrive {
 struct ControllerSpec {
   std::string label;     ///< the output's controller column (unique)
   std::string factory;   ///< its registry name
-  std::string scenario;  ///< world scenario "A" (no CAV), "B" or "C" (empty where specs have none)
+  std::optional<WorldScenario> scenario;  ///< world scenario A (no CAV), B or C (none where specs have none)
   std::string policy;    ///< policy file (empty for a controller that needs none)
 };
 

@@ -7,18 +7,18 @@ namespace ecodrive {
 
 const std::vector<ControllerDescriptor>& ControllerTable() {
   using namespace controller_names;
-  // name, certified, needs a policy, default scenario ("": world.scenario)
+  // name, certified, needs a policy, default scenario (none: world.scenario)
   static const std::vector<ControllerDescriptor> table = {
-      {kIdm, false, false, "A"},
-      {kRmpc, true, false, ""},
-      {kRmpcRl, true, true, ""},
-      {kRl, false, true, ""},
-      {kFollowerStopper, false, false, ""},
-      {kRmpcFollowerStopper, true, false, ""},
-      {kAdversarialMax, true, false, ""},
-      {kAdversarialRandom, true, false, ""},
-      {kPiSaturation, false, false, ""},
-      {kRmpcPiSaturation, true, false, ""},
+      {kIdm, false, false, WorldScenario::kA},
+      {kRmpc, true, false, std::nullopt},
+      {kRmpcRl, true, true, std::nullopt},
+      {kRl, false, true, std::nullopt},
+      {kFollowerStopper, false, false, std::nullopt},
+      {kRmpcFollowerStopper, true, false, std::nullopt},
+      {kAdversarialMax, true, false, std::nullopt},
+      {kAdversarialRandom, true, false, std::nullopt},
+      {kPiSaturation, false, false, std::nullopt},
+      {kRmpcPiSaturation, true, false, std::nullopt},
   };
   return table;
 }

@@ -4,8 +4,11 @@
 /// LibTorch (the Python extension holds it); the factories that build the controllers, some
 /// of which run a TorchScript policy, are controller_registry.h's, keyed by the same names.
 
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "lib/config/world_config.h"
 
 namespace ecodrive {
 
@@ -16,9 +19,9 @@ struct ControllerDescriptor {
   /// (RequireDisturbanceWithinMpcBound), and it reports a CertificationStatus every step.
   bool certified = false;
   bool needs_policy = false;  ///< it drives an exported policy (ControllerOptions::policy_path)
-  /// The world scenario when an evaluation spec names none: "A" (no CAV: the HDV follows
-  /// the PV) or "" for config world.scenario.
-  std::string default_scenario;
+  /// The world scenario when an evaluation spec names none: A (no CAV: the HDV follows
+  /// the PV), or none for config world.scenario.
+  std::optional<WorldScenario> default_scenario;
 };
 
 /// Every controller, in the order the CLI lists them.

@@ -12,7 +12,7 @@ void RequireDisturbanceWithinMpcBound(const ExperimentConfig& config) {
   if (d.beyond_mpc_bound) return;
   // Only noisy_truth's prediction error is bounded by configuration (n_p); "truth" has none.
   DisturbanceConfig configured = d;
-  if (d.predictor != "noisy_truth") configured.prediction_bound = 0.0;
+  if (d.predictor != PvPredictor::kNoisyTruth) configured.prediction_bound = 0.0;
   const Eigen::Vector2d w = DisturbanceBound(configured, config.world.dynamics.tau);
   const double c_w = config.mpc.disturbance_bound;
   // A relative margin of 1e-12: the paper's own numbers meet the bound with equality (w2 = 0.3).

@@ -25,6 +25,10 @@ std::string Text(double v) {
 std::string Text(bool v) { return v ? "true" : "false"; }
 std::string Text(int v) { return std::to_string(v); }
 std::string Text(const std::string& v) { return v; }
+template <class E, std::enable_if_t<IsChoice<E>::value, int> = 0>
+std::string Text(E v) {
+  return ChoiceText(v);  // the YAML word: the sidecar reads as before the enums
+}
 
 using Scope = PolicySetting::Scope;
 

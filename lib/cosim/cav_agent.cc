@@ -142,7 +142,7 @@ double CavAgent::Step(const CavObservation& now) {
   // d0 + h max(v_c, v_lim) (x1 = h (max(v_c, v_lim) − v_c) ≥ 0), so every controller settles
   // at the speed limit instead of closing a gap that is not there, or at the lookahead.
   const bool real_leader = !now.leader.id.empty();
-  const double free_gap = cfg.cosim.free_road_leader == "lookahead"
+  const double free_gap = cfg.cosim.free_road_leader == FreeRoadLeader::kLookahead
                               ? lookahead
                               : m.standstill_distance + m.headway * std::max(now.v_c, now.speed_limit);
   const double gap = real_leader ? now.leader.gap : free_gap;
@@ -160,7 +160,7 @@ double CavAgent::Step(const CavObservation& now) {
 
   WriteFollowingObservation(ctx_->observation_dim, gap, gap_ch, v_p, now.v_c, v_h, observation_.data());
   // No preview in SUMO: ā_p(i|k) = 0 (constant speed) or the last realised a_p (held).
-  std::fill(prediction_.begin(), prediction_.end(), cfg.cosim.predictor == "constant_accel" ? a_p : 0.0);
+  std::fill(prediction_.begin(), prediction_.end(), cfg.cosim.predictor == CosimPredictor::kConstantAccel ? a_p : 0.0);
   ControllerInput in;
   in.k = case_.steps;
   in.t_s = now.t_s;

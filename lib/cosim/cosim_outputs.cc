@@ -129,9 +129,10 @@ std::string SummaryMarkdown(const std::vector<CosimRunResult>& runs, const Exper
   o << "# SUMO co-simulation: " << config.name << "\n\n";
   o << "Scenario `" << c.scenario << "`, " << c.duration_s << " s simulated at tau = " << config.world.dynamics.tau
     << " s (ballistic), SUMO seed " << c.seed << "; main flow " << c.main_flow << " veh/h (CAV penetration "
-    << c.cav_penetration << "), ramp flow " << c.ramp_flow << " veh/h; humans: SUMO " << c.human.car_follow_model
-    << " (sigma " << c.human.sigma << ", tau " << c.human.tau << " s, decel = emergency decel "
-    << c.human.decel << " m/s^2) with SUMO's lane-change model; predictor without preview: `" << c.predictor
+    << c.cav_penetration << "), ramp flow " << c.ramp_flow << " veh/h; humans: SUMO "
+    << ChoiceText(c.human.car_follow_model) << " (sigma " << c.human.sigma << ", tau " << c.human.tau
+    << " s, decel = emergency decel " << c.human.decel
+    << " m/s^2) with SUMO's lane-change model; predictor without preview: `" << c.predictor
     << "`; d0 = " << config.world.dynamics.standstill_distance << " m, h = " << config.world.dynamics.headway
     << " s.\n\n";
   o << "| controller | CAVs | completed | collisions | hit from behind | cut-ins | cut-ins -> backup | cut-ins "
@@ -179,9 +180,10 @@ std::string SummaryMarkdown(const std::vector<CosimRunResult>& runs, const Exper
        "- Gaps are bumper to bumper: s_pc = getLeader distance + the CAV's minGap, s_ch = getFollower distance + "
        "the follower's minGap. No leader within "
     << c.lookahead_m << " m: a phantom leader driving at the speed limit "
-    << (c.free_road_leader == "lookahead" ? "at the lookahead distance (cosim.free_road_leader: lookahead).\n"
-                                          : "at the equilibrium gap d0 + h max(v_c, v_limit) "
-                                            "(the controllers then settle at the speed limit).\n")
+    << (c.free_road_leader == FreeRoadLeader::kLookahead
+            ? "at the lookahead distance (cosim.free_road_leader: lookahead).\n"
+            : "at the equilibrium gap d0 + h max(v_c, v_limit) "
+              "(the controllers then settle at the speed limit).\n")
     << (c.exact_junction_gaps ? "- A leader on a junction's internal lane that getLeader reports at distance 0 "
                                 "(libsumo clamps it there) is measured along the lanes instead "
                                 "(cosim.exact_junction_gaps).\n"
@@ -198,7 +200,8 @@ std::string SummaryMarkdown(const std::vector<CosimRunResult>& runs, const Exper
        "follower resets T_hat. `cut-ins -> backup`: the cut-in's step applied the brake backup; `unsavable`: "
        "braking at u_min could not keep the gap > 0 even under the leader bound (BrakeBackupMinGap).\n"
        "- What the certificate guarantees here: SUMO gives no preview, so the certifier plans with ā_p = "
-    << (c.predictor == "constant_accel" ? "the leader's last realised acceleration" : "0 (constant speed)")
+    << (c.predictor == CosimPredictor::kConstantAccel ? "the leader's last realised acceleration"
+                                                      : "0 (constant speed)")
     << ". The tube guarantee (x in X) holds for the steps whose realised w is in W (`tube flags` counts those "
        "that were not); the brake backup's guarantee (gap > 0) holds whenever the leader brakes no harder than "
        "mpc.leader_decel_max = "
@@ -213,7 +216,7 @@ std::string SummaryMarkdown(const std::vector<CosimRunResult>& runs, const Exper
             : "mpc.brake_savable is off: nothing keeps the state brake-savable. ")
     << "None of this covers a vehicle that cuts in closer than braking can save (`unsavable`). RL actions are "
        "never applied uncertified in rmpc_rl.\n";
-  if (c.scenario == "ring") o << "\n" << RingSummaryMarkdown(runs, config);
+  if (c.scenario == CosimScenario::kRing) o << "\n" << RingSummaryMarkdown(runs, config);
   return o.str();
 }
 
@@ -228,7 +231,7 @@ void WriteCosimOutputs(const std::vector<CosimRunResult>& runs, const Experiment
     for (const auto& r : runs)
       WriteFileAtomically(dir + "/" + RecordedLeadersFileName(r.spec.label),
                           RecordedLeadersCsv(r.spec.label, r.recorded_leaders));
-  if (config.cosim.scenario == "ring") {
+  if (config.cosim.scenario == CosimScenario::kRing) {
     WriteRingCsv(runs, config, dir + "/ring.csv");
     WriteRingTrajectoriesCsv(runs, dir + "/ring_trajectories.csv");
   }

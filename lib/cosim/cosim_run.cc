@@ -62,9 +62,9 @@ std::vector<CosimControllerSpec> ParseCosimControllers(const ExperimentConfig& c
   all.insert(all.end(), policies.begin(), policies.end());
   const auto specs =
       ParseControllerSpecs(config.cosim.controllers, all, {"cosim.controllers", "cosim.policies / --policy", false}, config);
-  if (config.cosim.scenario == "scripted_cut_in" && config.cosim.network.main_lanes < 2)
+  if (config.cosim.scenario == CosimScenario::kScriptedCutIn && config.cosim.network.main_lanes < 2)
     throw ConfigError("cosim.network.main_lanes: the scripted cut-in needs at least 2 lanes");
-  if (config.cosim.scenario == "ring") CheckRingConfig(config.cosim);
+  if (config.cosim.scenario == CosimScenario::kRing) CheckRingConfig(config.cosim);
   for (const auto& s : specs)
     if (IsCertified(s.factory) && config.cosim.human.decel > config.mpc.leader_decel_max)
       throw ConfigError("cosim.human.decel: " + std::to_string(config.cosim.human.decel) +
@@ -78,8 +78,8 @@ CosimInputs PrepareCosimInputs(const ExperimentConfig& config, const std::string
   cav.accel = config.mpc.u_max;
   cav.decel = -config.mpc.u_min;
   CosimInputs in;
-  in.network = config.cosim.scenario == "ring" ? WriteRingNetwork(config.cosim.ring, dir)
-                                               : WriteHighwayNetwork(config.cosim.network, dir);
+  in.network = config.cosim.scenario == CosimScenario::kRing ? WriteRingNetwork(config.cosim.ring, dir)
+                                                             : WriteHighwayNetwork(config.cosim.network, dir);
   in.routes = WriteDemand(config.cosim, cav, dir);
   in.log_dir = dir;
   return in;
@@ -116,7 +116,7 @@ CosimRunResult RunCosimulation(const ExperimentConfig& config, const CosimContro
   SumoSimulation sim(so);
   // Scenario ring: the humans' noise, the CAVs' switch-on after the warm-up, the wave measures.
   std::unique_ptr<RingTraffic> ring;
-  if (c.scenario == "ring") ring = std::make_unique<RingTraffic>(config, &sim);
+  if (c.scenario == CosimScenario::kRing) ring = std::make_unique<RingTraffic>(config, &sim);
 
   std::map<std::string, std::unique_ptr<CavAgent>> agents;  // ordered: deterministic iteration
   std::vector<std::string> departure_order;
@@ -124,7 +124,7 @@ CosimRunResult RunCosimulation(const ExperimentConfig& config, const CosimContro
   std::map<std::string, std::vector<CavEvent>> finished_events;
   std::map<std::string, std::vector<CavTraceRow>> finished_traces;
   std::set<std::pair<std::string, std::string>> colliding_pairs;
-  const bool scripted = c.scenario == "scripted_cut_in";
+  const bool scripted = c.scenario == CosimScenario::kScriptedCutIn;
   bool cut_in_done = false, cutter_released = false;
   double speed_sum = 0.0;
   long vehicle_steps = 0;

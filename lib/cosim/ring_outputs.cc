@@ -57,11 +57,11 @@ std::string RingSummaryMarkdown(const std::vector<CosimRunResult>& runs, const E
   std::ostringstream o;
   o << "## Ring road\n\n"
     << g.length_m << " m single-lane ring, " << g.vehicles << " vehicles of which " << g.cavs
-    << " CAV(s); humans: SUMO " << c.human.car_follow_model << " (accel " << c.human.accel << ", decel "
+    << " CAV(s); humans: SUMO " << ChoiceText(c.human.car_follow_model) << " (accel " << c.human.accel << ", decel "
     << c.human.decel << " m/s^2, tau " << c.human.tau << " s, minGap " << c.human.min_gap
     << " m) with Gaussian acceleration noise sigma = " << g.accel_noise << " m/s^2; the CAVs drive as humans until "
-    << g.warmup_s << " s, then the controller; measures from the switch-on + " << g.measure_after_s
-    << " s to the end (" << c.duration_s << " s).\n\n";
+    << g.warmup_s << " s, then the controller; measures from the switch-on + " << g.measure_after_s << " s to the end ("
+    << c.duration_s << " s).\n\n";
   o << "| run | controller | velocity std m/s | (at switch-on) | mean speed m/s | throughput veh/h | fleet kJ/km | "
        "humans kJ/km | CAV kJ/km | braking events | CAV braking | min gap m | CAV min gap m | collisions |\n";
   o << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";

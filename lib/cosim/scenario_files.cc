@@ -39,7 +39,7 @@ void RunTool(const std::vector<std::string>& args, const std::string& log) {
 // backup's bound). `extra`: further attributes (with a leading space).
 std::string HumanVType(const CosimHumanConfig& h, const char* id, double length, const std::string& extra) {
   std::ostringstream o;
-  o << "  <vType id=\"" << id << "\" carFollowModel=\"" << h.car_follow_model << "\" accel=\""
+  o << "  <vType id=\"" << id << "\" carFollowModel=\"" << ChoiceText(h.car_follow_model) << "\" accel=\""
     << FormatNumber(h.accel, kDataNumber) << "\" decel=\"" << FormatNumber(h.decel, kDataNumber)
     << "\" emergencyDecel=\"" << FormatNumber(h.decel, kDataNumber) << "\" sigma=\""
     << FormatNumber(h.sigma, kDataNumber) << "\" tau=\"" << FormatNumber(h.tau, kDataNumber) << "\" minGap=\""
@@ -166,7 +166,7 @@ std::string WriteHighwayNetwork(const CosimNetworkConfig& n, const std::string& 
 }
 
 std::string WriteDemand(const CosimConfig& c, const CavLimits& cav, const std::string& dir) {
-  if (c.scenario == "ring") {
+  if (c.scenario == CosimScenario::kRing) {
     const std::string path = dir + "/routes.rou.xml";
     WriteFileAtomically(path, RingDemand(c));
     return path;
@@ -183,7 +183,7 @@ std::string WriteDemand(const CosimConfig& c, const CavLimits& cav, const std::s
   o << "  <route id=\"main\" edges=\"" << kEdgeIn << " " << kEdgeMerge << " " << kEdgeOut << "\"/>\n";
   o << "  <route id=\"onramp\" edges=\"" << kEdgeRamp << " " << kEdgeMerge << " " << kEdgeOut << "\"/>\n";
   const std::string end = FormatNumber(c.duration_s, kDataNumber);
-  if (c.scenario == "traffic") {
+  if (c.scenario == CosimScenario::kTraffic) {
     const double human_main = c.main_flow * (1.0 - c.cav_penetration), cavs = c.main_flow * c.cav_penetration;
     auto flow = [&](const char* id, const char* type, const char* route, double veh_h, const char* lane) {
       if (veh_h <= 0.0) return;
@@ -207,7 +207,7 @@ std::string WriteDemand(const CosimConfig& c, const CavLimits& cav, const std::s
         << FormatNumber(s.speed, kDataNumber) << "\"/>\n";
     };
     // The leader keeps to the scripted speed (its own vType) so that the string stays together.
-    o << "  <vType id=\"lead\" carFollowModel=\"" << h.car_follow_model << "\" accel=\""
+    o << "  <vType id=\"lead\" carFollowModel=\"" << ChoiceText(h.car_follow_model) << "\" accel=\""
       << FormatNumber(h.accel, kDataNumber) << "\" decel=\"" << FormatNumber(h.decel, kDataNumber)
       << "\" emergencyDecel=\"" << FormatNumber(h.decel, kDataNumber) << "\" sigma=\""
       << FormatNumber(h.sigma, kDataNumber) << "\" tau=\"" << FormatNumber(h.tau, kDataNumber) << "\" minGap=\""

@@ -37,7 +37,7 @@ std::vector<std::string> QpOutcomeNames() { return EnumNames<QpOutcome>(); }
 
 VecEnv::VecEnv(const ExperimentConfig& config, const VecEnvOptions& options) : config_(config), options_(options) {
   ValidateExperimentConfig(config_, "VecEnv config");  // a config built in code: the YAML rules
-  if (config_.world.scenario == "A") {
+  if (config_.world.scenario == WorldScenario::kA) {
     throw ConfigError("world.scenario: a VecEnv controls the CAV; expected B or C, got A");
   }
   if (options_.num_envs < 1) {

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "lib/config/world_config.h"
+
 namespace ecodrive {
 
 /// Metrics of one case run by one controller (one cases.csv row). kJ/km = J/m (SPEC §4).
@@ -15,7 +17,7 @@ struct CaseResult {
   std::string case_name;
   std::string leader;      ///< EvaluationCase::leader
   std::string controller;  ///< ControllerSpec::label
-  std::string scenario;
+  WorldScenario scenario = WorldScenario::kC;
   double d0 = 0.0;         ///< standstill distance of this run, m
   int event_id = -1;
   double time_headway = 0.0;  ///< HDV's T, s

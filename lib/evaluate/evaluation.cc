@@ -148,7 +148,7 @@ std::vector<std::string> CaseResult::Values() const {
           case_name,
           leader,
           controller,
-          scenario,
+          ChoiceText(scenario),
           FormatNumber(d0, kDataNumber),
           std::to_string(event_id),
           FormatNumber(time_headway, kDataNumber),
@@ -198,7 +198,7 @@ CaseResult ComputeCaseMetrics(const EpisodeTrace& trace, const Eigen::Vector2d& 
                               const PhysicalState& final_state, const std::vector<double>& ap0,
                               const CaseMetricContext& ctx) {
   const ExperimentConfig& cfg = *ctx.config;
-  const bool no_cav = cfg.world.scenario == "A";
+  const bool no_cav = cfg.world.scenario == WorldScenario::kA;
   const double tau = cfg.world.dynamics.tau;
   const EpisodeSummary& s = trace.summary;
   const auto& rows = trace.rows;
@@ -378,7 +378,7 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
   // so they join the work sooner.
   std::shared_ptr<const TubeSets> sets;
   if (std::any_of(result.controllers.begin(), result.controllers.end(),
-                  [](const ControllerSpec& s) { return s.scenario != "A"; }))
+                  [](const ControllerSpec& s) { return s.scenario != WorldScenario::kA; }))
     sets = std::make_shared<const TubeSets>(ComputeTubeSets(config.mpc, config.world.dynamics));
 
   const auto t_cal = std::chrono::steady_clock::now();
@@ -480,7 +480,7 @@ EvaluationResult RunEvaluation(const ExperimentConfig& config, const EvaluationO
     const EvaluationCase& ec = cases[static_cast<std::size_t>(job.case_pos)];
     const ControllerSpec& spec = specs[static_cast<std::size_t>(job.controller)];
     ExperimentConfig cfg = config;
-    cfg.world.scenario = spec.scenario;
+    cfg.world.scenario = spec.scenario.value();  // evaluation specs always carry one
     cfg.world.episode_steps = ec.steps;
     cfg.world.dynamics.standstill_distance = d0s[static_cast<std::size_t>(job.d0)];
     const double gap_pc0 = std::isnan(ec.gap_pc0) ? config.eval.gap_pc : ec.gap_pc0;

@@ -164,7 +164,7 @@ EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std
   auto pool = std::make_shared<LeaderPool>();
 
   std::vector<IdmCalibrationResult> accepted;
-  if (e.protocol == "paper" || e.protocol == "per_event") {
+  if (e.protocol == EvalProtocol::kPaper || e.protocol == EvalProtocol::kPerEvent) {
     IdmCalibrationOptions opt;
     opt.accept_min = e.time_headway_min;
     opt.accept_max = e.time_headway_max;
@@ -176,7 +176,7 @@ EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std
     set.calibrated_in_range = static_cast<int>(accepted.size());
   }
 
-  if (e.protocol == "paper") {
+  if (e.protocol == EvalProtocol::kPaper) {
     LeaderPool loaded = LoadLeaderPool(e.leader, data_dir, tau, static_cast<std::uint64_t>(config.seed));
     LeaderProfile leader =
         loaded.profiles[static_cast<std::size_t>(e.leader_id < 0 ? 0 : loaded.IndexOfId(e.leader_id))];
@@ -194,7 +194,8 @@ EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std
       const auto& r = accepted[static_cast<std::size_t>(i)];
       EvaluationCase c;
       c.name = "driver_" + std::to_string(r.event_id);
-      c.leader = e.leader.stitch ? "stitched_" + e.leader.source : e.leader.source + "_" + std::to_string(leader_id);
+      c.leader = e.leader.stitch ? "stitched_" + ChoiceText(e.leader.source)
+                                 : ChoiceText(e.leader.source) + "_" + std::to_string(leader_id);
       c.event_id = r.event_id;
       c.profile_index = 0;
       c.time_headway = r.time_headway;
@@ -203,9 +204,9 @@ EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std
       c.seed = CaseSeed(e, i);
       set.cases.push_back(c);
     }
-  } else if (e.protocol == "per_event") {
+  } else if (e.protocol == EvalProtocol::kPerEvent) {
     LeaderConfig lc;
-    lc.source = "ngsim_events";
+    lc.source = LeaderSource::kNgsimEvents;
     lc.file = e.calibration_file;
     pool->profiles = LoadLeaderPool(lc, data_dir, tau, 0).profiles;
     set.leader_description = "each NGSIM event's own recorded leader (" + e.calibration_file + ")";
@@ -240,7 +241,7 @@ EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std
         c.recorded_follower_kj_per_km = rf.kj_per_km;
         c.recorded_follower_kj_per_km_steady = rf.kj_per_km_steady;
         c.recorded_follower_kj_per_km_steady_kinetic_neutral = rf.kj_per_km_steady_kinetic_neutral;
-        if (e.start == "recorded_follower") {
+        if (e.start == EvalStart::kRecordedFollower) {
           c.gap_pc0 = rf.gap0_m;
           c.speed_c0 = rf.speed0;
         }
@@ -283,7 +284,7 @@ EvaluationCaseSet BuildEvaluationCases(const ExperimentConfig& config, const std
   }
   for (std::size_t i = 0; i < set.cases.size(); ++i) set.cases[i].index = static_cast<int>(i);
   set.pool = pool;
-  if (set.cases.empty()) throw std::runtime_error("eval: no cases (protocol " + e.protocol + ")");
+  if (set.cases.empty()) throw std::runtime_error("eval: no cases (protocol " + ChoiceText(e.protocol) + ")");
   return set;
 }
 

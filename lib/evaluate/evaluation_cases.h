@@ -41,7 +41,7 @@ struct EvaluationCase {
 
 /// All cases of one evaluation and what they were built from.
 struct EvaluationCaseSet {
-  std::string protocol;
+  EvalProtocol protocol = EvalProtocol::kPaper;
   std::string leader_description;  ///< which leader(s), for the report
   LeaderPoolPtr pool;
   std::vector<EvaluationCase> cases;

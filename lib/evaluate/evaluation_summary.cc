@@ -48,7 +48,7 @@ std::vector<ControllerSummary> SummariseCases(const std::vector<CaseResult>& row
     for (double d0 : d0s) {
       ControllerSummary s;
       s.controller = spec.label;
-      s.scenario = spec.scenario;
+      s.scenario = spec.scenario.value();
       s.d0 = d0;
       s.least = std::numeric_limits<double>::infinity();
       s.most = -std::numeric_limits<double>::infinity();
@@ -138,15 +138,15 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
       << "`; " << cs.calibrated_in_range << " with T in [" << e.time_headway_min << ", " << e.time_headway_max
       << "] s" << (e.max_cases > 0 ? ", evenly spaced subset" : "") << ")";
   o << "; "
-    << (e.start == "recorded_follower" ? std::string("CAV starts from the recorded follower's gap and speed")
-                                       : "s_pc(0) = " + FormatNumber(e.gap_pc, Decimals(1, kTable)) + " m")
+    << (e.start == EvalStart::kRecordedFollower ? std::string("CAV starts from the recorded follower's gap and speed")
+                                                : "s_pc(0) = " + FormatNumber(e.gap_pc, Decimals(1, kTable)) + " m")
     << "; HDV and PV noise " << (config.world.disturbance.enabled ? "on" : "off") << "; case i uses seed " << e.seed
     << " + i for every controller (paired comparison)\n";
   o << "- Episode length: "
     << (e.episode_steps > 0 ? std::to_string(e.episode_steps) + " steps" : std::string("each leader's length"))
-    << (cs.protocol == "paper" ? "" : " (never beyond the recorded leader)") << ", tau = "
-    << config.world.dynamics.tau << " s, MPC horizon N = " << config.mpc.horizon << ", certification objective `"
-    << config.mpc.objective << "`\n";
+    << (cs.protocol == EvalProtocol::kPaper ? "" : " (never beyond the recorded leader)")
+    << ", tau = " << config.world.dynamics.tau << " s, MPC horizon N = " << config.mpc.horizon
+    << ", certification objective `" << ChoiceText(config.mpc.objective) << "`\n";
   if (std::any_of(result.controllers.begin(), result.controllers.end(), [](const ControllerSpec& c) { return !c.policy.empty(); })) {
     o << "- Policies:";
     for (const auto& c : result.controllers)
@@ -196,7 +196,7 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
     const ControllerSummary* human = Find(rows, "idm_c", d0);
     if (!base && !human) continue;
     for (const auto& r : rows) {
-      if (r.d0 != d0 || r.scenario == "A") continue;  // A: HDV only
+      if (r.d0 != d0 || r.scenario == WorldScenario::kA) continue;  // A: HDV only
       if (!header) {
         o << "## Mean holistic consumption relative to `rmpc` and `idm_c` (whole episode / after " << e.transient_s
           << " s)\n\n| controller | d0 (m) | below rmpc (%) | below rmpc after " << e.transient_s
@@ -231,7 +231,7 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
         int n = 0, n_s = 0;
         for (const auto& r : result.rows) {
           if (r.controller != spec.label || r.d0 != d0 || !std::isfinite(r.recorded_follower_kj_per_km)) continue;
-          const bool a = r.scenario == "A";
+          const bool a = r.scenario == WorldScenario::kA;
           own += a ? r.hdv_kj_per_km : r.cav_kj_per_km;
           rec += r.recorded_follower_kj_per_km;
           ++n;
@@ -265,7 +265,8 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
   }
 
   if (std::any_of(rows.begin(), rows.end(), [](const ControllerSummary& r) { return std::isfinite(r.rl_correction_mean); })) {
-    o << "## Intervention: |u_s − u_L| (certified input vs the RL action), objective `" << config.mpc.objective
+    o << "## Intervention: |u_s − u_L| (certified input vs the RL action), objective `"
+      << ChoiceText(config.mpc.objective)
       << "`\n\n| controller | d0 (m) | mean (m/s²) | p95 (m/s², mean over cases) | steps above "
       << kInterventionThreshold << " m/s² |\n|---|---|---|---|---|\n";
     for (const auto& r : rows)
@@ -289,7 +290,7 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
       << FormatNumber(r.cert_ms_mean, Decimals(3, kTable)) << " / " << FormatNumber(r.cert_ms_max, Decimals(3, kTable))
       << " |\n";
   o << "\n";
-  if (std::any_of(rows.begin(), rows.end(), [](const ControllerSummary& r) { return r.scenario == "A"; }))
+  if (std::any_of(rows.begin(), rows.end(), [](const ControllerSummary& r) { return r.scenario == WorldScenario::kA; }))
     o << "Scenario A has no CAV: its gaps, collisions and \"violations\" are those of the human HDV behind the PV "
          "(x = PV–HDV state checked against X, for reference only; a human is not bound by X or U), and its "
          "holistic figure is the HDV's consumption alone — compare it with the other rows' HDV column.\n\n";
@@ -316,7 +317,7 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
     o << "\n";
   }
   // Per leader (drive cycles, platoons): collisions and violations at each d0, side by side.
-  if (cs.protocol == "leaders") {
+  if (cs.protocol == EvalProtocol::kLeaders) {
     std::vector<std::string> leaders;
     for (const auto& r : result.rows)
       if (std::find(leaders.begin(), leaders.end(), r.leader) == leaders.end()) leaders.push_back(r.leader);
@@ -357,7 +358,7 @@ void WriteSummaryMarkdown(const EvaluationResult& result, const std::vector<Cont
     o << "\n";
   }
   o << "## Initial transient (steady state)\n\n";
-  if (e.start == "recorded_follower")
+  if (e.start == EvalStart::kRecordedFollower)
     o << "Every case starts from the recorded follower's gap and speed at the event's start (eval.start = "
          "recorded_follower); the rest of the transient is the controller's own.";
   else

@@ -12,7 +12,7 @@ namespace ecodrive {
 /// One Table IV row: one controller at one standstill distance.
 struct ControllerSummary {
   std::string controller;
-  std::string scenario;
+  WorldScenario scenario = WorldScenario::kC;
   double d0 = 0.0;
   int cases = 0;
   double least = 0.0, most = 0.0, mean = 0.0;  ///< holistic kJ/km over the cases

@@ -67,8 +67,9 @@ Falsifier::Falsifier(const ExperimentConfig& config, const std::string& policy_p
           auto impl = std::make_unique<Arm>();
           impl->config = config;
           WorldConfig& w = impl->config.world;
-          w.disturbance.predictor = predictor;
-          w.disturbance.pv_noise = noise;
+          // falsify.predictors / falsify.noise hold words of these choices (checked at load).
+          w.disturbance.predictor = ParseChoice<PvPredictor>(predictor).value();
+          w.disturbance.pv_noise = ParseChoice<PvNoiseMode>(noise).value();
           w.dynamics.standstill_distance = d0;
           w.episode_steps = static_cast<int>(std::lround(f.duration / w.dynamics.tau));
           RequireDisturbanceWithinMpcBound(impl->config);

@@ -123,8 +123,9 @@ TubeMpcWorkspace& TubeMpcWorkspace::operator=(TubeMpcWorkspace&&) noexcept = def
 TubeMpc::TubeMpc(const MpcConfig& mpc, const DynamicsConfig& dynamics)
     : config_(mpc), dynamics_(dynamics), sets_(ComputeTubeSets(mpc, dynamics)) {
   // The savable row's guarantee needs every uncertified step to brake (ApplyBackup).
-  if (mpc.brake_savable && mpc.backup != "brake")
-    throw std::invalid_argument("mpc.brake_savable: true needs mpc.backup: brake, got '" + mpc.backup + "'");
+  if (mpc.brake_savable && mpc.backup != BackupPolicy::kBrake)
+    throw std::invalid_argument("mpc.brake_savable: true needs mpc.backup: brake, got '" + ChoiceText(mpc.backup) +
+                                "'");
   const AppliedInputRows rows{mpc.stop_aware, HasUpperRow()};
   qp_pure_ = BuildCondensedQp(sets_, mpc.horizon, QpObjective{}, rows);
   qp_rl_ = BuildCondensedQp(sets_, mpc.horizon, RlObjective(mpc), rows);
@@ -136,7 +137,7 @@ TubeMpc::TubeMpc(const MpcConfig& mpc, const DynamicsConfig& dynamics)
     if (std::isfinite(ipopt_lb_(j))) ipopt_lb_(j) += kIpoptBackoff * (1.0 + std::abs(ipopt_lb_(j)));
     if (std::isfinite(ipopt_ub_(j))) ipopt_ub_(j) -= kIpoptBackoff * (1.0 + std::abs(ipopt_ub_(j)));
   }
-  ipopt_solver_ = mpc.solver == "ipopt";
+  ipopt_solver_ = mpc.solver == MpcSolver::kIpopt;
   das_options_.max_iterations = mpc.active_set_max_iterations > 0 ? mpc.active_set_max_iterations : 6 * (mpc.horizon + 2);
 }
 
@@ -176,7 +177,7 @@ TubeMpc::WorstCaseLeader TubeMpc::WorstCaseInW(const Eigen::Vector2d& x, double 
 }
 
 void TubeMpc::ApplyBackup(const CertifyRequest& request, bool never_certified, CertifyResult* res) const {
-  if (config_.backup == "brake") {
+  if (config_.backup == BackupPolicy::kBrake) {
     const double v_c = request.v_c.value_or(0.0);
     res->status = CertificationStatus::kBackupBrake;
     res->u_safe = request.v_c ? BrakeBackupInput(v_c, sets_.U(0), dynamics_.tau) : sets_.U(0);
@@ -418,14 +419,14 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
 
   bool solved = false;
   Eigen::VectorXd z;
-  if (mode == Mode::kConfigured && config_.backup == "brake" && res.leader_outside_bounds) {
+  if (mode == Mode::kConfigured && config_.backup == BackupPolicy::kBrake && res.leader_outside_bounds) {
     // The certificate's assumption on the leader is broken: the backup, no QP.
     res.message = "leader acceleration below -leader_decel_max";
     if (state) state->has_plan_ = false;
     ApplyBackup(request, true, &res);
     return finish(res);
   }
-  if (mode == Mode::kConfigured && config_.backup == "brake" && request.v_c &&
+  if (mode == Mode::kConfigured && config_.backup == BackupPolicy::kBrake && request.v_c &&
       u_upper <= BrakeBackupInput(*request.v_c, sets_.U(0), dynamics_.tau)) {
     // The upper row leaves only the brake input (a state braking no longer saves with more,
     // or far above the speed limit): the QP's feasible set would be that one point.
@@ -485,7 +486,7 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
     const bool above_upper = u > u_upper;  // with backup: linear_feedback the plan is applied regardless
     const bool in_tube = sets_.Z.Contains(request.x - xbar_j, 1e-9);
     if (!in_tube) res.message = "shifted plan: x - xbar_j outside Z";
-    if ((!reverses && !above_upper && in_tube) || config_.backup != "brake") {
+    if ((!reverses && !above_upper && in_tube) || config_.backup != BackupPolicy::kBrake) {
       state->plan_age_ = j;
       res.status = CertificationStatus::kFallbackShiftedPlan;
       res.plan_age = j;
@@ -496,7 +497,7 @@ CertifyResult TubeMpc::Solve(const CertifyRequest& request, TubeMpcState* state,
     }
   }
   if (state && state->has_plan_) ++state->plan_age_;
-  if (state && config_.backup == "brake") state->has_plan_ = false;  // braking leaves the plan's tube
+  if (state && config_.backup == BackupPolicy::kBrake) state->has_plan_ = false;  // braking leaves the plan's tube
   ApplyBackup(request, never_certified, &res);
   return finish(res);
 }

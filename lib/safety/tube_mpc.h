@@ -192,7 +192,8 @@ class TubeMpc {
   /// (mpc.respect_speed_limit). Without it they are
   /// inactive or unguaranteed, so callers should not leave it out.
   bool NeedsCavSpeed() const {
-    return config_.stop_aware || config_.backup == "brake" || config_.brake_savable || config_.respect_speed_limit;
+    return config_.stop_aware || config_.backup == BackupPolicy::kBrake || config_.brake_savable ||
+           config_.respect_speed_limit;
   }
 
  private:
@@ -235,7 +236,7 @@ class TubeMpc {
   Polyhedron2d xbar_plus_z_;
   SparseTubeQp sparse_;  // the uncondensed form given to Ipopt
   Eigen::VectorXd ipopt_lb_, ipopt_ub_;  // its variable bounds, backed off
-  bool ipopt_solver_ = false;            // mpc.solver == "ipopt"
+  bool ipopt_solver_ = false;            // mpc.solver == MpcSolver::kIpopt
   DualActiveSetOptions das_options_;
 };
 

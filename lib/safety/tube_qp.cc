@@ -10,7 +10,7 @@ namespace ecodrive {
 QpObjective RlObjective(const MpcConfig& mpc) {
   QpObjective o;
   o.r_l = mpc.r_l;
-  o.min_intervention = mpc.objective == "min_intervention";
+  o.min_intervention = mpc.objective == MpcObjective::kMinIntervention;
   o.regularizer = mpc.intervention_regularizer;
   return o;
 }

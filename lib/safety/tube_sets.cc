@@ -207,7 +207,7 @@ TubeSets ComputeTubeSets(const MpcConfig& mpc, const DynamicsConfig& dynamics) {
       << " m/s²; reduce mpc.disturbance_bound (" << c << ") or widen U (mpc.u_min, mpc.u_max)";
     throw TubeSetError(m.str());
   }
-  if (mpc.terminal_set == "robust") {
+  if (mpc.terminal_set == TerminalSetKind::kRobust) {
     BuildRobustTerminalSet(mpc, &s);
   } else {
     BuildNominalTerminalSet(mpc, &s);

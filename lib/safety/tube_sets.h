@@ -56,7 +56,7 @@ TubeSets ComputeTubeSets(const MpcConfig& mpc, const DynamicsConfig& dynamics);
 /// The terminal dynamics of the robust X_f: the nominal error with the leader's acceleration
 /// a ∈ [−leader_decel, +∞) as the disturbance.
 ScalarInputSystem2d TerminalSystem(const TubeSets& s, double leader_decel);
-/// Sets s->Xf to the robust terminal set (mpc.terminal_set = "robust"); throws TubeSetError.
+/// Sets s->Xf to the robust terminal set (mpc.terminal_set = TerminalSetKind::kRobust); throws TubeSetError.
 void BuildRobustTerminalSet(const MpcConfig& mpc, TubeSets* s);
 
 }  // namespace ecodrive

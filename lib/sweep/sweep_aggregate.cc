@@ -147,7 +147,9 @@ void WriteSweepAggregate(const SweepSpec& spec, const fs::path& out_dir) {
           fallbacks += t.Number(q, "fallbacks");
         }
         means.push_back(mine);
-        if (controller != controller_names::kRmpc && scenario != "A" && std::isfinite(rmpc)) below.push_back(ImprovementPercent(rmpc, mine));
+        if (controller != controller_names::kRmpc && ParseChoice<WorldScenario>(scenario) != WorldScenario::kA &&
+            std::isfinite(rmpc))
+          below.push_back(ImprovementPercent(rmpc, mine));
       }
       const Stats m = Summarise(means), b = Summarise(below);
       csv_e << entry << "," << controller << "," << scenario << "," << d0 << "," << tables.size() << ","

@@ -200,7 +200,7 @@ SweepSpec LoadSweepSpec(const std::string& path) {
         try {
           // As `ecodrive train` will check it: noise beyond W fails here, not hours later.
           const ExperimentConfig loaded = LoadExperimentConfig(job.config, job.overrides);
-          if (FindController(loaded.train.algorithm).certified) RequireDisturbanceWithinMpcBound(loaded);
+          if (FindController(ChoiceText(loaded.train.algorithm)).certified) RequireDisturbanceWithinMpcBound(loaded);
         } catch (const ConfigError& err) {
           throw ConfigError(path + ": " + key + " (" + job.id + "): " + err.what());
         }

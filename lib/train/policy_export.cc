@@ -26,7 +26,7 @@ void ExportActor(const Actor& actor, const ObservationNormalizer& normalizer, co
   }
   char hash[32];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(RunConfigHash(config)));
-  const PolicyMetadata metadata = MakePolicyMetadata(actor->obs_dim(), config.train.algorithm, hash);
+  const PolicyMetadata metadata = MakePolicyMetadata(actor->obs_dim(), ChoiceText(config.train.algorithm), hash);
   // Export beside the target, then rename: a reader never sees a half-written policy.
   const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
   ExportPolicy(actor, normalizer, metadata, tmp.string());
@@ -38,7 +38,7 @@ void ExportActor(const Actor& actor, const ObservationNormalizer& normalizer, co
   }
   // What it was trained with, beside it (the policy's bytes stay as they were).
   WriteFileAtomically(PolicySettingsPath(path.string()),
-                      PolicySettingsText(PolicySettingsOf(config, config.world.disturbance.predictor)));
+                      PolicySettingsText(PolicySettingsOf(config, ChoiceText(config.world.disturbance.predictor))));
 }
 
 }  // namespace

@@ -33,7 +33,7 @@ PolicyValidator::PolicyValidator(const ExperimentConfig& config, LeaderPoolPtr p
                            : d.time_headway_min + (d.time_headway_max - d.time_headway_min) * i / (n - 1));
     }
   }
-  m.loop = std::make_unique<ClosedLoopStep>(config, n, FindController(config.train.algorithm).certified);
+  m.loop = std::make_unique<ClosedLoopStep>(config, n, FindController(ChoiceText(config.train.algorithm)).certified);
 }
 
 PolicyValidator::~PolicyValidator() = default;
@@ -89,7 +89,8 @@ ValidationResult PolicyValidator::Run(const PolicyFunction& policy) {
       const PhysicalState end = world.State(s.env);
       t.End(end.s_c, end.s_h);
       // Scenario A has no CAV: its holistic figure is the HDV's (EpisodeSummary).
-      const double steady_kj = m.config.world.scenario == "A" ? t.hdv_kj_per_km() : t.holistic_kj_per_km();
+      const double steady_kj =
+          m.config.world.scenario == WorldScenario::kA ? t.hdv_kj_per_km() : t.holistic_kj_per_km();
       result.mean_holistic_kj_per_km_steady += steady_kj / n;
       result.mean_gap_pc_steady += t.mean_gap_pc() / n;
       result.mean_return += s.return_total / n;
@@ -101,10 +102,11 @@ ValidationResult PolicyValidator::Run(const PolicyFunction& policy) {
       result.fallbacks += tallies[static_cast<std::size_t>(s.env)].fallbacks;
     }
   }
-  const std::string& metric = m.config.train.validation.metric;
-  result.score = metric == "return"               ? result.mean_return
-                 : metric == "holistic_kj_per_km" ? -result.mean_holistic_kj_per_km
-                                                  : -result.mean_holistic_kj_per_km_steady;
+  switch (m.config.train.validation.metric) {
+    case ValidationMetric::kReturn: result.score = result.mean_return; break;
+    case ValidationMetric::kHolisticKjPerKm: result.score = -result.mean_holistic_kj_per_km; break;
+    case ValidationMetric::kHolisticKjPerKmSteady: result.score = -result.mean_holistic_kj_per_km_steady; break;
+  }
   return result;
 }
 

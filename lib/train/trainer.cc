@@ -172,12 +172,12 @@ std::string AgentSizes(const Td3Config& c, int obs_dim) {
 
 void Trainer::State::Build() {
   const auto& tc = config.train;
-  if (config.world.scenario == "A") {
+  if (config.world.scenario == WorldScenario::kA) {
     throw ConfigError("world.scenario: training needs a CAV; expected B or C, got A");
   }
   E = tc.num_envs;
-  certify = FindController(tc.algorithm).certified;
-  store_safe_action = tc.stored_action == "u_s";
+  certify = FindController(ChoiceText(tc.algorithm)).certified;
+  store_safe_action = tc.stored_action == StoredAction::kUs;
   action_max = config.td3.action_max;
   pool = std::make_shared<const LeaderPool>(LoadLeaderPool(config.world.leader, ResolveDataDir(config),
                                                            config.world.dynamics.tau,

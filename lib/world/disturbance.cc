@@ -5,12 +5,12 @@ namespace ecodrive {
 void PredictPvAcceleration(const LeaderProfile& p, int k, int horizon, const DisturbanceConfig& c,
                            std::uint64_t key, double* out) {
   const int last = p.size() - 1;  // a(last) = 0: the leader cruises from there on
-  if (c.predictor == "constant_speed") {
+  if (c.predictor == PvPredictor::kConstantSpeed) {
     for (int i = 0; i < horizon; ++i) out[i] = 0.0;
-  } else if (c.predictor == "constant_accel") {
+  } else if (c.predictor == PvPredictor::kConstantAccel) {
     const double a = p.Accel(k);
     for (int i = 0; i < horizon; ++i) out[i] = k + i < last ? a : 0.0;
-  } else if (c.predictor == "truth" || !c.enabled) {
+  } else if (c.predictor == PvPredictor::kTruth || !c.enabled) {
     for (int i = 0; i < horizon; ++i) out[i] = p.Accel(k + i);
   } else {  // noisy_truth
     SplitMix64 rng(key);

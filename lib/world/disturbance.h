@@ -30,17 +30,17 @@ PvNoise SamplePvNoise(Rng& rng, const DisturbanceConfig& c) {
 }
 
 /// Whether world.disturbance.pv_noise puts Δ_p into the CAV's measurement (not the PV's motion).
-inline bool PvNoiseInMeasurement(const DisturbanceConfig& c) { return c.pv_noise != "transition"; }
+inline bool PvNoiseInMeasurement(const DisturbanceConfig& c) { return c.pv_noise != PvNoiseMode::kTransition; }
 
 /// The measurement error of a measurement mode from the step's draw n (SamplePvNoise):
 /// "measurement" n itself, "measurement_vertices" each component at ±its bound with the sign
 /// of n, "measurement_optimistic" (+b_s, +b_v). Zero when disturbances are disabled.
 inline PvNoise MeasurementError(const PvNoise& n, const DisturbanceConfig& c) {
   if (!c.enabled) return {};
-  if (c.pv_noise == "measurement_vertices")
+  if (c.pv_noise == PvNoiseMode::kMeasurementVertices)
     return {n.ds >= 0.0 ? c.measurement_bound_s : -c.measurement_bound_s,
             n.dv >= 0.0 ? c.measurement_bound_v : -c.measurement_bound_v};
-  if (c.pv_noise == "measurement_optimistic") return {c.measurement_bound_s, c.measurement_bound_v};
+  if (c.pv_noise == PvNoiseMode::kMeasurementOptimistic) return {c.measurement_bound_s, c.measurement_bound_v};
   return n;
 }
 

@@ -270,14 +270,16 @@ LeaderProfile GenerateSyntheticLeader(const SyntheticLeaderConfig& c, double tau
 }
 
 std::string LeaderFilePath(const LeaderConfig& c, const std::string& data_dir) {
-  if (c.source == "synthetic" || c.source == "pool") return {};
-  if (c.source == "recorded" && c.file.empty())
+  if (c.source == LeaderSource::kSynthetic || c.source == LeaderSource::kPool) return {};
+  if (c.source == LeaderSource::kRecorded && c.file.empty())
     throw std::invalid_argument("world.leader.file: source 'recorded' has no standard file (name a " +
                                 std::string(kRecordedLeadersFilePrefix) + "*.csv of `ecodrive cosim`)");
   std::string rel = c.file;
   if (rel.empty()) {
-    if (c.source == "ngsim_events") rel = "ngsim_i80_events/events.csv";
-    else if (c.source == "ngsim_platoons") rel = "ngsim_i80_platoons/platoons.csv";
+    if (c.source == LeaderSource::kNgsimEvents)
+      rel = "ngsim_i80_events/events.csv";
+    else if (c.source == LeaderSource::kNgsimPlatoons)
+      rel = "ngsim_i80_platoons/platoons.csv";
     else rel = "drive_cycles/udds.csv";
   }
   // Absolute, or relative to the working directory when written so (a file committed with
@@ -286,12 +288,12 @@ std::string LeaderFilePath(const LeaderConfig& c, const std::string& data_dir) {
   return data_dir + "/" + rel;
 }
 
-std::string LeaderSourceOfPath(const std::string& rel) {
+LeaderSource LeaderSourceOfPath(const std::string& rel) {
   // A recorded file may be written anywhere (a run directory): its file name decides, first.
-  if (BaseName(rel).find(kRecordedLeadersFilePrefix) != std::string::npos) return "recorded";
-  if (rel.find("drive_cycles") != std::string::npos) return "drive_cycle";
-  if (rel.find("platoons") != std::string::npos) return "ngsim_platoons";
-  if (rel.find("events") != std::string::npos) return "ngsim_events";
+  if (BaseName(rel).find(kRecordedLeadersFilePrefix) != std::string::npos) return LeaderSource::kRecorded;
+  if (rel.find("drive_cycles") != std::string::npos) return LeaderSource::kDriveCycle;
+  if (rel.find("platoons") != std::string::npos) return LeaderSource::kNgsimPlatoons;
+  if (rel.find("events") != std::string::npos) return LeaderSource::kNgsimEvents;
   throw std::invalid_argument("cannot tell the leader source of '" + rel +
                               "' (expected a path under drive_cycles/, ngsim_i80_platoons/ or ngsim_i80_events/, or a file named *" +
                               kRecordedLeadersFilePrefix + "*.csv)");
@@ -322,7 +324,7 @@ LeaderPool LoadMixedPool(const LeaderConfig& c, const std::string& data_dir, dou
     one.split = c.split;
     LeaderPool loaded = LoadLeaderPool(one, data_dir, tau, seed);
     const std::string name = std::filesystem::path(file).filename().string();
-    if (one.source == "recorded") {
+    if (one.source == LeaderSource::kRecorded) {
       // SUMO segments last 60–110 s (one trip of the highway): consecutive ones are stitched
       // until the group lasts L s, then cut into pieces of L s like a cycle (a segment of at
       // least L s alone is only cut).
@@ -341,7 +343,7 @@ LeaderPool LoadMixedPool(const LeaderConfig& c, const std::string& data_dir, dou
         ids.clear();
         length = 0.0;
       }
-    } else if (one.source == "ngsim_events") {
+    } else if (one.source == LeaderSource::kNgsimEvents) {
       // Events are 15–50 s: stitch consecutive ones until a group lasts L s.
       std::vector<LeaderProfile> group, stitched;
       double length = 0.0;
@@ -360,7 +362,8 @@ LeaderPool LoadMixedPool(const LeaderConfig& c, const std::string& data_dir, dou
       }
     } else {
       for (const LeaderProfile& p : loaded.profiles)
-        add(Pieces(p, c.window_start, L), one.source + ":" + name + (loaded.size() > 1 ? " " + std::to_string(p.id) : ""));
+        add(Pieces(p, c.window_start, L),
+            ChoiceText(one.source) + ":" + name + (loaded.size() > 1 ? " " + std::to_string(p.id) : ""));
     }
   }
   for (int i = 0; i < c.pool_synthetic; ++i)
@@ -378,23 +381,23 @@ LeaderPool LoadMixedPool(const LeaderConfig& c, const std::string& data_dir, dou
 
 LeaderPool LoadLeaderPool(const LeaderConfig& c, const std::string& data_dir, double tau,
                           std::uint64_t seed) {
-  if (c.source == "pool") return LoadMixedPool(c, data_dir, tau, seed);
+  if (c.source == LeaderSource::kPool) return LoadMixedPool(c, data_dir, tau, seed);
   std::vector<LeaderProfile> all;
   const std::string path = LeaderFilePath(c, data_dir);
-  if (c.source == "synthetic") {
+  if (c.source == LeaderSource::kSynthetic) {
     for (int i = 0; i < c.pool_size; ++i) all.push_back(GenerateSyntheticLeader(c.synthetic, tau, seed, i));
-  } else if (c.source == "ngsim_events") {
+  } else if (c.source == LeaderSource::kNgsimEvents) {
     all = LoadNgsimEventLeaders(path, tau, c.accel_limit);
     all.erase(std::remove_if(all.begin(), all.end(), [&](const LeaderProfile& p) { return !c.split.Keeps(p.id); }),
               all.end());
-  } else if (c.source == "ngsim_platoons") {
+  } else if (c.source == LeaderSource::kNgsimPlatoons) {
     all = LoadNgsimPlatoonLeaders(path, tau, c.accel_limit);
-  } else if (c.source == "drive_cycle") {
+  } else if (c.source == LeaderSource::kDriveCycle) {
     all.push_back(LoadDriveCycle(path, tau, 0, c.accel_limit));
-  } else if (c.source == "recorded") {
+  } else if (c.source == LeaderSource::kRecorded) {
     all = LoadRecordedLeaders(path, tau, c.accel_limit);
   } else {
-    throw std::invalid_argument("world.leader.source: unknown source '" + c.source + "'");
+    throw std::invalid_argument("world.leader.source: unknown source '" + ChoiceText(c.source) + "'");
   }
   LeaderPool pool;
   if (c.ids.empty()) {

@@ -97,7 +97,7 @@ LeaderPool LoadLeaderPool(const LeaderConfig& config, const std::string& data_di
 /// The leader source of a data file from its path: a file named …recorded_leaders… →
 /// "recorded" (wherever it is), drive_cycles/… → "drive_cycle", …platoons… →
 /// "ngsim_platoons", …events… → "ngsim_events"; throws otherwise.
-std::string LeaderSourceOfPath(const std::string& relative_path);
+LeaderSource LeaderSourceOfPath(const std::string& relative_path);
 
 /// The file LoadLeaderPool reads for this config (empty for synthetic and pool).
 std::string LeaderFilePath(const LeaderConfig& config, const std::string& data_dir);

@@ -2,12 +2,12 @@
 /// @file The SPEC §7 observation of a following vehicle, defined once for every world (the
 /// vectorised world, SUMO's CAVs) and every consumer of its size (policies, VecEnv).
 
-#include <string>
+#include "lib/config/world_config.h"
 
 namespace ecodrive {
 
 /// The observation size of a scenario: C has a follower behind the CAV (5), A and B do not (3).
-inline int ObservationDim(const std::string& scenario) { return scenario == "C" ? 5 : 3; }
+inline int ObservationDim(WorldScenario scenario) { return scenario == WorldScenario::kC ? 5 : 3; }
 
 /// The observation of a vehicle at speed v behind a leader (gap gap_front, speed v_front) and,
 /// for dim 5, ahead of a follower (gap gap_back, speed v_back): [gap_front, gap_back,

@@ -12,7 +12,7 @@ double EnergyReward(double alpha, double power_W, double tau, double clip) {
 }
 
 double EfficiencyReward(const RewardConfig& c, double gap_pc, double v_c) {
-  if (c.efficiency == "hinge") {
+  if (c.efficiency == EfficiencyTerm::kHinge) {
     const double beyond = gap_pc - (c.hinge_standstill_gap + c.time_gap_threshold * std::max(v_c, 0.0));
     return beyond > 0.0 ? -(c.alpha_t + c.alpha_t2 * beyond) * beyond : 0.0;
   }

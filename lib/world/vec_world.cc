@@ -15,6 +15,9 @@
 namespace ecodrive {
 namespace {
 
+// The scenario's letter (A, B, C): its byte in a saved world state.
+char ScenarioLetter(WorldScenario s) { return ChoiceText(s)[0]; }
+
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::uint64_t kMagic = 0x45434f574f524c44ULL;  // "ECOWORLD"
 constexpr std::uint32_t kVersion = 1;
@@ -32,11 +35,10 @@ VecWorld::VecWorld(const WorldConfig& config, LeaderPoolPtr pool, const WorldOpt
       estimator_(config.estimator, config.idm, config.dynamics.tau),
       num_envs_(options.num_envs),
       obs_dim_(ObservationDim(config.scenario)),
-      scenario_(config.scenario.empty() ? 'C' : config.scenario[0]) {
+      scenario_(config.scenario) {
   if (num_envs_ < 1) throw std::invalid_argument("VecWorld: num_envs must be >= 1");
   if (!pool_ || pool_->size() == 0) throw std::invalid_argument("VecWorld: empty leader pool");
-  if (scenario_ != 'A' && scenario_ != 'B' && scenario_ != 'C')
-    throw std::invalid_argument("VecWorld: scenario must be A, B or C");
+  if (ChoiceWordOrNull(scenario_) == nullptr) throw std::invalid_argument("VecWorld: scenario must be A, B or C");
   for (const auto& p : pool_->profiles)
     if (std::abs(p.tau - config.dynamics.tau) > 1e-12)
       throw std::invalid_argument("VecWorld: leader profile " + std::to_string(p.id) +
@@ -115,7 +117,7 @@ void VecWorld::ResetEnv(int env, const EnvResetOptions& o) {
   k_[e] = 0;
   ++episode_[e];
   v_p_[e] = v_p0;
-  if (scenario_ == 'A') {
+  if (scenario_ == WorldScenario::kA) {
     s_h_[e] = 0.0;
     v_h_[e] = v_c0;
     s_p_[e] = gap_pc;
@@ -148,7 +150,7 @@ VehicleState VecWorld::MeasuredPv(std::size_t e) const {
 
 void VecWorld::WriteObservation(std::size_t e, double* out) const {
   const VehicleState p = MeasuredPv(e);
-  if (scenario_ == 'A') {  // no CAV: the HDV follows the PV
+  if (scenario_ == WorldScenario::kA) {  // no CAV: the HDV follows the PV
     WriteFollowingObservation(3, p.s - s_h_[e], 0.0, p.v, v_h_[e], 0.0, out);
   } else {
     WriteFollowingObservation(obs_dim_, p.s - s_c_[e], s_c_[e] - s_h_[e], p.v, v_c_[e], v_h_[e], out);
@@ -173,7 +175,7 @@ void VecWorld::Observation(int env, double* out) const { WriteObservation(Idx(en
 Eigen::Vector2d VecWorld::CarFollowingState(int env) const {
   const std::size_t e = Idx(env);
   const VehicleState p = MeasuredPv(e);
-  if (scenario_ == 'A') return model_.State(p.s, p.v, s_h_[e], v_h_[e]);
+  if (scenario_ == WorldScenario::kA) return model_.State(p.s, p.v, s_h_[e], v_h_[e]);
   return model_.State(p.s, p.v, s_c_[e], v_c_[e]);
 }
 
@@ -212,7 +214,7 @@ void VecWorld::Step(const double* u_applied, StepBatch* out, const std::uint8_t*
   const auto& dist = config_.disturbance;
   const auto& rc = config_.reward;
   const double collision_gap = config_.dynamics.collision_gap;
-  const bool has_cav = scenario_ != 'A';
+  const bool has_cav = scenario_ != WorldScenario::kA;
   for (std::size_t e = 0; e < n; ++e) {
     StepInfo& info = out->info[e];
     if (active && !active[e]) {
@@ -266,7 +268,7 @@ void VecWorld::Step(const double* u_applied, StepBatch* out, const std::uint8_t*
     info.terms = RewardTerms();
     if (has_cav) {
       info.terms.r_c = EnergyReward(rc.alpha_c, info.power_c_W, tau, rc.energy_clip);
-      if (scenario_ == 'C')
+      if (scenario_ == WorldScenario::kC)
         info.terms.r_h = EnergyReward(rc.alpha_h, energy_.Power(h0.v, info.a_h_estimated), tau, rc.energy_clip);
       info.terms.r_t = EfficiencyReward(rc, p1.s - c1.s, c1.v);
       info.terms.r_s = SafetyReward(rc, p1.s - c1.s, p1.v, c1.v);
@@ -330,7 +332,7 @@ EpisodeSummary VecWorld::Summarise(std::size_t e) const {
   s.mean_abs_T_error = k_[e] > 0 ? abs_T_err_[e] / k_[e] : 0.0;
   s.final_T_hat = est_[e].estimate;
   s.return_total = return_[e];
-  const bool has_cav = scenario_ != 'A';
+  const bool has_cav = scenario_ != WorldScenario::kA;
   s.energy_c_J = has_cav ? acc_c_[e].energy_J : kNaN;
   s.distance_c_m = has_cav ? acc_c_[e].distance_m : kNaN;
   s.kj_per_km_c = has_cav ? acc_c_[e].KjPerKm() : kNaN;
@@ -352,7 +354,7 @@ void VecWorld::Save(std::ostream& out) const {
   io::Write(out, kVersion);
   io::Write<std::int32_t>(out, num_envs_);
   io::Write<std::int32_t>(out, pool_->size());
-  io::Write(out, scenario_);
+  io::Write(out, ScenarioLetter(scenario_));  // one char, as the states written before the enum
   io::Write(out, options_.seed);
   io::Write<std::int32_t>(out, options_.first_env_index);
   for (const auto* v : {&s_p_, &v_p_, &s_c_, &v_c_, &s_h_, &v_h_, &T_, &return_, &min_gap_pc_, &min_gap_ch_,
@@ -385,7 +387,7 @@ void VecWorld::Load(std::istream& in) {
   const auto scenario = io::Read<char>(in, kState);
   const auto seed = io::Read<std::uint64_t>(in, kState);
   const auto first = io::Read<std::int32_t>(in, kState);
-  if (n != num_envs_ || pool_size != pool_->size() || scenario != scenario_ || seed != options_.seed ||
+  if (n != num_envs_ || pool_size != pool_->size() || scenario != ScenarioLetter(scenario_) || seed != options_.seed ||
       first != options_.first_env_index) {
     std::ostringstream m;
     m << "VecWorld::Load: state of a different world (envs " << n << " vs " << num_envs_ << ", pool "

@@ -145,7 +145,7 @@ class VecWorld : public StepWorld {
   IdmModel idm_;
   TimeHeadwayEstimator estimator_;
   int num_envs_, obs_dim_;
-  char scenario_;
+  WorldScenario scenario_;
   std::vector<double> T_values_;  ///< driver population
 
   // Per-env state (struct of arrays).

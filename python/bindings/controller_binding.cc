@@ -16,12 +16,16 @@ void BindControllers(py::module_& m) {
       .def_readonly("certified", &ControllerDescriptor::certified,
                     "its u passes through the tube-MPC certifier and reports a status every step")
       .def_readonly("needs_policy", &ControllerDescriptor::needs_policy, "it drives an exported policy (--policy)")
-      .def_readonly("default_scenario", &ControllerDescriptor::default_scenario,
-                    "the world scenario of an evaluation spec that names none ('': world.scenario)")
+      .def_property_readonly(
+          "default_scenario",
+          [](const ControllerDescriptor& d) {
+            return d.default_scenario ? ChoiceText(*d.default_scenario) : std::string();
+          },
+          "the world scenario of an evaluation spec that names none ('': world.scenario)")
       .def("__repr__", [](const ControllerDescriptor& d) {
         return "ControllerDescriptor(name='" + d.name + "', certified=" + (d.certified ? "True" : "False") +
                ", needs_policy=" + (d.needs_policy ? "True" : "False") + ", default_scenario='" +
-               d.default_scenario + "')";
+               (d.default_scenario ? ChoiceText(*d.default_scenario) : std::string()) + "')";
       });
   m.def("controllers", &ControllerTable, py::return_value_policy::copy,
         "Every registered controller's descriptor, in the order the CLI lists them.");

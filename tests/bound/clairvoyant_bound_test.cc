@@ -32,7 +32,7 @@ struct Case {
 
 Case ConstantLeader(int n, double d0) {
   Case c;
-  c.config.world.scenario = "C";
+  c.config.world.scenario = WorldScenario::kC;
   c.config.world.episode_steps = n;
   c.config.world.dynamics.standstill_distance = d0;
   c.config.world.disturbance.enabled = false;

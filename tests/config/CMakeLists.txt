@@ -1,1 +1,1 @@
-ecodrive_add_test(config_tests SOURCES config_loader_test.cc LIBS ecodrive_config)
+ecodrive_add_test(config_tests SOURCES config_loader_test.cc config_choice_test.cc LIBS ecodrive_config)

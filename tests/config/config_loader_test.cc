@@ -285,10 +285,14 @@ TEST(ValidateExperimentConfig, ConfigsBuiltInCodeGetTheYamlRules) {
   const std::vector<Case> cases = {
       {[](ExperimentConfig& c) { c.mpc.horizon = 0; }, "mpc.horizon=0", "mpc.horizon"},
       {[](ExperimentConfig& c) { c.train.num_envs = 5000; }, "train.num_envs=5000", "train.num_envs"},
-      {[](ExperimentConfig& c) { c.td3.hidden = {64, 0}; }, "td3.hidden=[64, 0]", "td3.hidden[1]"},
+      {[](ExperimentConfig& c) {
+         c.td3.hidden = {64, 0};
+       },
+       "td3.hidden=[64, 0]", "td3.hidden[1]"},
       {[](ExperimentConfig& c) { c.world.dynamics.tau = std::numeric_limits<double>::infinity(); },
        "world.dynamics.tau=.inf", "world.dynamics.tau"},
-      {[](ExperimentConfig& c) { c.world.scenario = "Z"; }, "world.scenario=Z", "world.scenario"},
+      {[](ExperimentConfig& c) { c.world.scenario = static_cast<WorldScenario>(25); }, "world.scenario=Z",
+       "world.scenario"},
       {[](ExperimentConfig& c) { c.mpc.x2_min = 10.0; }, "mpc.x2_min=10", "mpc.x2_max"},  // x2_max > x2_min
   };
   for (const Case& k : cases) {

@@ -98,7 +98,7 @@ TEST_P(ControllerContract, SpecsTakeItsDefaultScenario) {
   const auto specs = ParseControllerSpecs({"a:" + d().name}, policies, {"eval.controllers", "--policy", true}, c);
   ASSERT_EQ(specs.size(), 1u);
   EXPECT_EQ(specs[0].factory, d().name);
-  EXPECT_EQ(specs[0].scenario, d().default_scenario.empty() ? c.world.scenario : d().default_scenario);
+  EXPECT_EQ(specs[0].scenario, d().default_scenario.value_or(c.world.scenario));
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryRegisteredController, ControllerContract, ::testing::ValuesIn(ControllerNames()),
@@ -130,8 +130,8 @@ TEST(ControllerSpecs, OneParserOneErrorTypeForEveryBadSpec) {
   ASSERT_EQ(specs.size(), 3u);
   EXPECT_EQ(specs[1].label, "c");
   EXPECT_EQ(specs[1].factory, "idm");
-  EXPECT_EQ(specs[1].scenario, "C");
-  EXPECT_EQ(ParseControllerSpecs({"r:rmpc"}, {}, cosim, c)[0].scenario, "");
+  EXPECT_EQ(specs[1].scenario, WorldScenario::kC);
+  EXPECT_FALSE(ParseControllerSpecs({"r:rmpc"}, {}, cosim, c)[0].scenario.has_value());
   for (const auto& [entries, policies, source] :
        std::vector<std::tuple<std::vector<std::string>, std::vector<std::string>, ControllerSpecSource>>{
            {{"a:rmpc:C:x"}, {}, eval},           // too many parts

@@ -25,7 +25,8 @@ std::string PolicyPath(const std::string& name) {
 }
 
 void WriteSidecar(const std::string& policy, const ExperimentConfig& trained) {
-  std::ofstream(PolicySettingsPath(policy)) << PolicySettingsText(PolicySettingsOf(trained, trained.world.disturbance.predictor));
+  std::ofstream(PolicySettingsPath(policy))
+      << PolicySettingsText(PolicySettingsOf(trained, ChoiceText(trained.world.disturbance.predictor)));
 }
 
 // The ConfigError's message, or "" if none was thrown.
@@ -33,7 +34,7 @@ std::string Refusal(const std::vector<ControllerSpec>& specs, const ExperimentCo
                     std::string* warnings) {
   std::ostringstream warn;
   try {
-    CheckPolicySettings(specs, run, run.world.disturbance.predictor, allow, warn);
+    CheckPolicySettings(specs, run, ChoiceText(run.world.disturbance.predictor), allow, warn);
   } catch (const ConfigError& e) {
     *warnings = warn.str();
     return e.what();
@@ -46,9 +47,9 @@ TEST(PolicySettings, SidecarPathAndRoundTrip) {
   EXPECT_EQ(PolicySettingsPath("runs/a/best_policy.pt"), "runs/a/best_policy.settings.yaml");
   EXPECT_EQ(PolicySettingsPath("runs/a/policy"), "runs/a/policy.settings.yaml");
   ExperimentConfig c;
-  c.mpc.objective = "min_intervention";
+  c.mpc.objective = MpcObjective::kMinIntervention;
   c.mpc.r_l = 12.5;
-  c.world.disturbance.predictor = "constant_accel";
+  c.world.disturbance.predictor = PvPredictor::kConstantAccel;
   const std::string policy = PolicyPath("roundtrip");
   WriteSidecar(policy, c);
   const PolicySettings read = ReadPolicySettings(PolicySettingsPath(policy));
@@ -67,24 +68,24 @@ TEST(PolicySettings, SidecarPathAndRoundTrip) {
 
 TEST(PolicySettings, MismatchRefusedUnlessAllowedAndMissingSidecarWarns) {
   ExperimentConfig trained;
-  trained.mpc.objective = "paper";
+  trained.mpc.objective = MpcObjective::kPaper;
   const std::string policy = PolicyPath("mismatch");
   WriteSidecar(policy, trained);
-  const std::vector<ControllerSpec> certified = {{"rmpc_rl", "rmpc_rl", "", policy}};
+  const std::vector<ControllerSpec> certified = {{"rmpc_rl", "rmpc_rl", std::nullopt, policy}};
   std::string warnings;
   // The same settings: nothing said, also when a number was written with other digits.
   EXPECT_EQ(Refusal(certified, trained, false, &warnings), "");
   EXPECT_EQ(warnings, "");
   {
-    std::string text = PolicySettingsText(PolicySettingsOf(trained, trained.world.disturbance.predictor));
+    std::string text = PolicySettingsText(PolicySettingsOf(trained, ChoiceText(trained.world.disturbance.predictor)));
     text.replace(text.find("mpc.disturbance_bound: 0.3"), 26, "mpc.disturbance_bound: 0.29999999999999999");
     std::ofstream(PolicySettingsPath(policy)) << text;
   }
   EXPECT_EQ(Refusal(certified, trained, false, &warnings), "");
   // Another certifier objective and predictor: refused, naming the policy, keys, values, the flag.
   ExperimentConfig run = trained;
-  run.mpc.objective = "min_intervention";
-  run.world.disturbance.predictor = "noisy_truth";
+  run.mpc.objective = MpcObjective::kMinIntervention;
+  run.world.disturbance.predictor = PvPredictor::kNoisyTruth;
   const std::string refusal = Refusal(certified, run, false, &warnings);
   for (const std::string& part : std::vector<std::string>{policy, "mpc.objective: trained with paper, this run has min_intervention",
                                  "predictor: trained with constant_speed, this run has noisy_truth",
@@ -96,14 +97,14 @@ TEST(PolicySettings, MismatchRefusedUnlessAllowedAndMissingSidecarWarns) {
   EXPECT_NE(warnings.find("mpc.objective: trained with paper, this run has min_intervention"), std::string::npos)
       << warnings;
   // Uncertified, the certifier's settings do not apply; what the policy observes does.
-  const std::vector<ControllerSpec> plain = {{"rl", "rl", "", policy}};
+  const std::vector<ControllerSpec> plain = {{"rl", "rl", std::nullopt, policy}};
   EXPECT_EQ(Refusal(plain, run, false, &warnings), "");
-  run.world.scenario = "B";
+  run.world.scenario = WorldScenario::kB;
   EXPECT_NE(Refusal(plain, run, false, &warnings).find("world.scenario: trained with C, this run has B"),
             std::string::npos);
   // No sidecar (a committed policy from before): a warning, not a refusal.
   const std::string old = PolicyPath("old");
-  EXPECT_EQ(Refusal({{"rmpc_rl", "rmpc_rl", "", old}}, run, false, &warnings), "");
+  EXPECT_EQ(Refusal({{"rmpc_rl", "rmpc_rl", std::nullopt, old}}, run, false, &warnings), "");
   EXPECT_NE(warnings.find("has no settings file " + PolicySettingsPath(old)), std::string::npos) << warnings;
 }
 

@@ -306,7 +306,7 @@ TEST(Cosim, RecordedLeadersAreTheRunsOwnLeaderStretches) {
   for (const auto& seg : run.recorded_leaders) EXPECT_GE(seg.duration_s(), min_s - 1e-9) << seg.cav;
 
   LeaderConfig pool;
-  pool.source = "pool";
+  pool.source = LeaderSource::kPool;
   pool.pool_files = {file};
   pool.window_length = min_s;
   EXPECT_GE(LoadLeaderPool(pool, "/nonexistent", tau, 1).size(), static_cast<int>(profiles.size()));

@@ -37,7 +37,7 @@ TEST(CaseResultBytesTest, RoundTripKeepsEveryFieldBitwise) {
   a.case_name = "driver_1,\"x\"";
   a.leader = "nycc";
   a.controller = "rmpc_rl";
-  a.scenario = "B";
+  a.scenario = WorldScenario::kB;
   a.d0 = 3.0;
   a.event_id = 156;
   a.time_headway = 1.2345678901234567;

@@ -96,7 +96,7 @@ TEST(CertifiedClosedLoop, AdversarialLeadersInsideTheBoundsAreCertifiedAtEverySt
   ExperimentConfig cfg;  // safe formulation, d0 = 3 m, paper disturbances
   cfg.world.episode_steps = 600;
   cfg.mpc.threads = 1;
-  cfg.world.disturbance.predictor = "noisy_truth";
+  cfg.world.disturbance.predictor = PvPredictor::kNoisyTruth;
   cfg.mpc.brake_savable = false;
   // Newly previewed values ≥ −(1.5 − n_p): the true leader brakes at most 1.3 m/s².
   auto pool = std::make_shared<LeaderPool>();
@@ -135,7 +135,7 @@ TEST(CertifiedClosedLoop, HighwaySpikeLeaderGetsTheBackupAndNoCollision) {
   cfg.world.episode_steps = static_cast<int>(v.size());
   cfg.world.initial.gap_pc = 15.0;
   cfg.mpc.threads = 1;
-  cfg.world.disturbance.predictor = "noisy_truth";  // the spike is seen in the preview
+  cfg.world.disturbance.predictor = PvPredictor::kNoisyTruth;  // the spike is seen in the preview
   for (const bool rl : {false, true}) {
     const ClosedLoopCounts c = RunClosedLoop(cfg, pool, 1, rl, spike);
     EXPECT_EQ(c.collisions, 0) << "rl=" << rl;

@@ -88,11 +88,11 @@ TEST(ModelAssumptions, WorldNoiseBeyondTheMpcsDisturbanceBoundIsRefused) {
   EXPECT_EQ(DisturbanceError(zero), "");
   // w2 = b_v + tau n_p just above c_w: 0.2 + 0.5 * 0.2002 = 0.3001 > 0.3.
   ExperimentConfig edge;
-  edge.world.disturbance.predictor = "noisy_truth";  // the preview whose noise n_p is bounded
+  edge.world.disturbance.predictor = PvPredictor::kNoisyTruth;  // the preview whose noise n_p is bounded
   edge.world.disturbance.prediction_bound = 0.2002;
   EXPECT_NE(DisturbanceError(edge), "");
   // A predictor whose error is not bounded by configuration is labelled at run time instead.
-  edge.world.disturbance.predictor = "constant_speed";
+  edge.world.disturbance.predictor = PvPredictor::kConstantSpeed;
   EXPECT_EQ(DisturbanceError(edge), "");
 }
 

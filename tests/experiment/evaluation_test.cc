@@ -125,7 +125,7 @@ TEST(EvaluationCases, CalibrationCacheRoundTripsExactly) {
 // Extra of issue 13: eval.max_cases keeps each case's seed, so a subset reproduces rows.
 TEST(EvaluationCases, SubsetKeepsTheSeedsOfTheFullEvaluation) {
   ExperimentConfig c = QuickConfig();
-  c.eval.protocol = "leaders";
+  c.eval.protocol = EvalProtocol::kLeaders;
   c.eval.leader_files = {"drive_cycles/udds.csv", "drive_cycles/hwfet.csv"};
   c.eval.leader_time_headways = {1.0, 1.5, 2.0};
   c.eval.max_cases = 0;  // all
@@ -235,7 +235,7 @@ TEST(EvaluationCases, PaperProtocolUsesOneLeaderAndCalibratedDrivers) {
 
 TEST(EvaluationCases, PerEventCasesNeverRunBeyondTheirLeader) {
   ExperimentConfig c = QuickConfig();
-  c.eval.protocol = "per_event";
+  c.eval.protocol = EvalProtocol::kPerEvent;
   c.eval.episode_steps = 0;
   c.eval.max_cases = 5;
   const EvaluationCaseSet set = BuildEvaluationCases(c, "");
@@ -251,12 +251,12 @@ TEST(EvaluationCases, PerEventSplitAndRecordedFollowerStart) {
   // The test split keeps only ids ≡ 4 (mod 5); the recorded-follower start takes the
   // record's first gap and speed, read here from the file independently.
   ExperimentConfig c = QuickConfig();
-  c.eval.protocol = "per_event";
+  c.eval.protocol = EvalProtocol::kPerEvent;
   c.eval.episode_steps = 0;
   c.eval.max_cases = 0;
   c.eval.event_split.modulus = 5;
   c.eval.event_split.residues = {4};
-  c.eval.start = "recorded_follower";
+  c.eval.start = EvalStart::kRecordedFollower;
   const EvaluationCaseSet set = BuildEvaluationCases(c, "");
   ASSERT_GT(set.cases.size(), 10u);
   std::map<int, CarFollowingPair> pairs;
@@ -283,7 +283,7 @@ TEST(EvaluationCases, PerEventSplitAndRecordedFollowerStart) {
   EXPECT_DOUBLE_EQ(world.State(0).v_c, k.speed_c0);
   // Without a split every event is kept.
   c.eval.event_split = IdSplit{};
-  c.eval.start = "gap_pc";
+  c.eval.start = EvalStart::kGapPc;
   const EvaluationCaseSet all = BuildEvaluationCases(c, "");
   EXPECT_GT(all.cases.size(), 3 * set.cases.size());
   EXPECT_TRUE(std::isnan(all.cases.front().gap_pc0));
@@ -294,11 +294,11 @@ TEST(EvaluationSpecs, ParsesLabelsFactoriesScenariosAndPolicies) {
   c.eval.controllers = {"idm", "rmpc", "b:rmpc_rl:B"};
   const auto s = ParseControllerSpecs(c, {"b=/tmp/p.pt"});
   ASSERT_EQ(s.size(), 3u);
-  EXPECT_EQ(s[0].scenario, "A");
+  EXPECT_EQ(s[0].scenario, WorldScenario::kA);
   EXPECT_EQ(s[1].factory, "rmpc");
-  EXPECT_EQ(s[1].scenario, "C");
+  EXPECT_EQ(s[1].scenario, WorldScenario::kC);
   EXPECT_EQ(s[2].factory, "rmpc_rl");
-  EXPECT_EQ(s[2].scenario, "B");
+  EXPECT_EQ(s[2].scenario, WorldScenario::kB);
   EXPECT_EQ(s[2].policy, "/tmp/p.pt");
   EXPECT_THROW(ParseControllerSpecs(c, {"nobody=/tmp/p.pt"}), ConfigError);
   EXPECT_THROW(ParseControllerSpecs(c), ConfigError);  // b (rmpc_rl) has no policy
@@ -312,7 +312,7 @@ TEST(EvaluationSpecs, ParsesLabelsFactoriesScenariosAndPolicies) {
 
 TEST(EvaluationMetrics, HandMadeTrace) {
   ExperimentConfig c;
-  c.world.scenario = "C";
+  c.world.scenario = WorldScenario::kC;
   c.world.dynamics.tau = 0.5;
   EpisodeTrace tr;
   auto row = [](double x1, double x2, double s_p, double v_p, double s_c, double v_c, double u, std::optional<CertificationStatus> st) {

@@ -26,7 +26,7 @@ inline std::filesystem::path ScratchPath(const std::string& name) {
 inline ExperimentConfig SmallTrainingConfig(const std::string& algorithm, const std::string& scenario = "C") {
   ExperimentConfig c = LoadExperimentConfig("", {});
   c.seed = 11;
-  c.world.scenario = scenario;
+  c.world.scenario = ParseChoice<WorldScenario>(scenario).value();
   c.world.episode_steps = 20;
   c.world.leader.pool_size = 2;
   c.world.leader.synthetic.duration = 40.0;
@@ -35,7 +35,7 @@ inline ExperimentConfig SmallTrainingConfig(const std::string& algorithm, const 
   c.td3.replay_capacity = 150;  // smaller than the run: the ring wraps
   c.td3.hidden = {16, 8};
   c.td3.warmup_transitions = 16;
-  c.train.algorithm = algorithm;
+  c.train.algorithm = ParseChoice<TrainAlgorithm>(algorithm).value();
   c.train.episodes = 6;
   c.train.num_envs = 2;
   c.train.checkpoint.every_episodes = 2;

@@ -252,7 +252,7 @@ TEST(Trainer, ScenarioBTrains) {
 
 TEST(Trainer, BadInputFailsBeforeTheRunDirectoryIsCreated) {
   ExperimentConfig c = SmallConfig("rmpc_rl");
-  c.world.leader.source = "drive_cycle";
+  c.world.leader.source = LeaderSource::kDriveCycle;
   c.world.leader.file = "drive_cycles/no_such_cycle.csv";
   const fs::path a = TempRun("bad");
   EXPECT_ANY_THROW(Trainer(c, Options(a)));
@@ -330,7 +330,7 @@ TEST(Trainer, ResumeOnChangedLeaderDataIsRefusedUnlessAllowed) {
   write_cycle(1.0);
   ExperimentConfig c = SmallConfig("rmpc_rl");
   c.data_dir = data.string();
-  c.world.leader.source = "drive_cycle";
+  c.world.leader.source = LeaderSource::kDriveCycle;
   c.world.leader.file = "drive_cycles/cycle.csv";
   {
     TrainSessionLimits limits;
@@ -424,7 +424,7 @@ TEST(Trainer, ExportedPolicyActsLikeTheCheckpointedActor) {
     for (int i = 0; i < 32; ++i) EXPECT_NEAR(got[i], want[i], 1e-6) << p << " row " << i;
     // Beside each policy, the settings it was trained with (issue 24 item 3).
     const PolicySettings trained = ReadPolicySettings(PolicySettingsPath(p.string()));
-    const PolicySettings expected = PolicySettingsOf(c, c.world.disturbance.predictor);
+    const PolicySettings expected = PolicySettingsOf(c, ChoiceText(c.world.disturbance.predictor));
     ASSERT_EQ(trained.size(), expected.size()) << p;
     for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(trained[i].value, expected[i].value) << expected[i].key;
   }

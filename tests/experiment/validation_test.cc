@@ -136,7 +136,7 @@ TEST(PolicyValidator, EqualsEachEpisodeRunAlone) {
 TEST(PolicyValidator, CertifiedEpisodesNeverLeaveTheConstraintSet) {
   ExperimentConfig c = SmallConfig("rmpc_rl");
   c.world.episode_steps = 120;
-  c.train.validation.metric = "holistic_kj_per_km";
+  c.train.validation.metric = ValidationMetric::kHolisticKjPerKm;
   PolicyValidator validator(c, Pool(c));
   // Full throttle: every step needs the certifier to hold the gap.
   const ValidationResult r = validator.Run([](const float*, int n, float* a) { std::fill(a, a + n, 3.0f); });
@@ -144,7 +144,7 @@ TEST(PolicyValidator, CertifiedEpisodesNeverLeaveTheConstraintSet) {
   EXPECT_EQ(r.collisions, 0);
   EXPECT_EQ(r.score, -r.mean_holistic_kj_per_km);
 
-  c.train.validation.metric = "holistic_kj_per_km_steady";
+  c.train.validation.metric = ValidationMetric::kHolisticKjPerKmSteady;
   c.train.validation.transient_s = 10.0;
   PolicyValidator steady(c, Pool(c));
   const ValidationResult rs = steady.Run([](const float*, int n, float* a) { std::fill(a, a + n, 3.0f); });
@@ -244,9 +244,9 @@ TEST(TrainingValidation, SteadyStateMetricAndGapBoundChooseTheBest) {
   ExperimentConfig c = SmallConfig("rmpc_rl");  // certified: no collision makes a validation ineligible
   // The run this test's premise was found on (its best return at a larger gap): the paper's
   // preview without the brake-savable row; what is tested is the selection, not the certifier.
-  c.world.disturbance.predictor = "noisy_truth";
+  c.world.disturbance.predictor = PvPredictor::kNoisyTruth;
   c.mpc.brake_savable = false;
-  c.train.validation.metric = "holistic_kj_per_km_steady";
+  c.train.validation.metric = ValidationMetric::kHolisticKjPerKmSteady;
   c.train.validation.transient_s = 2.0;  // k0 = 4 of 20 steps
   const fs::path a = testing_support::ScratchPath("val_steady"), b = testing_support::ScratchPath("val_gap_bound"),
                  z = testing_support::ScratchPath("val_gap_none");
@@ -277,7 +277,7 @@ TEST(TrainingValidation, SteadyStateMetricAndGapBoundChooseTheBest) {
   const double bound = *std::min_element(gap.begin(), gap.end()) * (1.0 + 1e-6);
   ASSERT_NE(argmax(ret, bound), argmax(ret, inf)) << "this run's best return must be at a larger gap";
   ExperimentConfig bounded = c;
-  bounded.train.validation.metric = "return";
+  bounded.train.validation.metric = ValidationMetric::kReturn;
   bounded.train.validation.max_mean_gap_pc = bound;
   EXPECT_EQ(Trainer(bounded, Options(b)).Run().best_episode, argmax(ret, bound));
   EXPECT_EQ(CsvColumn(b / "validation.csv", "mean_gap_pc_steady"), gap);

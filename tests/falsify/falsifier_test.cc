@@ -23,7 +23,7 @@ namespace {
 ExperimentConfig SmallSearch(bool brake_savable, const std::vector<std::string>& controllers) {
   ExperimentConfig c = LoadExperimentConfig("");
   c.mpc.brake_savable = brake_savable;
-  c.mpc.backup = "brake";
+  c.mpc.backup = BackupPolicy::kBrake;
   c.mpc.threads = 1;
   FalsifyConfig& f = c.falsify;
   f.controllers = controllers;

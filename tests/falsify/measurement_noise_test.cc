@@ -24,7 +24,7 @@ LeaderPoolPtr StopAndStandPool() {
 
 WorldConfig World(const std::string& pv_noise) {
   WorldConfig w = LoadExperimentConfig("").world;
-  w.disturbance.pv_noise = pv_noise;
+  w.disturbance.pv_noise = ParseChoice<PvNoiseMode>(pv_noise).value();
   w.episode_steps = 40;
   return w;
 }

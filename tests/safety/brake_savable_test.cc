@@ -98,7 +98,7 @@ struct ClosedLoopCounts {
 /// The certifier of these tests: a minimal-intervention filter, with or without the row.
 MpcConfig SavableFilterConfig(bool brake_savable) {
   MpcConfig mpc;
-  mpc.objective = "min_intervention";
+  mpc.objective = MpcObjective::kMinIntervention;
   mpc.brake_savable = brake_savable;
   return mpc;
 }
@@ -176,7 +176,7 @@ TEST(BrakeSavableRow, IpoptAndTheFastPathAgreeWhereTheRowBinds) {
 TEST(BrakeSavableRow, NeedsTheBrakeBackup) {
   MpcConfig mpc;
   mpc.brake_savable = true;
-  mpc.backup = "linear_feedback";
+  mpc.backup = BackupPolicy::kLinearFeedback;
   // The config visitor's check is what the YAML loader reports; here the model refuses too.
   EXPECT_THROW(TubeMpc(mpc, DynamicsConfig{}), std::invalid_argument);
 }

@@ -282,7 +282,7 @@ TEST_F(TubeQpSolverTest, FastPathAndIpoptAgreeOnTheSameInstances) {
 
 TEST(TubeMpcSolver, IpoptIsUsedOnlyWhenConfiguredAndRespectsItsTimeLimit) {
   MpcConfig ipopt_cfg;
-  ipopt_cfg.solver = "ipopt";
+  ipopt_cfg.solver = MpcSolver::kIpopt;
   const TubeMpc fast(MpcConfig{}, DynamicsConfig{});
   const TubeMpc ipopt(ipopt_cfg, DynamicsConfig{});
   CertifyRequest req;

@@ -31,7 +31,7 @@ namespace ecodrive::exact_reference {
 /// the default formulation with the savable row and the speed-limit row) with the
 /// min_intervention objective and horizon N.
 inline MpcConfig MinInterventionConfig(int horizon, MpcConfig base = MpcConfig()) {
-  base.objective = "min_intervention";
+  base.objective = MpcObjective::kMinIntervention;
   base.horizon = horizon;
   return base;
 }
@@ -241,7 +241,7 @@ inline ExactCheckCounts RunExactCheck(const TubeMpc& mpc, int certifiable, int o
       const CertifyResult p = mpc.Certify(probe, probe_state, ws);
       u_up = p.u_upper;
       if (config.brake_savable) u_sav = p.u_savable;
-      if (config.backup == "brake" && u_up <= std::max(sets.U(0), -v_c / tau)) {
+      if (config.backup == BackupPolicy::kBrake && u_up <= std::max(sets.U(0), -v_c / tau)) {
         ++c.skipped_braking;  // braking without a QP: no choice to be exact about
         continue;
       }

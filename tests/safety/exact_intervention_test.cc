@@ -40,7 +40,7 @@ TEST(ExactIntervention, PaperObjectiveAndPureRmpcTakeNoSecondSolve) {
   // Nothing changes without min_intervention: the paper objective's u_s is its QP's optimum
   // (bitwise what the first solve gives), and MakeInterventionExact leaves z alone.
   MpcConfig paper = WithoutUpperRow(10);
-  paper.objective = "paper";
+  paper.objective = MpcObjective::kPaper;
   const TubeMpc mpc(paper, DynamicsConfig{});
   const CondensedQp& qp = mpc.qp(true);
   CertifyRequest req;

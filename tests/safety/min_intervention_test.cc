@@ -15,7 +15,7 @@ namespace {
 
 MpcConfig MinInterventionConfig() {
   MpcConfig c;
-  c.objective = "min_intervention";
+  c.objective = MpcObjective::kMinIntervention;
   return c;
 }
 

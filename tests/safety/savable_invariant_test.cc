@@ -80,7 +80,7 @@ TEST(SavableInvariant, InvalidInputObeysTheUpperBound) {
 
 TEST(SavableInvariant, ShiftedPlanIsOnlyUsedInsideItsTube) {
   MpcConfig failing = MpcConfig{};
-  failing.solver = "ipopt";
+  failing.solver = MpcSolver::kIpopt;
   failing.ipopt.max_cpu_time = 1e-12;  // every QP times out: the fallbacks decide
   const TubeMpc mpc(MpcConfig{}, Dyn());
   const TubeMpc no_qp(failing, Dyn());
@@ -168,7 +168,7 @@ TEST(SavableInvariant, NewPreviewBeyondTheTerminalBoundIsFlagged) {
 // values by c_w, and the bound is monotone in both).
 TEST(SavableInvariant, EveryModeKeepsASavableTrueStateSavable) {
   MpcConfig failing = MpcConfig{};
-  failing.solver = "ipopt";
+  failing.solver = MpcSolver::kIpopt;
   failing.ipopt.max_cpu_time = 1e-12;
   const TubeMpc mpc(MpcConfig{}, Dyn());
   const TubeMpc no_qp(failing, Dyn());

@@ -171,7 +171,7 @@ TEST_F(TubeMpcTest, StateOutsideXIsInfeasibleAndNeverCrashes) {
   EXPECT_EQ(r.qp, QpOutcome::kInfeasible);
   EXPECT_EQ(r.u_safe, -3.0);  // speed unknown: the limit
   MpcConfig paper;
-  paper.backup = "linear_feedback";
+  paper.backup = BackupPolicy::kLinearFeedback;
   paper.brake_savable = false;
   const TubeMpc paper_mpc(paper, DynamicsConfig{});
   st.Reset();
@@ -211,7 +211,7 @@ TEST_F(TubeMpcTest, HugeRlActionCertifiesLikeTheBoundOfU) {
 
 TEST_F(TubeMpcTest, FallbackFollowsTheShiftedPlanThenLinearFeedback) {
   MpcConfig paper;  // the paper's backup
-  paper.backup = "linear_feedback";
+  paper.backup = BackupPolicy::kLinearFeedback;
   paper.brake_savable = false;
   const TubeMpc paper_mpc(paper, DynamicsConfig{});
   const TubeMpc* mpc_ = &paper_mpc;

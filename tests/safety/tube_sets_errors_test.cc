@@ -50,7 +50,7 @@ TEST(TubeSetErrors, IterationLimitStillSuggestsMoreIterations) {
   nominal.terminal_max_iterations = 1;
   EXPECT_TRUE(Has(TubeSetMessage(nominal), "mpc.terminal_max_iterations = 1 iterations (raise"));
   MpcConfig robust;  // the safe formulation's robust X_f
-  ASSERT_EQ(robust.terminal_set, "robust");
+  ASSERT_EQ(robust.terminal_set, TerminalSetKind::kRobust);
   robust.terminal_max_iterations = 1;
   EXPECT_TRUE(Has(TubeSetMessage(robust), "mpc.terminal_max_iterations = 1 iterations (raise"));
 }

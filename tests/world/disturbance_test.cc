@@ -62,7 +62,7 @@ TEST(Disturbance, WorstCaseVertexEnumerationWithinCw) {
 
 TEST(Disturbance, RealisedWOfTheSimulatorWithinBound) {
   WorldConfig c;
-  c.disturbance.predictor = "noisy_truth";  // the bound is the paper preview's (SPEC §3)
+  c.disturbance.predictor = PvPredictor::kNoisyTruth;  // the bound is the paper preview's (SPEC §3)
   c.leader.synthetic.stop_probability = 0.0;  // the stop clamp is the documented exception
   c.leader.synthetic.initial_speed = 12.0;
   auto pool = std::make_shared<LeaderPool>(LoadLeaderPool(c.leader, "", c.dynamics.tau, 3));
@@ -104,7 +104,7 @@ TEST(Disturbance, RealisedWOfTheSimulatorWithinBound) {
 TEST(Disturbance, PredictorsAndDeterminism) {
   const LeaderProfile p = LeaderProfile::FromSpeeds(1, "t", 0.5, {10.0, 11.0, 11.5, 11.5});
   DisturbanceConfig d;
-  d.predictor = "noisy_truth";
+  d.predictor = PvPredictor::kNoisyTruth;
   double a[6], b[6];
   PredictPvAcceleration(p, 0, 6, d, 42, a);
   PredictPvAcceleration(p, 0, 6, d, 42, b);
@@ -114,16 +114,16 @@ TEST(Disturbance, PredictorsAndDeterminism) {
   EXPECT_NEAR(a[2], 0.0, 0.2 + 1e-12);
   EXPECT_EQ(a[3], 0.0);  // beyond the end: 0
   EXPECT_EQ(a[5], 0.0);
-  d.predictor = "truth";
+  d.predictor = PvPredictor::kTruth;
   PredictPvAcceleration(p, 1, 3, d, 42, a);
   EXPECT_DOUBLE_EQ(a[0], 1.0);
   EXPECT_DOUBLE_EQ(a[1], 0.0);
-  d.predictor = "constant_accel";
+  d.predictor = PvPredictor::kConstantAccel;
   PredictPvAcceleration(p, 0, 4, d, 42, a);
   EXPECT_DOUBLE_EQ(a[0], 2.0);
   EXPECT_DOUBLE_EQ(a[2], 2.0);
   EXPECT_DOUBLE_EQ(a[3], 0.0);
-  d.predictor = "constant_speed";
+  d.predictor = PvPredictor::kConstantSpeed;
   PredictPvAcceleration(p, 0, 2, d, 42, a);
   EXPECT_DOUBLE_EQ(a[0], 0.0);
 }

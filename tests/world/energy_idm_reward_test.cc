@@ -99,7 +99,7 @@ TEST(Reward, EfficiencyBranches) {
 
 TEST(Reward, EfficiencyHingeIsTheGapBeyondTheReferenceGap) {
   RewardConfig c;
-  c.efficiency = "hinge";
+  c.efficiency = EfficiencyTerm::kHinge;
   c.alpha_t = 1.0 / 50.0;
   c.time_gap_threshold = 1.2;
   c.hinge_standstill_gap = 3.0;

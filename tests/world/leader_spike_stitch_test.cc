@@ -48,7 +48,7 @@ TEST(LeaderSpikes, ZeroTo75To0IsRejectedWithFileAndLine) {
   EXPECT_TRUE(Has(DataErrorMessage([&] { LoadNgsimPlatoons(platoon, 0.5); }), platoon + ":3:5"));
   // Through the pool, with the key: a larger world.leader.accel_limit admits it.
   LeaderConfig c;
-  c.source = "drive_cycle";
+  c.source = LeaderSource::kDriveCycle;
   c.file = cycle;
   EXPECT_THROW(LoadLeaderPool(c, kData, 0.5, 1), DataError);
   c.accel_limit = 80.0;
@@ -102,7 +102,7 @@ TEST(LeaderStitch, PaperLeaderIsTheFixedFiveSecondBlend) {
   // The paper configs' leader (events 156, 370, 66, 293, stitch_blend 5 s): every seam fits
   // the bound, so the profile is the plain 5 s linear blend, recomputed here from the parts.
   LeaderConfig c;
-  c.source = "ngsim_events";
+  c.source = LeaderSource::kNgsimEvents;
   c.ids = {156, 370, 66, 293};
   const LeaderPool parts = LoadLeaderPool(c, kData, 0.5, 1);
   c.stitch = true;

@@ -88,7 +88,7 @@ TEST(Loaders, RealPlatoonsAndDriveCycles) {
 
 TEST(Loaders, LeaderPoolSelectionAndWindow) {
   LeaderConfig c;
-  c.source = "ngsim_events";
+  c.source = LeaderSource::kNgsimEvents;
   c.ids = {5, 2};
   c.window_start = 1.0;
   c.window_length = 10.0;
@@ -102,7 +102,7 @@ TEST(Loaders, LeaderPoolSelectionAndWindow) {
   c.ids = {100000};
   EXPECT_THROW(LoadLeaderPool(c, kData, 0.5, 1), std::invalid_argument);
   LeaderConfig cycle;
-  cycle.source = "drive_cycle";
+  cycle.source = LeaderSource::kDriveCycle;
   cycle.file = "drive_cycles/us06.csv";
   EXPECT_EQ(LoadLeaderPool(cycle, kData, 0.5, 1).size(), 1);
 }
@@ -137,7 +137,7 @@ std::string PoolDataDir() {
 TEST(Loaders, MixedPoolStitchesSplitEventsAndCutsPieces) {
   const std::string dir = PoolDataDir();
   LeaderConfig c;
-  c.source = "pool";
+  c.source = LeaderSource::kPool;
   c.pool_files = {"ngsim_i80_events/events.csv", "drive_cycles/flat.csv"};
   c.split.modulus = 2;
   c.split.residues = {0};  // events 0 and 2
@@ -174,7 +174,7 @@ TEST(Loaders, MixedPoolStitchesSplitEventsAndCutsPieces) {
   EXPECT_THROW(LoadLeaderPool(c, dir, 0.5, 1), std::invalid_argument);
   // The plain ngsim_events source applies the split too.
   LeaderConfig ev;
-  ev.source = "ngsim_events";
+  ev.source = LeaderSource::kNgsimEvents;
   ev.file = "ngsim_i80_events/events.csv";
   ev.split.modulus = 4;
   ev.split.residues = {3};
@@ -242,9 +242,9 @@ const std::string kTwoSegments = kRecordedHeader +
 
 TEST(RecordedLeaders, HandMadeFileLoadsAsProfilesPairsAndPool) {
   const std::string path = TempFile("recorded_leaders_idm.csv", kTwoSegments);
-  EXPECT_EQ(LeaderSourceOfPath(path), "recorded");
-  EXPECT_EQ(LeaderSourceOfPath("runs/events_2400/recorded_leaders_idm.csv"), "recorded");
-  EXPECT_EQ(LeaderSourceOfPath("ngsim_i80_events/events.csv"), "ngsim_events");
+  EXPECT_EQ(LeaderSourceOfPath(path), LeaderSource::kRecorded);
+  EXPECT_EQ(LeaderSourceOfPath("runs/events_2400/recorded_leaders_idm.csv"), LeaderSource::kRecorded);
+  EXPECT_EQ(LeaderSourceOfPath("ngsim_i80_events/events.csv"), LeaderSource::kNgsimEvents);
 
   // At τ = 0.5 s the speeds are the linear interpolation of the 1 s samples.
   const auto profiles = LoadRecordedLeaders(path, 0.5);
@@ -267,11 +267,11 @@ TEST(RecordedLeaders, HandMadeFileLoadsAsProfilesPairsAndPool) {
 
   // As its own source, and as a pool file cut into 1 s pieces: 3 + 2.
   LeaderConfig one;
-  one.source = "recorded";
+  one.source = LeaderSource::kRecorded;
   one.file = path;
   EXPECT_EQ(LoadLeaderPool(one, "/nonexistent", 0.5, 1).size(), 2);
   LeaderConfig pool;
-  pool.source = "pool";
+  pool.source = LeaderSource::kPool;
   pool.pool_files = {path};
   pool.window_length = 1.0;
   const LeaderPool pieces = LoadLeaderPool(pool, "/nonexistent", 0.5, 1);
@@ -287,7 +287,7 @@ TEST(RecordedLeaders, HandMadeFileLoadsAsProfilesPairsAndPool) {
 TEST(RecordedLeaders, SegmentsShorterThanTheWindowAreStitchedThenCut) {
   const std::string path = TempFile("recorded_leaders_stitch.csv", kTwoSegments);
   LeaderConfig pool;
-  pool.source = "pool";
+  pool.source = LeaderSource::kPool;
   pool.pool_files = {path};
   pool.window_length = 4.0;  // longer than either segment (3 s, 2 s), shorter than both
   pool.stitch_blend = 1.0;
@@ -304,7 +304,7 @@ TEST(RecordedLeaders, SegmentsShorterThanTheWindowAreStitchedThenCut) {
 
 TEST(LeaderFiles, PathsRelativeToTheWorkingDirectoryAreKept) {
   LeaderConfig c;
-  c.source = "drive_cycle";
+  c.source = LeaderSource::kDriveCycle;
   c.file = "drive_cycles/udds.csv";
   EXPECT_EQ(LeaderFilePath(c, "/data"), "/data/drive_cycles/udds.csv");
   c.file = "./results/traffic/leaders/recorded_leaders_s101.csv";

@@ -242,7 +242,7 @@ TEST(VecWorld, EnergyClipOfTheConfigBoundsTheEnergyReward) {
 TEST(VecWorld, ScenariosObservationLayoutAndRewards) {
   for (const char* sc : {"A", "B", "C"}) {
     WorldConfig c = ShortEpisodes();
-    c.scenario = sc;
+    c.scenario = ParseChoice<WorldScenario>(sc).value();
     VecWorld w(c, SyntheticPool(c), WorldOptions());
     EXPECT_EQ(w.observation_dim(), std::string(sc) == "C" ? 5 : 3);
     std::vector<double> obs(static_cast<std::size_t>(w.observation_dim()));
